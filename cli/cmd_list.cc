@@ -1,0 +1,44 @@
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.h"
+#include "core/tire_model.h"
+#include "datasets/road.h"
+#include "datasets/scenario.h"
+
+namespace mubench::cli {
+
+Action AddList(CLI::App& app) {
+  auto json = std::make_shared<bool>(false);
+  app.add_flag("--json", *json, "Print everything as JSON, with every option and its default");
+  return [json] {
+    using Json = nlohmann::ordered_json;
+    Json out;
+    Json scenarios = Json::array();
+    for (const auto& s : BuiltinScenarios()) {
+      Json params = Json::array();
+      for (const auto& p : s.params) params.push_back({{"key", p.key}, {"default", p.value}, {"help", p.help}});
+      scenarios.push_back({{"name", s.name}, {"description", s.description}, {"params", params}});
+    }
+    Json roads = Json::array();
+    for (const auto& r : NamedRoadStates()) roads.push_back({{"name", r.name}, {"mu", r.mu}});
+    Json tires = Json::array();
+    for (const auto& [n, d] : TireModelNames()) tires.push_back({{"name", n}, {"description", d}});
+    out["scenarios"] = scenarios;
+    out["roads"] = roads;
+    out["tire_models"] = tires;
+    if (*json) {
+      std::cout << out.dump(2) << "\n";
+      return 0;
+    }
+    for (const auto& s : BuiltinScenarios()) std::cout << fmt::format("scenario   {:<20} {}\n", s.name, s.description);
+    for (const auto& r : NamedRoadStates())
+      std::cout << fmt::format("road       {:<20} mu = {} (or give any number)\n", r.name, r.mu);
+    for (const auto& [n, d] : TireModelNames()) std::cout << fmt::format("tire       {:<20} {}\n", n, d);
+    return 0;
+  };
+}
+
+}  // namespace mubench::cli

@@ -1,0 +1,28 @@
+#pragma once
+// Subcommands of the `mubench` executable (../shared/spec/cli.md). Each Add*
+// function declares its options on `app` and returns the action to run when
+// the subcommand was chosen; the action returns the exit status.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace mubench::cli {
+
+using Action = std::function<int()>;
+
+Action AddList(CLI::App& app);
+Action AddInspect(CLI::App& app);
+Action AddSimulate(CLI::App& app);
+
+/// Prints a warning line to stderr.
+void Warn(const std::string& message);
+/// Splits "a,b,c".
+std::vector<std::string> SplitComma(const std::string& text);
+/// Parses KEY=VALUE; throws InputError naming the option.
+std::pair<std::string, std::string> SplitKeyValue(const std::string& text, const std::string& option);
+/// Parses a number; throws InputError naming the option.
+double ParseNumber(const std::string& text, const std::string& option);
+
+}  // namespace mubench::cli

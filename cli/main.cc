@@ -1,0 +1,90 @@
+// mubench: the command line (../shared/spec/cli.md).
+// Exit status: 0 success, 1 a failed gate or check, 2 bad usage or bad input.
+#include <charconv>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "core/error.h"
+
+namespace mubench::cli {
+
+void Warn(const std::string& message) { std::cerr << "mubench: warning: " << message << "\n"; }
+
+std::vector<std::string> SplitComma(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = text.find(',', start);
+    out.push_back(text.substr(start, comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+std::pair<std::string, std::string> SplitKeyValue(const std::string& text, const std::string& option) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(fmt::format("{}: expected KEY=VALUE, found '{}'", option, text));
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+double ParseNumber(const std::string& text, const std::string& option) {
+  double v = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v))
+    throw InputError(fmt::format("{}: expected a number, found '{}'", option, text));
+  return v;
+}
+
+}  // namespace mubench::cli
+
+int main(int argc, char** argv) {
+  using namespace mubench;
+  CLI::App app{"mubench: a benchmark for tire/road friction (mu_max) estimators"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Print help for every subcommand");
+  std::map<CLI::App*, cli::Action> actions;
+  std::map<std::string, CLI::App*> actions_by_name;
+  auto add = [&](const char* name, const char* desc, cli::Action (*fn)(CLI::App&)) {
+    CLI::App* sub = app.add_subcommand(name, desc);
+    actions[sub] = fn(*sub);
+    actions_by_name[name] = sub;
+  };
+  add("list", "List registered estimators, observers, scenarios, roads, tire models and suites", cli::AddList);
+  add("inspect", "Validate a dataset and summarise it", cli::AddInspect);
+  add("simulate", "Simulate a scenario on one or more roads and write a dataset", cli::AddSimulate);
+  if (argc > 1 && argv[1][0] != '-' && !actions_by_name.count(argv[1])) {
+    std::string valid;
+    for (const auto& [name, sub] : actions_by_name) valid += (valid.empty() ? "" : ", ") + name;
+    std::cerr << "mubench: error: unknown subcommand '" << argv[1] << "'; valid: " << valid << "\n";
+    return 2;
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "mubench: error: " << e.what() << " (see mubench --help)\n";
+    return 2;
+  }
+  try {
+    for (auto& [sub, action] : actions)
+      if (sub->parsed()) return action();
+  } catch (const InputError& e) {
+    std::cerr << "mubench: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "mubench: internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 2;
+}

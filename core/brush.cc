@@ -1,0 +1,23 @@
+#include "core/brush.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mubench {
+
+TireForces BrushTire::Forces(double fz_n, double kappa, double alpha_rad, double mu) const {
+  if (!(fz_n > 0.0) || !(mu > 0.0)) return {};
+  const double c_alpha = p_.CorneringStiffness(fz_n);
+  const double c_kappa = p_.longitudinal_stiffness_per_n * fz_n;
+  const double one_k = 1.0 + std::max(kappa, -0.99);
+  const double sx = c_kappa * kappa / one_k;
+  const double sy = c_alpha * std::tan(alpha_rad) / one_k;
+  const double phi = std::hypot(sx, sy);
+  if (phi == 0.0) return {};
+  const double limit = mu * fz_n;
+  double f = limit;
+  if (phi < 3.0 * limit) f = phi - phi * phi / (3.0 * limit) + phi * phi * phi / (27.0 * limit * limit);
+  return {f * sx / phi, -f * sy / phi};
+}
+
+}  // namespace mubench

@@ -1,0 +1,23 @@
+#pragma once
+// Dugoff tire model (seed paper eq. 2-4) and its combined-slip form.
+//   Fy = -C_alpha tan(alpha) f(lambda),  lambda = mu Fz / (2 C_alpha |tan alpha|),
+//   f = (2 - lambda) lambda if lambda < 1, else 1.
+// Below half the friction limit (lambda >= 1) the force does not depend on mu.
+#include "core/tire_model.h"
+
+namespace mubench {
+
+/// Pure lateral Dugoff force (N) for per-tire stiffness c_alpha (N/rad).
+double DugoffLateralForce(double c_alpha_n_per_rad, double tan_alpha, double fz_n, double mu);
+
+class DugoffTire : public TireModel {
+ public:
+  explicit DugoffTire(const TireParams& p) : p_(p) {}
+  TireForces Forces(double fz_n, double kappa, double alpha_rad, double mu) const override;
+  std::string_view name() const override { return "dugoff"; }
+
+ private:
+  TireParams p_;
+};
+
+}  // namespace mubench

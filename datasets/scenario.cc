@@ -1,0 +1,161 @@
+#include "datasets/scenario.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace mubench {
+
+namespace {
+
+constexpr double kKmh = 1.0 / 3.6;
+constexpr double kPi = std::numbers::pi;
+
+}  // namespace
+
+const std::vector<ScenarioInfo>& BuiltinScenarios() {
+  static const std::vector<ScenarioInfo> list = {
+      {"chicane",
+       "the seed paper's chicane: two sine periods of lateral offset at constant speed (about 4 m/s^2 on a dry road)",
+       {{"speed_kmh", 60.0, "constant speed (km/h)"},
+        {"amplitude_m", 1.25, "lateral offset amplitude of the path (m)"},
+        {"wavelength_m", 60.0, "length of one left-right period (m)"},
+        {"cycles", 2.0, "number of periods"},
+        {"start_m", 10.0, "straight lead-in before the first bend (m)"},
+        {"duration_s", 9.39, "duration (s); 9.39 s = 4000 samples at 426 Hz"}}},
+      {"double_lane_change",
+       "ISO 3888-1 double lane change: 15 m entry, 30 m transition, 25 m side lane, 25 m transition, 30 m exit",
+       {{"speed_kmh", 80.0, "constant speed (km/h)"},
+        {"offset_m", 3.5, "lateral offset of the side lane's centre line (m)"},
+        {"start_m", 10.0, "lead-in before the entry lane (m)"},
+        {"duration_s", 7.0, "duration (s)"}}},
+      {"slalom",
+       "slalom through cones at equal spacing, constant speed",
+       {{"speed_kmh", 50.0, "constant speed (km/h)"},
+        {"cone_spacing_m", 18.0, "distance between cones (m)"},
+        {"amplitude_m", 1.0, "lateral offset at each cone (m)"},
+        {"cones", 8.0, "number of cones"},
+        {"start_m", 10.0, "lead-in before the first cone (m)"},
+        {"duration_s", 12.0, "duration (s)"}}},
+      {"sine_steer",
+       "open-loop sinusoidal steering (ISO 7401 style) at constant speed",
+       {{"speed_kmh", 80.0, "constant speed (km/h)"},
+        {"amplitude_rad", 0.03, "road-wheel steering amplitude (rad)"},
+        {"frequency_hz", 0.5, "steering frequency (Hz)"},
+        {"cycles", 3.0, "number of periods"},
+        {"start_s", 1.0, "time of the first steering input (s)"},
+        {"duration_s", 8.0, "duration (s)"}}},
+      {"step_steer",
+       "open-loop step steer (ISO 7401) at constant speed",
+       {{"speed_kmh", 80.0, "constant speed (km/h)"},
+        {"steer_rad", 0.03, "road-wheel steering step (rad)"},
+        {"start_s", 1.0, "time of the step (s)"},
+        {"duration_s", 6.0, "duration (s)"}}},
+      {"circle",
+       "constant-radius circle with slowly rising speed up to the friction limit (high excitation)",
+       {{"radius_m", 40.0, "circle radius (m)"},
+        {"start_speed_kmh", 18.0, "initial speed (km/h)"},
+        {"accel_mps2", 0.35, "rate of speed increase (m/s^2)"},
+        {"duration_s", 45.0, "duration (s)"}}},
+      {"straight",
+       "straight driving at constant speed (no lateral excitation)",
+       {{"speed_kmh", 80.0, "constant speed (km/h)"}, {"duration_s", 10.0, "duration (s)"}}},
+  };
+  return list;
+}
+
+const ScenarioInfo* FindScenario(const std::string& name) {
+  for (const auto& s : BuiltinScenarios())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+Scenario BuildScenario(const std::string& name, const std::map<std::string, double>& overrides, int repeats) {
+  const ScenarioInfo* info = FindScenario(name);
+  if (!info) {
+    std::string valid;
+    for (const auto& s : BuiltinScenarios()) valid += (valid.empty() ? "" : ", ") + s.name;
+    throw InputError(fmt::format("unknown scenario '{}'; valid: {}", name, valid));
+  }
+  std::map<std::string, double> p;
+  for (const auto& prm : info->params) p[prm.key] = prm.value;
+  for (const auto& [k, v] : overrides) {
+    if (!p.count(k)) {
+      std::string valid;
+      for (const auto& prm : info->params) valid += (valid.empty() ? "" : ", ") + prm.key;
+      throw InputError(fmt::format("scenario '{}': unknown parameter '{}'; valid: {}", name, k, valid));
+    }
+    if (!std::isfinite(v)) throw InputError(fmt::format("scenario '{}': parameter '{}' must be finite", name, k));
+    p[k] = v;
+  }
+  auto positive = [&](const char* key) {
+    if (!(p.at(key) > 0.0)) throw InputError(fmt::format("scenario '{}': parameter '{}' must be positive, found {}", name, key, p.at(key)));
+    return p.at(key);
+  };
+  if (repeats < 1) throw InputError("scenario repeats must be at least 1");
+
+  Scenario sc;
+  sc.name = name;
+  const double run_s = positive("duration_s");
+  sc.duration_s = run_s * repeats;
+  auto periodic_t = [run_s](double t) { return std::fmod(std::max(t, 0.0), run_s); };
+
+  if (name == "circle") {
+    const double r = positive("radius_m"), v0 = positive("start_speed_kmh") * kKmh, a = p.at("accel_mps2");
+    sc.initial_speed_mps = v0;
+    sc.speed_ref_mps = [=](double t) { return std::max(1.0, v0 + a * periodic_t(t)); };
+    sc.run_length_m = v0 * run_s + 0.5 * a * run_s * run_s;
+    sc.path = std::make_shared<CirclePath>(r);
+    return sc;
+  }
+  const double v = positive("speed_kmh") * kKmh;  // every other scenario has a constant speed
+  sc.initial_speed_mps = v;
+  sc.speed_ref_mps = [v](double) { return v; };
+  const double run_m = v * run_s;
+  sc.run_length_m = run_m;
+  auto periodic_x = [run_m](double x) { return std::fmod(std::max(x, 0.0), run_m); };
+
+  if (name == "chicane") {
+    const double amp = p.at("amplitude_m"), lambda = positive("wavelength_m"), cycles = positive("cycles");
+    const double x0 = p.at("start_m");
+    sc.path = std::make_shared<LateralOffsetPath>([=](double xw) {
+      const double x = periodic_x(xw) - x0;
+      if (x <= 0.0 || x >= cycles * lambda) return 0.0;
+      return amp * std::sin(2.0 * kPi * x / lambda);
+    });
+  } else if (name == "double_lane_change") {
+    const double off = p.at("offset_m"), x0 = p.at("start_m");
+    sc.path = std::make_shared<LateralOffsetPath>([=](double xw) {
+      const double x = periodic_x(xw) - x0;
+      // Entry 0-15 m, transition 15-45, side lane 45-70, transition 70-95, exit 95-125.
+      return off * (CosineStep((x - 15.0) / 30.0) - CosineStep((x - 70.0) / 25.0));
+    });
+  } else if (name == "slalom") {
+    const double spacing = positive("cone_spacing_m"), amp = p.at("amplitude_m"), cones = positive("cones");
+    const double x0 = p.at("start_m");
+    sc.path = std::make_shared<LateralOffsetPath>([=](double xw) {
+      // Through the cones at x0 + (k + 1/2) spacing, alternating sides.
+      const double x = periodic_x(xw) - x0;
+      if (x <= 0.0 || x >= cones * spacing) return 0.0;
+      return amp * std::sin(kPi * x / spacing);
+    });
+  } else if (name == "sine_steer") {
+    const double amp = p.at("amplitude_rad"), f = positive("frequency_hz"), cycles = positive("cycles"), t0 = p.at("start_s");
+    sc.open_loop_steer_rad = [=](double t) {
+      const double tt = periodic_t(t) - t0;
+      if (tt <= 0.0 || tt >= cycles / f) return 0.0;
+      return amp * std::sin(2.0 * kPi * f * tt);
+    };
+  } else if (name == "step_steer") {
+    const double step = p.at("steer_rad"), t0 = p.at("start_s");
+    sc.open_loop_steer_rad = [=](double t) { return periodic_t(t) >= t0 ? step : 0.0; };
+  } else if (name == "straight") {
+    sc.path = std::make_shared<LateralOffsetPath>([](double) { return 0.0; });
+  }
+  return sc;
+}
+
+}  // namespace mubench

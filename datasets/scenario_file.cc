@@ -1,0 +1,212 @@
+#include "datasets/scenario_file.h"
+
+#include <functional>
+#include <map>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "core/error.h"
+#include "datasets/scenario.h"
+
+namespace mubench {
+
+namespace {
+
+class FileContext {
+ public:
+  explicit FileContext(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& n, const std::string& what) const {
+    const YAML::Mark m = n.Mark();
+    if (m.line >= 0) throw InputError(fmt::format("{}:{}:{}: {}", path_, m.line + 1, m.column + 1, what));
+    throw InputError(fmt::format("{}: {}", path_, what));
+  }
+
+  double Number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) Fail(n, fmt::format("key '{}': expected a number", key));
+    try {
+      return n.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail(n, fmt::format("key '{}': expected a number, found '{}'", key, n.Scalar()));
+    }
+  }
+
+  std::string String(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) Fail(n, fmt::format("key '{}': expected a string", key));
+    return n.Scalar();
+  }
+
+  // Reads a map of numbers into the fields of `table`.
+  void Fields(const YAML::Node& map, const std::string& section, const std::map<std::string, double*>& table) const {
+    if (!map.IsMap()) Fail(map, fmt::format("key '{}': expected a map", section));
+    for (const auto& kv : map) {
+      const std::string key = kv.first.Scalar();
+      auto it = table.find(key);
+      if (it == table.end()) {
+        std::string valid;
+        for (const auto& [k, p] : table) valid += (valid.empty() ? "" : ", ") + k;
+        Fail(kv.first, fmt::format("unknown key '{}.{}'; valid: {}", section, key, valid));
+      }
+      *it->second = Number(kv.second, section + "." + key);
+    }
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+SimulationConfig LoadSimulationFile(const std::string& path) {
+  FileContext ctx(path);
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(fmt::format("{}: cannot open file", path));
+  } catch (const YAML::ParserException& e) {
+    throw InputError(fmt::format("{}:{}:{}: invalid YAML: {}", path, e.mark.line + 1, e.mark.column + 1, e.msg));
+  }
+  if (!root.IsMap()) throw InputError(fmt::format("{}: expected a map of keys at the top level", path));
+  SimulationConfig cfg;
+  cfg.generator = "scenario file " + path;
+  if (!root["scenario"]) throw InputError(fmt::format("{}: key 'scenario': required key is missing", path));
+
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    const YAML::Node& v = kv.second;
+    if (key == "scenario") {
+      cfg.scenario = ctx.String(v, key);
+      if (!FindScenario(cfg.scenario)) {
+        std::string valid;
+        for (const auto& s : BuiltinScenarios()) valid += (valid.empty() ? "" : ", ") + s.name;
+        ctx.Fail(v, fmt::format("key 'scenario': unknown scenario '{}'; valid: {}", cfg.scenario, valid));
+      }
+    } else if (key == "params") {
+      if (!v.IsMap()) ctx.Fail(v, "key 'params': expected a map");
+      for (const auto& p : v) cfg.scenario_params[p.first.Scalar()] = ctx.Number(p.second, "params." + p.first.Scalar());
+    } else if (key == "roads" || key == "road") {
+      cfg.roads.clear();
+      if (v.IsSequence()) {
+        for (const auto& r : v) cfg.roads.push_back(ParseRoadState(ctx.String(r, key), fmt::format("{}:{}:{}", path, r.Mark().line + 1, r.Mark().column + 1)));
+      } else {
+        cfg.roads.push_back(ParseRoadState(ctx.String(v, key), fmt::format("{}:{}:{}", path, v.Mark().line + 1, v.Mark().column + 1)));
+      }
+      if (cfg.roads.empty()) ctx.Fail(v, "key 'roads': expected at least one road");
+      if (cfg.roads.size() > 1 && cfg.mode == RoadMode::kSingle) cfg.mode = RoadMode::kConcat;
+    } else if (key == "mu_right") {
+      if (!v.IsSequence()) ctx.Fail(v, "key 'mu_right': expected a list of numbers, one per road");
+      cfg.mu_right.clear();
+      for (const auto& r : v) {
+        const double mu = ctx.Number(r, key);
+        if (!(mu > 0.0) || mu > 2.0) ctx.Fail(r, fmt::format("key 'mu_right': expected a friction in (0, 2], found {}", mu));
+        cfg.mu_right.push_back(mu);
+      }
+    } else if (key == "mode") {
+      const std::string m = ctx.String(v, key);
+      if (m == "single") cfg.mode = RoadMode::kSingle;
+      else if (m == "concat") cfg.mode = RoadMode::kConcat;
+      else if (m == "continuous") cfg.mode = RoadMode::kContinuous;
+      else ctx.Fail(v, fmt::format("key 'mode': expected single, concat or continuous, found '{}'", m));
+    } else if (key == "seed") {
+      try {
+        cfg.seed = v.as<std::uint64_t>();
+      } catch (const YAML::Exception&) {
+        ctx.Fail(v, fmt::format("key 'seed': expected a non-negative integer, found '{}'", v.IsScalar() ? v.Scalar() : "?"));
+      }
+    } else if (key == "rate_hz") {
+      cfg.rate_hz = ctx.Number(v, key);
+      if (!(cfg.rate_hz > 0.0)) ctx.Fail(v, "key 'rate_hz': expected a positive number");
+    } else if (key == "internal_rate_hz") {
+      cfg.min_internal_rate_hz = ctx.Number(v, key);
+      if (!(cfg.min_internal_rate_hz >= 1000.0)) ctx.Fail(v, "key 'internal_rate_hz': expected at least 1000");
+    } else if (key == "noise") {
+      const std::string n = ctx.String(v, key);
+      if (n != "default" && n != "none") ctx.Fail(v, fmt::format("key 'noise': expected default or none, found '{}'", n));
+      cfg.noise = n == "default";
+    } else if (key == "name") {
+      cfg.name = ctx.String(v, key);
+    } else if (key == "vehicle") {
+      if (!v.IsMap()) ctx.Fail(v, "key 'vehicle': expected a map");
+      for (const auto& p : v) {
+        const double value = ctx.Number(p.second, "vehicle." + p.first.Scalar());
+        try {
+          ApplyVehicleOverride(cfg.vehicle, p.first.Scalar(), value, "vehicle");
+        } catch (const InputError& e) {
+          ctx.Fail(p.first, e.what());
+        }
+      }
+    } else if (key == "chassis") {
+      auto& c = cfg.chassis;
+      ctx.Fields(v, key, {{"wheel_inertia_kgm2", &c.wheel_inertia_kgm2}, {"drag_area_m2", &c.drag_area_m2},
+                          {"air_density_kg_m3", &c.air_density_kg_m3}, {"rolling_resistance", &c.rolling_resistance},
+                          {"ride_rate_n_per_m", &c.ride_rate_n_per_m}, {"brake_share_front", &c.brake_share_front},
+                          {"min_slip_speed_mps", &c.min_slip_speed_mps}});
+    } else if (key == "tire") {
+      if (!v.IsMap()) ctx.Fail(v, "key 'tire': expected a map");
+      auto& t = cfg.tire;
+      double load_p = -1.0;
+      std::map<std::string, double*> table = {
+          {"stiffness_scale", &t.stiffness_scale}, {"load_sensitivity_p", &load_p},
+          {"longitudinal_stiffness_per_n", &t.longitudinal_stiffness_per_n}, {"mf_shape_lateral", &t.mf_shape_lateral},
+          {"mf_curvature_lateral", &t.mf_curvature_lateral}, {"mf_shape_longitudinal", &t.mf_shape_longitudinal},
+          {"mf_curvature_longitudinal", &t.mf_curvature_longitudinal}};
+      for (const auto& p : v) {
+        const std::string k = p.first.Scalar();
+        if (k == "model") {
+          cfg.tire_model = ctx.String(p.second, "tire.model");
+          bool known = false;
+          for (const auto& [n, d] : TireModelNames()) known = known || n == cfg.tire_model;
+          if (!known)
+            ctx.Fail(p.second, fmt::format("key 'tire.model': unknown tire model '{}'; valid: magic_formula, dugoff, brush", cfg.tire_model));
+          continue;
+        }
+        auto it = table.find(k);
+        if (it == table.end()) {
+          std::string valid = "model";
+          for (const auto& [name, ptr] : table) valid += ", " + name;
+          ctx.Fail(p.first, fmt::format("unknown key 'tire.{}'; valid: {}", k, valid));
+        }
+        *it->second = ctx.Number(p.second, "tire." + k);
+      }
+      if (load_p >= 0.0) cfg.load_sensitivity_p = load_p;
+    } else if (key == "driver") {
+      auto& d = cfg.driver;
+      ctx.Fields(v, key, {{"update_rate_hz", &d.update_rate_hz}, {"preview_time_s", &d.preview_time_s},
+                          {"min_lookahead_m", &d.min_lookahead_m}, {"steer_max_rad", &d.steer_max_rad},
+                          {"steer_rate_max_rad_s", &d.steer_rate_max_rad_s}, {"steer_lag_s", &d.steer_lag_s}, {"countersteer_gain_s", &d.countersteer_gain_s},
+                          {"speed_kp_per_s", &d.speed_kp_per_s}, {"speed_ki_per_s2", &d.speed_ki_per_s2},
+                          {"max_accel_mps2", &d.max_accel_mps2}, {"max_decel_mps2", &d.max_decel_mps2},
+                          {"slip_control_threshold", &d.slip_control_threshold}, {"slip_control_band", &d.slip_control_band}});
+    } else if (key == "sensors") {
+      if (!v.IsMap()) ctx.Fail(v, "key 'sensors': expected a map");
+      for (const auto& p : v) {
+        SensorNoise* n = cfg.sensors.Find(p.first.Scalar());
+        if (!n) {
+          std::string valid;
+          for (const auto& s : SensorOptions::Names()) valid += (valid.empty() ? "" : ", ") + s;
+          ctx.Fail(p.first, fmt::format("unknown key 'sensors.{}'; valid: {}", p.first.Scalar(), valid));
+        }
+        ctx.Fields(p.second, "sensors." + p.first.Scalar(), {{"sigma", &n->sigma}, {"bias", &n->bias}});
+        if (!(n->sigma >= 0.0)) ctx.Fail(p.second, fmt::format("key 'sensors.{}.sigma': expected a non-negative number", p.first.Scalar()));
+      }
+    } else {
+      ctx.Fail(kv.first, fmt::format("unknown key '{}'; valid: scenario, params, roads, mu_right, mode, seed, rate_hz, "
+                                     "internal_rate_hz, noise, name, vehicle, chassis, tire, driver, sensors", key));
+    }
+  }
+  // Scenario parameters are checked against the scenario here, so the error names the file.
+  try {
+    BuildScenario(cfg.scenario, cfg.scenario_params, 1);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", path, e.what()));
+  }
+  std::string err;
+  if (!cfg.tire.IsValid(&err)) throw InputError(fmt::format("{}: {}", path, err));
+  return cfg;
+}
+
+}  // namespace mubench

@@ -1,0 +1,38 @@
+#pragma once
+// Sensor models: each measured column is the truth plus a constant bias plus
+// white Gaussian noise drawn from the simulation's seeded generator.
+// Defaults are those of a production-grade ESC sensor cluster (MEMS
+// accelerometers and yaw gyro, steering-angle sensor, ABS tone wheels) plus an
+// optical ground-speed sensor and dynamometric hubs for the tire-level columns;
+// see docs/simulator.md.
+#include <string>
+#include <vector>
+
+namespace mubench {
+
+struct SensorNoise {
+  double sigma = 0.0;  ///< standard deviation of the white noise (column's unit)
+  double bias = 0.0;   ///< constant offset (column's unit)
+};
+
+struct SensorOptions {
+  SensorNoise ax{0.05, 0.03};          ///< m/s^2
+  SensorNoise ay{0.05, 0.03};          ///< m/s^2
+  SensorNoise yaw_rate{0.003, 0.002};  ///< rad/s (0.17 deg/s noise, 0.11 deg/s residual offset)
+  SensorNoise steer{0.0002, 0.0};      ///< rad road-wheel (0.2 deg at a 16:1 steering wheel)
+  SensorNoise vx{0.05, 0.0};           ///< m/s, optical ground speed
+  SensorNoise omega{0.1, 0.0};         ///< rad/s, wheel speed (tone-wheel jitter)
+  SensorNoise roll_rate{0.003, 0.002}; ///< rad/s
+  SensorNoise defl{0.0005, 0.0};       ///< m, suspension deflection
+  SensorNoise fy{50.0, 0.0};           ///< N, dynamometric hub
+  SensorNoise fz{50.0, 0.0};           ///< N, dynamometric hub
+  SensorNoise alpha{0.002, 0.0};       ///< rad, optical slip-angle sensor
+
+  /// Every sensor perfect (`--noise none`).
+  static SensorOptions None();
+  /// Names of the sensors above, for YAML keys and errors.
+  static const std::vector<std::string>& Names();
+  SensorNoise* Find(const std::string& name);
+};
+
+}  // namespace mubench

@@ -1,0 +1,233 @@
+#include "datasets/simulator.h"
+
+#include <charconv>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/rng.h"
+#include "datasets/scenario.h"
+
+namespace mubench {
+
+namespace {
+
+// Values are kept to 9 significant digits: far below any sensor's resolution,
+// and what is in memory is exactly what the file holds.
+double Round9(double v) {
+  if (!std::isfinite(v)) return v;
+  char buf[40];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 9);
+  double out = v;
+  std::from_chars(buf, r.ptr, out);
+  return out;
+}
+
+std::string W(const char* prefix, int w) { return std::string(prefix) + std::string(kWheelNames[w]); }
+
+// Column indices of the simulator's output, in writing order.
+struct Columns {
+  std::size_t t, ax, ay, yaw_rate, steer, vx, roll_rate;
+  std::size_t omega[4], defl[4], fy[4], fz[4], alpha[4];
+  std::size_t true_mu[4], true_fx[4], true_fy[4], true_fz[4], true_alpha[4], true_kappa[4];
+  std::size_t true_vx, true_vy, true_beta, true_roll;
+
+  explicit Columns(Dataset& ds) {
+    t = ds.AddEmptyColumn("t");
+    ax = ds.AddEmptyColumn("ax");
+    ay = ds.AddEmptyColumn("ay");
+    yaw_rate = ds.AddEmptyColumn("yaw_rate");
+    steer = ds.AddEmptyColumn("steer");
+    vx = ds.AddEmptyColumn("vx");
+    for (int w = 0; w < 4; ++w) omega[w] = ds.AddEmptyColumn(W("omega_", w));
+    roll_rate = ds.AddEmptyColumn("roll_rate");
+    for (int w = 0; w < 4; ++w) defl[w] = ds.AddEmptyColumn(W("defl_", w));
+    for (int w = 0; w < 4; ++w) fy[w] = ds.AddEmptyColumn(W("fy_", w));
+    for (int w = 0; w < 4; ++w) fz[w] = ds.AddEmptyColumn(W("fz_", w));
+    for (int w = 0; w < 4; ++w) alpha[w] = ds.AddEmptyColumn(W("alpha_", w));
+    for (int w = 0; w < 4; ++w) true_mu[w] = ds.AddEmptyColumn(W("true_mu_", w));
+    for (int w = 0; w < 4; ++w) true_fx[w] = ds.AddEmptyColumn(W("true_fx_", w));
+    for (int w = 0; w < 4; ++w) true_fy[w] = ds.AddEmptyColumn(W("true_fy_", w));
+    for (int w = 0; w < 4; ++w) true_fz[w] = ds.AddEmptyColumn(W("true_fz_", w));
+    for (int w = 0; w < 4; ++w) true_alpha[w] = ds.AddEmptyColumn(W("true_alpha_", w));
+    for (int w = 0; w < 4; ++w) true_kappa[w] = ds.AddEmptyColumn(W("true_kappa_", w));
+    true_vx = ds.AddEmptyColumn("true_vx");
+    true_vy = ds.AddEmptyColumn("true_vy");
+    true_beta = ds.AddEmptyColumn("true_beta");
+    true_roll = ds.AddEmptyColumn("true_roll");
+  }
+};
+
+class Recorder {
+ public:
+  Recorder(Dataset& ds, const SensorOptions& sensors, bool noise, Rng& rng)
+      : ds_(ds), cols_(ds), sensors_(sensors), noise_(noise), rng_(rng) {}
+
+  void Record(double t, const VehicleState& s, const Controls& u, const VehicleOutputs& o) {
+    Put(cols_.t, t);
+    Put(cols_.ax, Measure(o.ax, sensors_.ax));
+    // The accelerometer rolls with the body and so senses g sin(roll).
+    Put(cols_.ay, Measure(o.ay + kGravity * std::sin(s.phi), sensors_.ay));
+    Put(cols_.yaw_rate, Measure(s.r, sensors_.yaw_rate));
+    Put(cols_.steer, Measure(u.steer_rad, sensors_.steer));
+    Put(cols_.vx, Measure(s.vx, sensors_.vx));
+    for (int w = 0; w < 4; ++w) Put(cols_.omega[w], Measure(s.omega[w], sensors_.omega));
+    Put(cols_.roll_rate, Measure(s.phi_dot, sensors_.roll_rate));
+    for (int w = 0; w < 4; ++w) Put(cols_.defl[w], Measure(o.deflection_m[w], sensors_.defl));
+    for (int w = 0; w < 4; ++w) Put(cols_.fy[w], Measure(o.fy[w], sensors_.fy));
+    for (int w = 0; w < 4; ++w) Put(cols_.fz[w], std::max(Measure(o.fz[w], sensors_.fz), 1.0));
+    for (int w = 0; w < 4; ++w) Put(cols_.alpha[w], Measure(o.alpha[w], sensors_.alpha));
+    for (int w = 0; w < 4; ++w) Put(cols_.true_mu[w], o.mu[w]);
+    for (int w = 0; w < 4; ++w) Put(cols_.true_fx[w], o.fx[w]);
+    for (int w = 0; w < 4; ++w) Put(cols_.true_fy[w], o.fy[w]);
+    // A lifted wheel is written with a 1 N load: the format requires fz > 0.
+    for (int w = 0; w < 4; ++w) Put(cols_.true_fz[w], std::max(o.fz[w], 1.0));
+    for (int w = 0; w < 4; ++w) Put(cols_.true_alpha[w], o.alpha[w]);
+    for (int w = 0; w < 4; ++w) Put(cols_.true_kappa[w], o.kappa[w]);
+    Put(cols_.true_vx, s.vx);
+    Put(cols_.true_vy, s.vy);
+    Put(cols_.true_beta, std::atan2(s.vy, s.vx));
+    Put(cols_.true_roll, s.phi);
+  }
+
+ private:
+  double Measure(double truth, const SensorNoise& n) {
+    if (!noise_) return truth;
+    return truth + n.bias + n.sigma * rng_.Gaussian();
+  }
+  void Put(std::size_t c, double v) { ds_.mutable_column(c).push_back(Round9(v)); }
+
+  Dataset& ds_;
+  Columns cols_;
+  const SensorOptions& sensors_;
+  bool noise_;
+  Rng& rng_;
+};
+
+struct RunInfo {
+  std::vector<std::size_t> crossing_samples;  // first sample at or past each stretch start
+};
+
+RunInfo RunOnce(const SimulationConfig& cfg, const Scenario& sc, const Road& road, const TireModel& tf,
+                const TireModel& tr, std::size_t sample_offset, int substeps, Recorder& rec) {
+  const double rate = cfg.rate_hz;
+  const double dt = 1.0 / (rate * substeps);
+  VehicleModel model(cfg.vehicle, cfg.chassis, tf, tr, road);
+  Driver driver(cfg.driver, cfg.vehicle, cfg.chassis, sc.path, sc.speed_ref_mps, sc.open_loop_steer_rad);
+  VehicleState s;
+  s.vx = sc.initial_speed_mps;
+  for (auto& w : s.omega) w = s.vx / cfg.vehicle.wheel_radius_m;
+  const auto n = static_cast<std::size_t>(std::llround(sc.duration_s * rate));
+  RunInfo info;
+  const auto& stretches = road.stretches();
+  std::size_t next_stretch = 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t_local = static_cast<double>(i) / rate;
+    while (next_stretch < stretches.size() && s.distance_m >= stretches[next_stretch].start_m) {
+      info.crossing_samples.push_back(i);
+      ++next_stretch;
+    }
+    Controls u = driver.Update(s, t_local, dt);
+    rec.Record(static_cast<double>(sample_offset + i) / rate, s, u, model.Evaluate(s, u));
+    model.Step(s, u, dt);
+    for (int j = 1; j < substeps; ++j) {
+      u = driver.Update(s, t_local + j * dt, dt);
+      model.Step(s, u, dt);
+    }
+    if (!std::isfinite(s.vx) || !std::isfinite(s.vy) || !std::isfinite(s.r) || !std::isfinite(s.phi))
+      throw std::runtime_error(fmt::format("simulation of '{}' became non-finite at t = {} s", sc.name, t_local));
+  }
+  while (info.crossing_samples.size() + 1 < stretches.size()) info.crossing_samples.push_back(n);
+  return info;
+}
+
+}  // namespace
+
+TireParams AxleTireParams(const SimulationConfig& cfg, bool front) {
+  TireParams p = cfg.tire;
+  p.cornering_stiffness_n_per_rad =
+      front ? cfg.vehicle.cornering_stiffness_front_n_per_rad : cfg.vehicle.cornering_stiffness_rear_n_per_rad;
+  p.nominal_load_n = cfg.vehicle.static_load_n(front ? kFL : kRL);
+  p.load_sensitivity_p = cfg.load_sensitivity_p.value_or(cfg.tire_model == "magic_formula" ? cfg.tire.load_sensitivity_p : 0.0);
+  return p;
+}
+
+Dataset Simulate(const SimulationConfig& cfg) {
+  if (!(cfg.rate_hz > 0.0) || !std::isfinite(cfg.rate_hz))
+    throw InputError(fmt::format("rate: expected a positive sample rate in Hz, found {}", cfg.rate_hz));
+  if (!(cfg.min_internal_rate_hz > 0.0)) throw InputError("internal rate must be positive");
+  if (cfg.roads.empty()) throw InputError("road: expected at least one road");
+  if (cfg.mode == RoadMode::kSingle && cfg.roads.size() > 1)
+    throw InputError(fmt::format("road: {} roads given; several roads need --concat or --continuous", cfg.roads.size()));
+  if (!cfg.mu_right.empty() && cfg.mu_right.size() != cfg.roads.size())
+    throw InputError("road: mu_right must give one value per road");
+  std::string err;
+  if (!cfg.vehicle.IsValid(&err)) throw InputError(err);
+
+  const auto tf = CreateTireModel(cfg.tire_model, AxleTireParams(cfg, true));
+  const auto tr = CreateTireModel(cfg.tire_model, AxleTireParams(cfg, false));
+  const int substeps = std::max(1, static_cast<int>(std::ceil(cfg.min_internal_rate_hz / cfg.rate_hz - 1e-9)));
+  const SensorOptions sensors = cfg.noise ? cfg.sensors : SensorOptions::None();
+
+  Dataset ds;
+  Rng rng(cfg.seed);
+  Recorder rec(ds, sensors, cfg.noise, rng);
+  auto mu_right = [&](std::size_t i) { return cfg.mu_right.empty() ? cfg.roads[i].mu : cfg.mu_right[i]; };
+  auto segment_mu = [&](std::size_t i) { return mu_right(i) == cfg.roads[i].mu ? cfg.roads[i].mu : kNaN; };
+
+  std::string roads_text;
+  for (const auto& r : cfg.roads) roads_text += (roads_text.empty() ? "" : "-") + r.name;
+
+  if (cfg.mode == RoadMode::kContinuous) {
+    const Scenario sc = BuildScenario(cfg.scenario, cfg.scenario_params, static_cast<int>(cfg.roads.size()));
+    const double run_m = sc.run_length_m / static_cast<double>(cfg.roads.size());
+    std::vector<RoadStretch> stretches;
+    for (std::size_t i = 0; i < cfg.roads.size(); ++i)
+      stretches.push_back({i == 0 ? -1e12 : run_m * static_cast<double>(i), cfg.roads[i].mu, mu_right(i), cfg.roads[i].name});
+    const Road road(stretches);
+    const RunInfo info = RunOnce(cfg, sc, road, *tf, *tr, 0, substeps, rec);
+    const std::size_t n = ds.rows();
+    for (std::size_t i = 0; i < cfg.roads.size(); ++i) {
+      const std::size_t first = i == 0 ? 0 : info.crossing_samples[i - 1];
+      const std::size_t last = (i + 1 < cfg.roads.size() ? info.crossing_samples[i] : n);
+      if (last <= first) continue;  // the drive ended before this stretch
+      ds.meta.segments.push_back({static_cast<double>(first) / cfg.rate_hz, static_cast<double>(last - 1) / cfg.rate_hz,
+                                  cfg.roads[i].name, segment_mu(i)});
+    }
+  } else {
+    const Scenario sc = BuildScenario(cfg.scenario, cfg.scenario_params, 1);
+    for (std::size_t i = 0; i < cfg.roads.size(); ++i) {
+      const Road road({RoadStretch{-1e12, cfg.roads[i].mu, mu_right(i), cfg.roads[i].name}});
+      const std::size_t offset = ds.rows();
+      RunOnce(cfg, sc, road, *tf, *tr, offset, substeps, rec);
+      ds.meta.segments.push_back({static_cast<double>(offset) / cfg.rate_hz,
+                                  static_cast<double>(ds.rows() - 1) / cfg.rate_hz, cfg.roads[i].name, segment_mu(i)});
+    }
+  }
+
+  ds.meta.name = cfg.name.empty() ? cfg.scenario + "-" + roads_text : cfg.name;
+  const char* mode = cfg.mode == RoadMode::kContinuous ? "continuous drive" : cfg.mode == RoadMode::kConcat ? "concatenated runs" : "single run";
+  ds.meta.description = fmt::format("mubench simulation: {} on {} ({}), {} tire truth, noise {}", cfg.scenario, roads_text,
+                                    mode, cfg.tire_model, cfg.noise ? "default" : "none");
+  ds.meta.sample_rate_hz = cfg.rate_hz;
+  ds.meta.vehicle = cfg.vehicle;
+  ds.meta.vehicle.defaulted_keys.clear();
+  nlohmann::ordered_json src;
+  src["generator"] = cfg.generator.empty() ? "mubench simulate" : cfg.generator;
+  src["seed"] = cfg.seed;
+  src["scenario"] = cfg.scenario;
+  nlohmann::ordered_json params = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : cfg.scenario_params) params[k] = v;
+  src["scenario_params"] = params;
+  src["mode"] = cfg.mode == RoadMode::kContinuous ? "continuous" : cfg.mode == RoadMode::kConcat ? "concat" : "single";
+  src["tire_model"] = cfg.tire_model;
+  src["tire_stiffness_scale"] = cfg.tire.stiffness_scale;
+  src["tire_load_sensitivity_p"] = AxleTireParams(cfg, true).load_sensitivity_p;
+  src["noise"] = cfg.noise ? "default" : "none";
+  src["internal_rate_hz"] = cfg.rate_hz * substeps;
+  ds.meta.source = src;
+  return ds;
+}
+
+}  // namespace mubench

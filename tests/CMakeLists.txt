@@ -1,0 +1,14 @@
+include(GoogleTest)
+file(GLOB MUBENCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
+add_executable(mubench_tests ${MUBENCH_TEST_SOURCES})
+target_link_libraries(mubench_tests PRIVATE mubench_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(mubench_tests PRIVATE
+  MUBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  MUBENCH_BINARY="$<TARGET_FILE:mubench>")
+add_dependencies(mubench_tests mubench)
+gtest_discover_tests(mubench_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The command line's contract: exit codes and one-line errors.
+add_test(NAME cli.contract
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mubench> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set_tests_properties(cli.contract PROPERTIES TIMEOUT 300)

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The command line's contract (../shared/spec/cli.md): exit 0 on success, 2 on
+# bad usage or input with one line on stderr, byte-identical output for the same
+# arguments.
+set -u
+MUBENCH=$1
+DATA=$2
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+fails=0
+passes=0
+
+expect() {  # expect CODE PATTERN -- command...
+  local code=$1 pattern=$2; shift 3
+  "$@" >"$TMP/out" 2>"$TMP/err"
+  local got=$?
+  local lines
+  lines=$(wc -l <"$TMP/err")
+  if [ "$got" -ne "$code" ]; then
+    echo "FAIL: exit $got, expected $code: $*"; cat "$TMP/err"; fails=$((fails + 1)); return
+  fi
+  if [ -n "$pattern" ] && ! grep -q -- "$pattern" "$TMP/out" "$TMP/err"; then
+    echo "FAIL: output lacks '$pattern': $*"; cat "$TMP/out" "$TMP/err"; fails=$((fails + 1)); return
+  fi
+  if [ "$code" -eq 2 ] && [ "$lines" -ne 1 ]; then
+    echo "FAIL: expected one error line, got $lines: $*"; cat "$TMP/err"; fails=$((fails + 1)); return
+  fi
+  passes=$((passes + 1))
+}
+
+expect 0 "chicane" -- "$MUBENCH" list
+expect 0 '"scenarios"' -- "$MUBENCH" list --json
+expect 0 "--road" -- "$MUBENCH" simulate --help
+expect 2 "" -- "$MUBENCH"
+expect 2 "frobnicate" -- "$MUBENCH" frobnicate
+expect 2 "--out" -- "$MUBENCH" simulate --scenario chicane
+expect 2 "unknown scenario 'hairpin'" -- "$MUBENCH" simulate --scenario hairpin --out "$TMP/x"
+expect 2 "mud" -- "$MUBENCH" simulate --road mud --out "$TMP/x"
+expect 2 "add --concat or --continuous" -- "$MUBENCH" simulate --road dry,ice --out "$TMP/x"
+expect 2 "unknown parameter 'bogus'" -- "$MUBENCH" simulate --set bogus=1 --out "$TMP/x"
+expect 2 "expected a number" -- "$MUBENCH" simulate --set speed_kmh=fast --out "$TMP/x"
+expect 2 "--noise" -- "$MUBENCH" simulate --noise loud --out "$TMP/x"
+expect 2 "cannot open file" -- "$MUBENCH" inspect --dataset "$TMP/nothing"
+expect 2 "bad_number.csv:3: column 'ay'" -- "$MUBENCH" inspect --dataset "$DATA/broken/bad_number"
+expect 2 "cannot open file" -- "$MUBENCH" simulate --scenario "$TMP/none.yaml" --out "$TMP/x"
+
+expect 0 "" -- "$MUBENCH" simulate --scenario chicane --road dry,ice --concat --set duration_s=2 --out "$TMP/a"
+expect 0 "" -- "$MUBENCH" simulate --scenario chicane --road dry,ice --concat --set duration_s=2 --out "$TMP/b"
+if cmp -s "$TMP/a.csv" "$TMP/b.csv"; then passes=$((passes + 1)); else echo "FAIL: same arguments, different bytes"; fails=$((fails + 1)); fi
+expect 0 "ice" -- "$MUBENCH" inspect --dataset "$TMP/a"
+expect 0 '"peak_utilisation"' -- "$MUBENCH" inspect --dataset "$TMP/a" --json
+expect 0 "unknown" -- "$MUBENCH" inspect --dataset "$DATA/valid/quirks"
+expect 0 "" -- "$MUBENCH" simulate --scenario circle --road 0.4 --continuous --set duration_s=3 --noise none --tire dugoff --out "$TMP/c"
+printf 'scenario: chicane\nroads: [wet, snow]\nparams: {duration_s: 1}\n' >"$TMP/s.yaml"
+expect 0 "" -- "$MUBENCH" simulate --scenario "$TMP/s.yaml" --out "$TMP/f"
+expect 0 "snow" -- "$MUBENCH" inspect --dataset "$TMP/f"
+
+echo "$passes passed, $fails failed"
+[ "$fails" -eq 0 ]

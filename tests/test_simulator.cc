@@ -1,0 +1,273 @@
+// The simulator against analytic facts: linear bicycle yaw gain, Newton's second
+// law on the written columns, vertical load balance and roll-model load
+// transfer, the friction bound on every road, the seed's chicane excitation,
+// ice, determinism, and the road layouts (concatenated, continuous, mu-split).
+#include <cmath>
+#include <numeric>
+
+#include <gtest/gtest.h>
+
+#include "core/dataset_io.h"
+#include "core/error.h"
+#include "datasets/scenario.h"
+#include "datasets/simulator.h"
+#include "tests/test_util.h"
+
+namespace mubench {
+namespace {
+
+using testing::CleanConfig;
+
+double MeanOver(const std::vector<double>& v, std::size_t from, std::size_t to) {
+  return std::accumulate(v.begin() + static_cast<long>(from), v.begin() + static_cast<long>(to), 0.0) /
+         static_cast<double>(to - from);
+}
+
+std::string W(const char* p, int w) { return std::string(p) + std::string(kWheelNames[w]); }
+
+TEST(Simulator, SteadyCorneringMatchesLinearBicycleYawGain) {
+  SimulationConfig cfg = CleanConfig("step_steer");
+  cfg.scenario_params = {{"steer_rad", 0.005}, {"speed_kmh", 80.0}, {"duration_s", 8.0}};
+  const Dataset ds = Simulate(cfg);
+  const std::size_t n = ds.rows(), from = n - 426;
+  const double r = MeanOver(ds.Get("yaw_rate"), from, n);
+  const double delta = MeanOver(ds.Get("steer"), from, n);
+  const double vx = MeanOver(ds.Get("vx"), from, n);
+  const VehicleParams& v = cfg.vehicle;
+  const double L = v.wheelbase_m();
+  // Understeer gradient (rad per m/s^2) with axle stiffnesses 2 C_alpha.
+  const double k_us = v.mass_kg / L *
+                      (v.cg_to_rear_axle_m / (2 * v.cornering_stiffness_front_n_per_rad) -
+                       v.cg_to_front_axle_m / (2 * v.cornering_stiffness_rear_n_per_rad));
+  const double gain_expected = vx / (L + k_us * vx * vx);
+  const double ay = MeanOver(ds.Get("ay"), from, n);
+  EXPECT_LT(std::abs(ay), 1.0);  // low acceleration: the linear range
+  EXPECT_NEAR(r / delta, gain_expected, 0.02 * gain_expected) << "r " << r << " delta " << delta;
+}
+
+TEST(Simulator, TireForcesEqualMassTimesMeasuredAcceleration) {
+  for (const char* scenario : {"chicane", "double_lane_change"}) {
+    SimulationConfig cfg = CleanConfig(scenario);
+    const Dataset ds = Simulate(cfg);
+    const ChassisParams chassis;
+    const double m = cfg.vehicle.mass_kg;
+    const auto& steer = ds.Get("steer");
+    const auto& roll = ds.Get("true_roll");
+    const auto& ay = ds.Get("ay");
+    const auto& ax = ds.Get("ax");
+    const auto& vx = ds.Get("true_vx");
+    double peak_y = 0, peak_x = 0, err_y = 0, err_x = 0;
+    for (std::size_t i = 0; i < ds.rows(); ++i) {
+      double fx = 0, fy = 0;
+      for (int w = 0; w < kNumWheels; ++w) {
+        const double d = IsFront(w) ? steer[i] : 0.0;
+        const double tfx = ds.Get(W("true_fx_", w))[i], tfy = ds.Get(W("true_fy_", w))[i];
+        fx += tfx * std::cos(d) - tfy * std::sin(d);
+        fy += tfx * std::sin(d) + tfy * std::cos(d);
+      }
+      fx -= 0.5 * chassis.air_density_kg_m3 * chassis.drag_area_m2 * vx[i] * std::abs(vx[i]);
+      // The accelerometer senses g sin(roll) on top of the cg's acceleration.
+      const double may = m * (ay[i] - kGravity * std::sin(roll[i]));
+      peak_y = std::max(peak_y, std::abs(may));
+      peak_x = std::max(peak_x, std::abs(m * ax[i]));
+      err_y = std::max(err_y, std::abs(fy - may));
+      err_x = std::max(err_x, std::abs(fx - m * ax[i]));
+    }
+    EXPECT_LT(err_y, 0.01 * peak_y) << scenario;
+    EXPECT_LT(err_x, 0.01 * std::max(peak_y, peak_x)) << scenario;
+  }
+}
+
+TEST(Simulator, VerticalLoadsSumToWeight) {
+  const Dataset ds = Simulate(CleanConfig("chicane"));
+  const double mg = 1500.0 * kGravity;
+  for (std::size_t i = 0; i < ds.rows(); ++i) {
+    double sum = 0;
+    for (int w = 0; w < kNumWheels; ++w) sum += ds.Get(W("true_fz_", w))[i];
+    ASSERT_NEAR(sum, mg, 1e-6 * mg) << "row " << i;
+  }
+}
+
+TEST(Simulator, SteadyLateralLoadTransferMatchesRollModel) {
+  SimulationConfig cfg = CleanConfig("circle");
+  cfg.scenario_params = {{"start_speed_kmh", 43.2}, {"accel_mps2", 0.0}, {"duration_s", 15.0}};
+  const Dataset ds = Simulate(cfg);
+  const std::size_t n = ds.rows(), from = n - 3 * 426;
+  const VehicleParams& v = cfg.vehicle;
+  const double roll = MeanOver(ds.Get("true_roll"), from, n);
+  const double ay = MeanOver(ds.Get("ay"), from, n) - kGravity * std::sin(roll);
+  ASSERT_GT(ay, 3.0);
+  const double m = v.mass_kg, h = v.cg_height_m - v.roll_axis_height_m;
+  const double k = v.roll_stiffness_front_nm_per_rad + v.roll_stiffness_rear_nm_per_rad;
+  const double phi = m * ay * h / (k - m * kGravity * h);
+  EXPECT_NEAR(roll, phi, 0.05 * phi);
+  const double m_front = m * v.cg_to_rear_axle_m / v.wheelbase_m(), m_rear = m - m_front;
+  const double df = (v.roll_stiffness_front_nm_per_rad * phi + m_front * ay * v.roll_axis_height_m) / v.track_front_m;
+  const double dr = (v.roll_stiffness_rear_nm_per_rad * phi + m_rear * ay * v.roll_axis_height_m) / v.track_rear_m;
+  const double df_sim = 0.5 * (MeanOver(ds.Get("true_fz_fr"), from, n) - MeanOver(ds.Get("true_fz_fl"), from, n));
+  const double dr_sim = 0.5 * (MeanOver(ds.Get("true_fz_rr"), from, n) - MeanOver(ds.Get("true_fz_rl"), from, n));
+  EXPECT_NEAR(df_sim, df, 0.05 * df);
+  EXPECT_NEAR(dr_sim, dr, 0.05 * dr);
+  // Overall: the textbook m ay h_cg / track plus the sideways shift of the rolled body's weight.
+  const double total = (m * ay * v.cg_height_m + m * kGravity * h * phi) / v.track_front_m;
+  EXPECT_NEAR(df_sim + dr_sim, total, 0.05 * total);
+}
+
+TEST(Simulator, FrictionBoundHoldsAtEverySampleOnEveryRoad) {
+  for (const auto& info : BuiltinScenarios()) {
+    for (const char* road : {"dry", "wet", "snow", "ice"}) {
+      SimulationConfig cfg = CleanConfig(info.name, road);
+      if (info.name == "circle") cfg.scenario_params["duration_s"] = 25.0;
+      const Dataset ds = Simulate(cfg);
+      for (int w = 0; w < kNumWheels; ++w) {
+        const auto& fx = ds.Get(W("true_fx_", w));
+        const auto& fy = ds.Get(W("true_fy_", w));
+        const auto& fz = ds.Get(W("true_fz_", w));
+        const auto& mu = ds.Get(W("true_mu_", w));
+        for (std::size_t i = 0; i < ds.rows(); ++i) {
+          ASSERT_TRUE(std::isfinite(fx[i]) && std::isfinite(fy[i])) << info.name << " " << road;
+          ASSERT_LE(std::hypot(fx[i], fy[i]), mu[i] * fz[i] * (1 + 1e-7)) << info.name << " " << road << " row " << i;
+        }
+      }
+    }
+  }
+}
+
+TEST(Simulator, SeedChicaneOnDryRoadPeaksAtFourMetresPerSecondSquared) {
+  const Dataset ds = Simulate(CleanConfig("chicane", "dry"));
+  double peak_measured = 0, peak_true = 0;
+  const auto& ay = ds.Get("ay");
+  const auto& roll = ds.Get("true_roll");
+  for (std::size_t i = 0; i < ds.rows(); ++i) {
+    peak_measured = std::max(peak_measured, std::abs(ay[i]));
+    peak_true = std::max(peak_true, std::abs(ay[i] - kGravity * std::sin(roll[i])));
+  }
+  EXPECT_NEAR(peak_measured, 4.0, 0.5);
+  EXPECT_NEAR(peak_true, 4.0, 0.5);
+  EXPECT_EQ(ds.rows(), 4000u);  // 9.39 s at 426 Hz, as the seed's two windows
+}
+
+TEST(Simulator, OnIceTheCarStaysWithinTheFrictionCircle) {
+  for (const char* scenario : {"chicane", "double_lane_change", "slalom", "circle"}) {
+    SimulationConfig cfg = CleanConfig(scenario, "ice");
+    if (std::string(scenario) == "circle") cfg.scenario_params["duration_s"] = 20.0;
+    const Dataset ds = Simulate(cfg);
+    const double mug = 0.05 * kGravity;
+    const auto& ay = ds.Get("ay");
+    const auto& ax = ds.Get("ax");
+    const auto& roll = ds.Get("true_roll");
+    double worst = 0;
+    for (std::size_t i = 0; i < ds.rows(); ++i) {
+      // The cg's acceleration is bounded by mu g (the loads sum to m g); the
+      // accelerometer adds g sin(roll).
+      const double a_cg = std::hypot(ax[i], ay[i] - kGravity * std::sin(roll[i]));
+      ASSERT_LE(a_cg, mug * (1 + 1e-3) + 0.005) << scenario << " row " << i;  // drag adds a few mm/s^2
+      worst = std::max(worst, std::abs(ay[i]) - kGravity * std::abs(std::sin(roll[i])));
+    }
+    EXPECT_LE(worst, mug * 1.001 + 0.005) << scenario;
+    EXPECT_LT(std::abs(ds.Get("true_beta").back()), 0.5) << scenario << ": the car spun";
+  }
+}
+
+TEST(Simulator, SameSeedSameBytesOtherSeedOtherBytes) {
+  testing::TempDir dir;
+  SimulationConfig cfg = CleanConfig("chicane", "snow");
+  cfg.noise = true;
+  cfg.scenario_params["duration_s"] = 2.0;
+  WriteDataset(Simulate(cfg), dir / "a");
+  WriteDataset(Simulate(cfg), dir / "b");
+  cfg.seed = 2;
+  WriteDataset(Simulate(cfg), dir / "c");
+  EXPECT_EQ(testing::ReadText(dir / "a.csv"), testing::ReadText(dir / "b.csv"));
+  EXPECT_EQ(testing::ReadText(dir / "a.json"), testing::ReadText(dir / "b.json"));
+  EXPECT_NE(testing::ReadText(dir / "a.csv"), testing::ReadText(dir / "c.csv"));
+}
+
+TEST(Simulator, NoNoiseMeansMeasuredEqualsTruth) {
+  const Dataset ds = Simulate(CleanConfig("slalom", "wet"));
+  for (int w = 0; w < kNumWheels; ++w) {
+    EXPECT_EQ(ds.Get(W("fy_", w)), ds.Get(W("true_fy_", w)));
+    EXPECT_EQ(ds.Get(W("alpha_", w)), ds.Get(W("true_alpha_", w)));
+  }
+  EXPECT_EQ(ds.Get("vx"), ds.Get("true_vx"));
+}
+
+TEST(Simulator, NoiseHasTheDocumentedSpread) {
+  SimulationConfig cfg = CleanConfig("straight");
+  cfg.noise = true;
+  const Dataset ds = Simulate(cfg);
+  const SensorOptions s;
+  const auto& yaw = ds.Get("yaw_rate");  // straight driving: the truth is zero
+  double mean = MeanOver(yaw, 0, yaw.size()), var = 0;
+  for (double y : yaw) var += (y - mean) * (y - mean);
+  var /= static_cast<double>(yaw.size() - 1);
+  EXPECT_NEAR(mean, s.yaw_rate.bias, 4 * s.yaw_rate.sigma / std::sqrt(static_cast<double>(yaw.size())));
+  EXPECT_NEAR(std::sqrt(var), s.yaw_rate.sigma, 0.05 * s.yaw_rate.sigma);
+}
+
+TEST(Simulator, ConcatenatedRunsAreJoinedInTimeWithSegments) {
+  SimulationConfig cfg = CleanConfig("chicane");
+  cfg.roads = {ParseRoadState("dry", "t"), ParseRoadState("wet", "t"), ParseRoadState("snow", "t"), ParseRoadState("ice", "t")};
+  cfg.mode = RoadMode::kConcat;
+  const Dataset ds = Simulate(cfg);
+  ASSERT_EQ(ds.rows(), 16000u);
+  ASSERT_EQ(ds.meta.segments.size(), 4u);
+  const auto& t = ds.Get("t");
+  for (std::size_t i = 1; i < t.size(); ++i) ASSERT_GT(t[i], t[i - 1]);
+  const double mus[] = {0.9, 0.6, 0.2, 0.05};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_DOUBLE_EQ(ds.meta.segments[k].mu, mus[k]);
+    EXPECT_NEAR(ds.meta.segments[k].start_s, k * 4000 / 426.0, 1e-9);
+    EXPECT_DOUBLE_EQ(ds.Get("true_mu_fl")[static_cast<std::size_t>(k) * 4000 + 10], mus[k]);
+  }
+}
+
+TEST(Simulator, ContinuousDriveChangesRoadUnderFrontWheelsFirst) {
+  SimulationConfig cfg = CleanConfig("chicane");
+  cfg.roads = {ParseRoadState("dry", "t"), ParseRoadState("ice", "t")};
+  cfg.mode = RoadMode::kContinuous;
+  const Dataset ds = Simulate(cfg);
+  ASSERT_EQ(ds.meta.segments.size(), 2u);
+  auto first_ice = [&](const char* col) {
+    const auto& mu = ds.Get(col);
+    for (std::size_t i = 0; i < mu.size(); ++i)
+      if (mu[i] == 0.05) return i;
+    return mu.size();
+  };
+  const std::size_t front = first_ice("true_mu_fl"), rear = first_ice("true_mu_rl");
+  ASSERT_LT(front, ds.rows());
+  // The rear axle follows one wheelbase later: 2.6 m at 16.7 m/s is 0.156 s, 66 samples.
+  EXPECT_NEAR(static_cast<double>(rear - front), 2.6 / (60 / 3.6) * 426, 3.0);
+  // The segment boundary is where the cg crosses: between the axles.
+  const double boundary = ds.meta.segments[1].start_s * 426.0;
+  EXPECT_GT(boundary, static_cast<double>(front));
+  EXPECT_LT(boundary, static_cast<double>(rear));
+}
+
+TEST(Simulator, MuSplitRoadGivesEachSideItsFriction) {
+  SimulationConfig cfg = CleanConfig("straight");
+  cfg.mu_right = {0.2};
+  cfg.scenario_params["duration_s"] = 1.0;
+  const Dataset ds = Simulate(cfg);
+  EXPECT_DOUBLE_EQ(ds.Get("true_mu_fl")[5], 0.9);
+  EXPECT_DOUBLE_EQ(ds.Get("true_mu_rr")[5], 0.2);
+  EXPECT_TRUE(std::isnan(ds.meta.segments[0].mu));  // no single friction for the segment
+}
+
+TEST(Simulator, BadOptionsAreInputErrors) {
+  SimulationConfig cfg = CleanConfig("chicane");
+  cfg.rate_hz = -1;
+  EXPECT_THROW(Simulate(cfg), InputError);
+  cfg = CleanConfig("chicane");
+  cfg.scenario_params["wavelength"] = 3;  // not a parameter of the chicane
+  EXPECT_THROW(Simulate(cfg), InputError);
+  cfg = CleanConfig("chicane");
+  cfg.roads.push_back(ParseRoadState("ice", "t"));  // two roads, single mode
+  EXPECT_THROW(Simulate(cfg), InputError);
+  EXPECT_THROW(ParseRoadState("mud", "--road"), InputError);
+  EXPECT_THROW(ParseRoadState("0", "--road"), InputError);
+  EXPECT_DOUBLE_EQ(ParseRoadState("0.35", "--road").mu, 0.35);
+}
+
+}  // namespace
+}  // namespace mubench
