@@ -12,7 +12,7 @@ TireForces BrushTire::Forces(double fz_n, double kappa, double alpha_rad, double
   const double one_k = 1.0 + std::max(kappa, -0.99);
   const double sx = c_kappa * kappa / one_k;
   const double sy = c_alpha * std::tan(alpha_rad) / one_k;
-  const double phi = std::hypot(sx, sy);
+  const double phi = std::sqrt(sx * sx + sy * sy);
   if (phi == 0.0) return {};
   const double limit = mu * fz_n;
   double f = limit;

@@ -20,7 +20,7 @@ TireForces DugoffTire::Forces(double fz_n, double kappa, double alpha_rad, doubl
   const double one_k = 1.0 + std::max(kappa, -0.99);
   const double sx = c_kappa * kappa / one_k;
   const double sy = c_alpha * std::tan(alpha_rad) / one_k;
-  const double demand = 2.0 * std::hypot(sx, sy);
+  const double demand = 2.0 * std::sqrt(sx * sx + sy * sy);
   double f = 1.0;
   if (demand > mu * fz_n) {
     const double lambda = mu * fz_n / demand;

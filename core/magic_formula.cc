@@ -44,7 +44,7 @@ TireForces MagicFormulaTire::Forces(double fz_n, double kappa, double alpha_rad,
   // Slips normalised by their peak slips (u_peak / B).
   const double nx = kappa / one_k * bx / u_peak_x_;
   const double ny = std::tan(alpha_rad) / one_k * by / u_peak_y_;
-  const double s = std::hypot(nx, ny);
+  const double s = std::sqrt(nx * nx + ny * ny);
   if (s == 0.0) return {};
   const double fx0 = d * Shape(s * u_peak_x_, cx, ex);
   const double fy0 = d * Shape(s * u_peak_y_, cy, ey);

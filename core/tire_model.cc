@@ -14,8 +14,10 @@ namespace mubench {
 double TireParams::CorneringStiffness(double fz_n) const {
   const double c0 = cornering_stiffness_n_per_rad * stiffness_scale;
   if (load_sensitivity_p <= 0.0) return c0;
-  const double p = load_sensitivity_p;
-  return c0 * std::sin(2.0 * std::atan(std::max(fz_n, 0.0) / (p * nominal_load_n))) / std::sin(2.0 * std::atan(1.0 / p));
+  // sin(2 atan(x)) = 2x / (1 + x^2): the MF 5.2 form without trigonometry.
+  const double x = std::max(fz_n, 0.0) / (load_sensitivity_p * nominal_load_n);
+  const double x0 = 1.0 / load_sensitivity_p;
+  return c0 * (x / (1.0 + x * x)) * ((1.0 + x0 * x0) / x0);
 }
 
 bool TireParams::IsValid(std::string* error) const {

@@ -17,12 +17,22 @@ double Driver::PathSteer(const VehicleState& s) {
     const Point2 p = path_->At(q);
     return (p.x - s.x_m) * (p.x - s.x_m) + (p.y - s.y_m) * (p.y - s.y_m);
   };
+  // Coarse scan (0.5 m), then golden-section refinement around the best point.
   double best = s_near_, best_d = dist2(s_near_);
-  for (double q = s_near_ - 2.0; q <= s_near_ + 8.0; q += 0.05) {
+  for (double q = s_near_ - 2.0; q <= s_near_ + 8.0; q += 0.5) {
     const double d = dist2(q);
     if (d < best_d) best_d = d, best = q;
   }
-  s_near_ = best;
+  constexpr double kGolden = 0.6180339887498949;
+  double lo = best - 0.5, hi = best + 0.5;
+  for (int i = 0; i < 20; ++i) {
+    const double a = hi - kGolden * (hi - lo), b = lo + kGolden * (hi - lo);
+    if (dist2(a) < dist2(b))
+      hi = b;
+    else
+      lo = a;
+  }
+  s_near_ = 0.5 * (lo + hi);
   const double lookahead = std::max(o_.min_lookahead_m, std::abs(s.vx) * o_.preview_time_s);
   const Point2 target = path_->At(s_near_ + lookahead);
   // Target in the body frame; pure pursuit: delta = atan(2 L sin(eta) / l_d).

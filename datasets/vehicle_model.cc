@@ -63,8 +63,8 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
     const double c = front ? cd : 1.0, sn = front ? sd : 0.0;
     const double v_long = vxw * c + vyw * sn;
     const double v_lat = -vxw * sn + vyw * c;
-    const double alpha = std::atan2(v_lat, std::max(std::abs(v_long), v_floor));
     const double v_ref = std::max(std::abs(v_long), v_floor);
+    const double alpha = std::atan(v_lat / v_ref);
     const double kappa = (s.omega[w] * v_.wheel_radius_m - v_long) / v_ref;
     // Each wheel meets the road where it is: front wheels ahead of the cg.
     const double mu = road_->Mu(s.distance_m + xw, left);
@@ -102,7 +102,7 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
   d.x = s.vx * cp - s.vy * sp;
   d.y = s.vx * sp + s.vy * cp;
   d.psi = s.r;
-  d.distance = std::hypot(s.vx, s.vy);
+  d.distance = std::sqrt(s.vx * s.vx + s.vy * s.vy);
   if (out) {
     out->ax = ax;
     out->ay = ay;
