@@ -2,6 +2,7 @@
 // configuration (426 Hz output, 1278 Hz internal) and at exactly 1 kHz internal.
 #include <benchmark/benchmark.h>
 
+#include "datasets/scenario.h"
 #include "datasets/simulator.h"
 
 namespace mubench {
@@ -25,6 +26,29 @@ void BM_SimulateChicaneDefault(benchmark::State& state) { Run(state, 426.0, 1000
 void BM_SimulateChicane1kHz(benchmark::State& state) { Run(state, 1000.0, 1000.0, "chicane"); }
 void BM_SimulateCircle1kHz(benchmark::State& state) { Run(state, 1000.0, 1000.0, "circle"); }
 
+// The physics alone (driver + RK4 step of the vehicle with four Magic Formula
+// tires), without sensors and recording: 1000 steps of 1 ms per iteration.
+void BM_PhysicsOnly1kHz(benchmark::State& state) {
+  SimulationConfig cfg;
+  const auto tf = CreateTireModel(cfg.tire_model, AxleTireParams(cfg, true));
+  const auto tr = CreateTireModel(cfg.tire_model, AxleTireParams(cfg, false));
+  const Road road = Road::Uniform({"dry", 0.9});
+  const Scenario sc = BuildScenario("chicane", {}, 1000);
+  VehicleModel model(cfg.vehicle, cfg.chassis, *tf, *tr, road);
+  Driver driver(cfg.driver, cfg.vehicle, cfg.chassis, sc.path, sc.speed_ref_mps, sc.open_loop_steer_rad);
+  VehicleState s;
+  s.vx = sc.initial_speed_mps;
+  for (auto& w : s.omega) w = s.vx / cfg.vehicle.wheel_radius_m;
+  double t = 0;
+  const double dt = 1e-3;
+  for (auto _ : state) {
+    for (int i = 0; i < 1000; ++i, t += dt) model.Step(s, driver.Update(s, t, dt), dt);
+    benchmark::DoNotOptimize(s.vx);
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+BENCHMARK(BM_PhysicsOnly1kHz)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SimulateChicaneDefault)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SimulateChicane1kHz)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SimulateCircle1kHz)->Unit(benchmark::kMillisecond);

@@ -14,9 +14,16 @@ namespace mubench {
 namespace {
 
 // Values are kept to 9 significant digits: far below any sensor's resolution,
-// and what is in memory is exactly what the file holds.
+// and what is in memory is exactly what the file holds. n / 10^k with both
+// exact is the double nearest to that decimal, so the writer's shortest form
+// is the 9-digit decimal itself.
 double Round9(double v) {
-  if (!std::isfinite(v)) return v;
+  if (!std::isfinite(v) || v == 0.0) return v;
+  static const double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+                                  1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const int k = 8 - static_cast<int>(std::floor(std::log10(std::abs(v))));
+  if (k >= 0 && k <= 22) return std::nearbyint(v * kPow10[k]) / kPow10[k];
+  if (k < 0 && k >= -22) return std::nearbyint(v / kPow10[-k]) * kPow10[-k];
   char buf[40];
   auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 9);
   double out = v;
