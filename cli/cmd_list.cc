@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "core/tire_model.h"
 #include "datasets/road.h"
+#include "estimators/registry.h"
 #include "datasets/scenario.h"
 
 namespace mubench::cli {
@@ -26,6 +27,10 @@ Action AddList(CLI::App& app) {
     for (const auto& r : NamedRoadStates()) roads.push_back({{"name", r.name}, {"mu", r.mu}});
     Json tires = Json::array();
     for (const auto& [n, d] : TireModelNames()) tires.push_back({{"name", n}, {"description", d}});
+    Json estimators = Json::array();
+    for (const auto& e : Estimators())
+      estimators.push_back({{"name", e.name}, {"kind", e.kind}, {"description", e.description}, {"options", e.options()}});
+    out["estimators"] = estimators;
     out["scenarios"] = scenarios;
     out["roads"] = roads;
     out["tire_models"] = tires;
@@ -33,6 +38,7 @@ Action AddList(CLI::App& app) {
       std::cout << out.dump(2) << "\n";
       return 0;
     }
+    for (const auto& e : Estimators()) std::cout << fmt::format("estimator  {:<20} {} ({})\n", e.name, e.description, e.kind);
     for (const auto& s : BuiltinScenarios()) std::cout << fmt::format("scenario   {:<20} {}\n", s.name, s.description);
     for (const auto& r : NamedRoadStates())
       std::cout << fmt::format("road       {:<20} mu = {} (or give any number)\n", r.name, r.mu);

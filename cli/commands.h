@@ -15,6 +15,7 @@ using Action = std::function<int()>;
 Action AddList(CLI::App& app);
 Action AddInspect(CLI::App& app);
 Action AddSimulate(CLI::App& app);
+Action AddEstimate(CLI::App& app);
 
 /// Prints a warning line to stderr.
 void Warn(const std::string& message);

@@ -1,0 +1,90 @@
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "core/dataset_io.h"
+#include "core/error.h"
+#include "core/force_source.h"
+#include "core/wheels.h"
+#include "estimators/registry.h"
+
+namespace mubench::cli {
+
+namespace {
+
+struct EstimateArgs {
+  std::string dataset, estimator = "lm", forces = "truth", wheel = "fl", out;
+  std::vector<std::string> sets;
+};
+
+std::string Num(const std::optional<double>& v) {
+  if (!v) return "";
+  char buf[64];
+  const int n = FormatNumber(*v, buf, sizeof buf);
+  return std::string(buf, static_cast<std::size_t>(n));
+}
+
+}  // namespace
+
+Action AddEstimate(CLI::App& app) {
+  auto a = std::make_shared<EstimateArgs>();
+  app.add_option("--dataset", a->dataset, "Dataset stem DIR/NAME")->required();
+  app.add_option("--estimator", a->estimator, "Estimator name (mubench list)")->capture_default_str();
+  app.add_option("--forces", a->forces, "Tire forces from: truth (true_* columns) or measured (fy_*, fz_*, alpha_*)")
+      ->capture_default_str();
+  app.add_option("--wheel", a->wheel, "fl, fr, rl, rr or all")->capture_default_str()->check(CLI::IsMember({"fl", "fr", "rl", "rr", "all"}));
+  app.add_option("--out", a->out, "Output CSV (one row per sample and wheel)")->required();
+  app.add_option("--set", a->sets, "Estimator option KEY=VALUE (repeatable; mubench list --json shows them)");
+  return [a] {
+    OptionMap options;
+    for (const auto& s : a->sets) {
+      auto [k, v] = SplitKeyValue(s, "--set");
+      options[k] = v;
+    }
+    // Validate the estimator and its options before reading the data.
+    (void)CreateEstimator(a->estimator, options);
+    std::string prefix;
+    if (a->forces == "truth")
+      prefix = "true_";
+    else if (a->forces != "measured")
+      throw InputError(fmt::format("--forces: expected truth or measured, found '{}' (ekf and ukf come with the observers)", a->forces));
+    std::vector<std::string> warnings;
+    const Dataset ds = ReadDataset(a->dataset, &warnings);
+    for (const auto& w : warnings) Warn(w);
+    std::vector<int> wheels;
+    if (a->wheel == "all")
+      wheels = {kFL, kFR, kRL, kRR};
+    else
+      wheels = {*WheelFromName(a->wheel)};
+    const std::string tmp = a->out + ".tmp";
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(fmt::format("{}: cannot write file", tmp));
+    out << "t,wheel,mu,status,mu_lower,true_mu,iterations,final_cost,mean_force_error_n,samples_used,samples_skipped,fresh\n";
+    std::vector<std::vector<TireSample>> samples;
+    std::vector<std::vector<double>> truth;
+    std::vector<std::unique_ptr<MuEstimator>> est;
+    for (int w : wheels) {
+      samples.push_back(TireSamplesFromColumns(ds, prefix, w));
+      truth.push_back(TrueMu(ds, w));
+      est.push_back(CreateEstimator(a->estimator, options));
+    }
+    for (std::size_t i = 0; i < ds.rows(); ++i) {
+      for (std::size_t k = 0; k < wheels.size(); ++k) {
+        const MuEstimate e = est[k]->Update(samples[k][i]);
+        const double tm = truth[k][i];
+        out << Num(samples[k][i].t_s) << ',' << kWheelNames[wheels[k]] << ',' << Num(e.mu) << ',' << ToString(e.status) << ','
+            << Num(e.mu_lower) << ',' << (std::isnan(tm) ? "" : Num(tm)) << ',' << e.iterations << ',' << Num(e.final_cost) << ','
+            << Num(e.mean_force_error_n) << ',' << e.samples_used << ',' << e.samples_skipped << ',' << (e.fresh ? 1 : 0) << '\n';
+      }
+    }
+    out.close();
+    if (!out) throw InputError(fmt::format("{}: write failed", tmp));
+    if (std::rename(tmp.c_str(), a->out.c_str()) != 0) throw InputError(fmt::format("{}: cannot rename to {}", tmp, a->out));
+    return 0;
+  };
+}
+
+}  // namespace mubench::cli

@@ -1,0 +1,55 @@
+#pragma once
+// The interface every mu_max estimator implements (DESIGN.md, Architecture).
+// An estimator sees one tire at a time: the samples of its observer
+// (truth, measured hub forces, EKF, UKF) in time order.
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace mubench {
+
+/// What one tire shows at one instant.
+struct TireSample {
+  double t_s = 0.0;
+  double fy_n = 0.0;               ///< lateral force, tire frame (positive alpha gives negative Fy)
+  double fz_n = 0.0;               ///< vertical load
+  double alpha_rad = 0.0;          ///< slip angle
+  double c_alpha_n_per_rad = 0.0;  ///< nominal cornering stiffness (seed hypothesis 3)
+};
+
+enum class MuStatus {
+  kConverged,   ///< mu is estimated and the data determines it
+  kLowerBound,  ///< the data shows only that mu >= mu_lower
+  kNoData,      ///< no usable sample yet
+  kDiverged,    ///< the solver failed; no estimate
+};
+
+std::string_view ToString(MuStatus s);
+
+struct MuEstimate {
+  std::optional<double> mu;        ///< present exactly when status is kConverged
+  MuStatus status = MuStatus::kNoData;
+  std::optional<double> mu_lower;  ///< lower bound the data supports (model-free: |Fy| / Fz)
+  int iterations = 0;              ///< solver iterations of the last fit (0 for online steps)
+  double final_cost = 0.0;         ///< 1/2 sum of squared force errors of the last fit (N^2)
+  std::optional<double> mean_force_error_n;  ///< mean |Fy_model - Fy| of the last fit (seed Table I)
+  std::size_t samples_used = 0;     ///< usable samples the last fit (or the run so far) used
+  std::size_t samples_skipped = 0;  ///< samples rejected so far (alpha ~ 0, Fz <= 0, NaN, implausible)
+  bool fresh = false;               ///< this update produced a new estimate (a window completed, an online step)
+};
+
+class MuEstimator {
+ public:
+  virtual ~MuEstimator() = default;
+  virtual void Reset() = 0;
+  virtual MuEstimate Update(const TireSample& sample) = 0;
+};
+
+/// The samples a Dugoff-based estimator may use: all finite, Fz in (0, 1e6] N,
+/// C_alpha in (0, 1e7] N/rad, |alpha| in [alpha_min, 1.5] rad (the seed's
+/// singularity test at alpha = 0), |Fy| <= 1e6 N and <= 5 Fz (no tire does more).
+bool IsUsable(const TireSample& s, double alpha_min_rad);
+
+}  // namespace mubench

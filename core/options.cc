@@ -1,0 +1,78 @@
+#include "core/options.h"
+
+#include <charconv>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace mubench {
+
+void OptionBinder::Add(const std::string& key, double* value, const std::string& help) { entries_.push_back({key, value, help, {}}); }
+void OptionBinder::Add(const std::string& key, int* value, const std::string& help) { entries_.push_back({key, value, help, {}}); }
+void OptionBinder::Add(const std::string& key, bool* value, const std::string& help) { entries_.push_back({key, value, help, {}}); }
+void OptionBinder::Add(const std::string& key, std::string* value, const std::string& help, std::vector<std::string> choices) {
+  entries_.push_back({key, value, help, std::move(choices)});
+}
+
+std::vector<std::string> OptionBinder::Keys() const {
+  std::vector<std::string> keys;
+  for (const auto& e : entries_) keys.push_back(e.key);
+  return keys;
+}
+
+void OptionBinder::Apply(const std::map<std::string, std::string>& values, const std::string& owner) const {
+  for (const auto& [key, text] : values) {
+    const Entry* entry = nullptr;
+    for (const auto& e : entries_)
+      if (e.key == key) entry = &e;
+    if (!entry) {
+      std::string valid;
+      for (const auto& e : entries_) valid += (valid.empty() ? "" : ", ") + e.key;
+      throw InputError(fmt::format("{}: unknown option '{}'; valid: {}", owner, key, valid));
+    }
+    auto bad = [&](const char* want) {
+      return InputError(fmt::format("{}: option '{}': expected {}, found '{}'", owner, key, want, text));
+    };
+    if (auto* d = std::get_if<double*>(&entry->target)) {
+      double v = 0;
+      auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+      if (text.empty() || ec != std::errc() || p != text.data() + text.size() || !std::isfinite(v)) throw bad("a number");
+      **d = v;
+    } else if (auto* i = std::get_if<int*>(&entry->target)) {
+      int v = 0;
+      auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+      if (text.empty() || ec != std::errc() || p != text.data() + text.size()) throw bad("an integer");
+      **i = v;
+    } else if (auto* b = std::get_if<bool*>(&entry->target)) {
+      if (text == "true" || text == "1" || text == "on") **b = true;
+      else if (text == "false" || text == "0" || text == "off") **b = false;
+      else throw bad("true or false");
+    } else if (auto* s = std::get_if<std::string*>(&entry->target)) {
+      bool ok = entry->choices.empty();
+      for (const auto& c : entry->choices) ok = ok || c == text;
+      if (!ok) {
+        std::string valid;
+        for (const auto& c : entry->choices) valid += (valid.empty() ? "" : ", ") + c;
+        throw InputError(fmt::format("{}: option '{}': expected one of {}, found '{}'", owner, key, valid, text));
+      }
+      **s = text;
+    }
+  }
+}
+
+nlohmann::ordered_json OptionBinder::Describe() const {
+  auto out = nlohmann::ordered_json::array();
+  for (const auto& e : entries_) {
+    nlohmann::ordered_json o;
+    o["key"] = e.key;
+    std::visit([&](auto* p) { o["default"] = *p; }, e.target);
+    o["help"] = e.help;
+    if (!e.choices.empty()) o["choices"] = e.choices;
+    out.push_back(o);
+  }
+  return out;
+}
+
+}  // namespace mubench

@@ -1,0 +1,71 @@
+#include "estimators/dugoff_window.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mubench {
+
+void DugoffWindow::Add(const TireSample& s) {
+  const double t = std::tan(s.alpha_rad);
+  const double at = std::abs(t);
+  const double lin = s.c_alpha_n_per_rad * at;
+  terms_.push_back({s.fz_n, s.fz_n * s.fz_n / (4.0 * lin), t > 0 ? -s.fy_n : s.fy_n, lin, 2.0 * lin / s.fz_n});
+}
+
+double DugoffWindow::Model(const DugoffTerm& t, double mu, double k) {
+  if (mu >= k * t.breakpoint) return k * t.lin;
+  return mu * (t.a - t.b * mu / k);
+}
+
+double DugoffWindow::ModelDmu(const DugoffTerm& t, double mu, double k) {
+  if (mu >= k * t.breakpoint) return 0.0;
+  return t.a - 2.0 * t.b * mu / k;
+}
+
+double DugoffWindow::ModelDk(const DugoffTerm& t, double mu, double k) {
+  if (mu >= k * t.breakpoint) return t.lin;
+  return t.b * mu * mu / (k * k);
+}
+
+double DugoffWindow::Cost(double mu, double k) const {
+  double sum = 0.0;
+  for (const auto& t : terms_) {
+    const double r = Model(t, mu, k) - t.y;
+    sum += r * r;
+  }
+  return 0.5 * sum;
+}
+
+void DugoffWindow::GradientAndCurvature(double mu, double* gradient, double* curvature) const {
+  double g = 0.0, c = 0.0;
+  for (const auto& t : terms_) {
+    if (mu >= t.breakpoint) continue;  // insensitive sample: zero Jacobian entry
+    const double j = t.a - 2.0 * t.b * mu;
+    const double r = mu * (t.a - t.b * mu) - t.y;
+    g += r * j;
+    c += j * j;
+  }
+  *gradient = g;
+  *curvature = c;
+}
+
+double DugoffWindow::LinearCost() const {
+  double sum = 0.0;
+  for (const auto& t : terms_) sum += (t.lin - t.y) * (t.lin - t.y);
+  return 0.5 * sum;
+}
+
+double DugoffWindow::MeanAbsError(double mu, double k) const {
+  if (terms_.empty()) return 0.0;
+  double sum = 0.0;
+  for (const auto& t : terms_) sum += std::abs(Model(t, mu, k) - t.y);
+  return sum / static_cast<double>(terms_.size());
+}
+
+double DugoffWindow::MaxBreakpoint() const {
+  double m = 0.0;
+  for (const auto& t : terms_) m = std::max(m, t.breakpoint);
+  return m;
+}
+
+}  // namespace mubench

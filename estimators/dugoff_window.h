@@ -1,0 +1,54 @@
+#pragma once
+// The seed's cost over a window of samples (eq. 5): L(mu) = 1/2 sum_k
+// (Fy_dugoff(mu)_k - Fy_k)^2, in a form every window solver shares.
+//
+// Per sample, with t = tan(alpha), s = sign(t), y = -s Fy (the force in the
+// direction the tire pushes), lin = C |t| (the linear tire's force) and the
+// breakpoint mu* = 2 C |t| / Fz (where lambda = 1):
+//   mu <  mu*:  y_model = a mu - b mu^2,  a = Fz,  b = Fz^2 / (4 C |t|)   (lambda < 1)
+//   mu >= mu*:  y_model = lin                                          (lambda >= 1)
+// The two branches meet with equal value and zero slope at mu*, so the cost is
+// continuously differentiable and piecewise quartic in mu (DESIGN.md).
+#include <vector>
+
+#include "core/mu_estimator.h"
+
+namespace mubench {
+
+struct DugoffTerm {
+  double a;           ///< Fz (N)
+  double b;           ///< Fz^2 / (4 C |tan alpha|) (N)
+  double y;           ///< -sign(tan alpha) Fy (N)
+  double lin;         ///< C |tan alpha| (N)
+  double breakpoint;  ///< 2 C |tan alpha| / Fz
+};
+
+class DugoffWindow {
+ public:
+  void Clear() { terms_.clear(); }
+  /// Adds a sample; the caller has checked IsUsable().
+  void Add(const TireSample& s);
+  std::size_t size() const { return terms_.size(); }
+  bool empty() const { return terms_.empty(); }
+  const std::vector<DugoffTerm>& terms() const { return terms_; }
+
+  /// y_model of one term and its derivative in mu, for stiffness scale k
+  /// (C -> k C: lin -> k lin, b -> b / k, breakpoint -> k breakpoint).
+  static double Model(const DugoffTerm& t, double mu, double k = 1.0);
+  static double ModelDmu(const DugoffTerm& t, double mu, double k = 1.0);
+  static double ModelDk(const DugoffTerm& t, double mu, double k = 1.0);
+
+  double Cost(double mu, double k = 1.0) const;
+  /// dL/dmu and the Gauss-Newton curvature sum (dy/dmu)^2, in one pass.
+  void GradientAndCurvature(double mu, double* gradient, double* curvature) const;
+  /// Cost of the linear tire (every sample on the lambda >= 1 branch).
+  double LinearCost() const;
+  double MeanAbsError(double mu, double k = 1.0) const;
+  /// Largest breakpoint: above it no sample depends on mu.
+  double MaxBreakpoint() const;
+
+ private:
+  std::vector<DugoffTerm> terms_;
+};
+
+}  // namespace mubench

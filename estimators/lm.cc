@@ -1,0 +1,93 @@
+#include "estimators/lm.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace mubench {
+
+void LmOptions::Bind(OptionBinder& b) {
+  window.Bind(b);
+  excitation.Bind(b);
+  bounds.Bind(b);
+  b.Add("max_iterations", &max_iterations, "iterations before giving up (status diverged)");
+  b.Add("residual_tol_n", &residual_tol_n, "stop when the RMS force error is below this (N)");
+  b.Add("step_tol", &step_tol, "stop when |delta mu| <= step_tol (1 + |mu|)");
+  b.Add("initial_damping", &initial_damping, "Marquardt damping lambda at the start");
+  b.Add("damping_up", &damping_up, "factor on lambda after a rejected step");
+  b.Add("damping_down", &damping_down, "divisor of lambda after an accepted step");
+}
+
+bool LmOptions::IsValid(std::string* error) const {
+  if (!window.IsValid(error) || !excitation.IsValid(error) || !bounds.IsValid(error)) return false;
+  if (max_iterations < 1 || !(residual_tol_n >= 0) || !(step_tol > 0) || !(initial_damping > 0) || !(damping_up > 1) ||
+      !(damping_down > 1)) {
+    if (error) *error = "max_iterations >= 1, residual_tol_n >= 0, step_tol > 0, initial_damping > 0, damping_up > 1, damping_down > 1";
+    return false;
+  }
+  return true;
+}
+
+WindowFit LmSolver::Fit(const DugoffWindow& w) {
+  WindowFit fit;
+  double mu = o_.bounds.mu_init;
+  double lambda = o_.initial_damping;
+  double cost = w.Cost(mu);
+  const double n = static_cast<double>(w.size());
+  for (int it = 1; it <= o_.max_iterations; ++it) {
+    fit.iterations = it;
+    if (std::sqrt(2.0 * cost / n) < o_.residual_tol_n) {
+      fit.message = "residual below tolerance";
+      fit.ok = true;
+      break;
+    }
+    double g = 0, h = 0;  // J' eps and J'J
+    w.GradientAndCurvature(mu, &g, &h);
+    if (h == 0.0) {
+      fit.message = "zero Jacobian: no sample depends on mu";
+      fit.ok = true;
+      break;
+    }
+    // Damped steps until one lowers the cost (or the damping gives up).
+    bool accepted = false;
+    double step = 0;
+    while (lambda < 1e16) {
+      step = -g / (h * (1.0 + lambda));
+      const double mu_new = std::clamp(mu + step, o_.bounds.mu_min, o_.bounds.mu_max);
+      step = mu_new - mu;
+      const double cost_new = w.Cost(mu_new);
+      if (cost_new <= cost) {
+        mu = mu_new;
+        cost = cost_new;
+        lambda = std::max(lambda / o_.damping_down, 1e-12);
+        accepted = true;
+        break;
+      }
+      lambda *= o_.damping_up;
+    }
+    if (!accepted || std::abs(step) <= o_.step_tol * (1.0 + std::abs(mu))) {
+      fit.message = accepted ? "step below tolerance" : "no step lowers the cost";
+      fit.ok = true;
+      break;
+    }
+    if (it == o_.max_iterations) fit.message = "iteration limit reached";
+  }
+  fit.mu = mu;
+  fit.cost = cost;
+  return fit;
+}
+
+std::unique_ptr<MuEstimator> CreateLm(const OptionMap& options) {
+  LmOptions o;
+  OptionBinder b;
+  o.Bind(b);
+  b.Apply(options, "lm");
+  std::string err;
+  if (!o.IsValid(&err)) throw InputError("lm: " + err);
+  return std::make_unique<SlidingWindowEstimator>(std::make_unique<LmSolver>(o), o.window, o.excitation);
+}
+
+}  // namespace mubench

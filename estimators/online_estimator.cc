@@ -1,0 +1,82 @@
+#include "estimators/online_estimator.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace mubench {
+
+void OnlineOptions::Bind(OptionBinder& b) {
+  excitation.Bind(b);
+  b.Add("alpha_min_rad", &alpha_min_rad, "samples with |alpha| below this are skipped (rad)");
+  b.Add("mu_init", &mu_init, "initial estimate");
+  b.Add("mu_min", &mu_min, "lower bound of the estimate");
+  b.Add("mu_max", &mu_max, "upper bound of the estimate");
+  b.Add("min_updates", &min_updates, "mu-sensitive updates before an estimate is claimed");
+  b.Add("regime_ratio", &regime_ratio, "a force below this share of the linear tire's marks the saturated regime");
+}
+
+bool OnlineOptions::IsValid(std::string* error) const {
+  if (!excitation.IsValid(error)) return false;
+  if (!(mu_min > 0 && mu_min <= mu_init && mu_init <= mu_max)) {
+    if (error) *error = fmt::format("expected 0 < mu_min <= mu_init <= mu_max, found {}, {}, {}", mu_min, mu_init, mu_max);
+    return false;
+  }
+  if (!(alpha_min_rad >= 0 && alpha_min_rad < 0.5) || min_updates < 0 || !(regime_ratio > 0 && regime_ratio <= 1)) {
+    if (error) *error = "expected alpha_min_rad in [0, 0.5), min_updates >= 0 and regime_ratio in (0, 1]";
+    return false;
+  }
+  return true;
+}
+
+OnlineMuEstimator::OnlineMuEstimator(const OnlineOptions& o) : oo_(o), excitation_(o.excitation) {}
+
+void OnlineMuEstimator::Reset() {
+  excitation_.Reset();
+  updates_ = usable_ = 0;
+  last_usable_ = -1;
+  index_ = 0;
+  skipped_ = 0;
+  mean_abs_error_ = 0;
+  ResetState();
+}
+
+MuEstimate OnlineMuEstimator::Update(const TireSample& s) {
+  MuEstimate e;
+  e.fresh = true;
+  const long long i = index_++;
+  if (IsUsable(s, oo_.alpha_min_rad)) {
+    DugoffWindow one;  // builds the term with the same formulas as the window solvers
+    one.Add(s);
+    const DugoffTerm& t = one.terms().front();
+    excitation_.Add(t);
+    double err = 0;
+    if (Step(t, &err)) ++updates_;
+    ++usable_;
+    last_usable_ = i;
+    const double g = 1.0 / std::min<double>(static_cast<double>(usable_), oo_.excitation.online_memory);
+    mean_abs_error_ += g * (std::abs(err) - mean_abs_error_);
+  } else {
+    ++skipped_;
+  }
+  e.samples_used = static_cast<std::size_t>(usable_);
+  e.samples_skipped = skipped_;
+  if (last_usable_ < 0 || i - last_usable_ >= oo_.excitation.online_memory) {
+    e.status = MuStatus::kNoData;
+    return e;
+  }
+  e.mu_lower = excitation_.LowerBound();
+  e.mean_force_error_n = mean_abs_error_;
+  const double m = mu();
+  const bool enough = updates_ >= oo_.min_updates;
+  const bool excited = !oo_.excitation.enabled || excitation_.Determined(m, stiffness_scale());
+  if (enough && excited && std::isfinite(m)) {
+    e.status = MuStatus::kConverged;
+    e.mu = m;
+  } else {
+    e.status = MuStatus::kLowerBound;
+  }
+  return e;
+}
+
+}  // namespace mubench

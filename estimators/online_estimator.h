@@ -1,0 +1,55 @@
+#pragma once
+// Common frame of the online (per-sample) estimators: sample screening, the
+// shared excitation test over a sliding memory, and the status of each
+// estimate. A subclass implements one step of its update law.
+//   - no usable sample within the memory           -> no_data
+//   - fewer than min_updates mu-sensitive updates  -> lower_bound
+//   - excitation test enabled and not passed        -> lower_bound
+//   - otherwise                                     -> converged
+#include "core/mu_estimator.h"
+#include "estimators/dugoff_window.h"
+#include "estimators/excitation.h"
+
+namespace mubench {
+
+struct OnlineOptions {
+  ExcitationOptions excitation;
+  double alpha_min_rad = 1e-3;  ///< |alpha| below this is skipped (rad)
+  double mu_init = 0.5;         ///< initial estimate (1)
+  double mu_min = 0.01;         ///< lower bound of the estimate (1)
+  double mu_max = 2.0;          ///< upper bound of the estimate (1)
+  int min_updates = 50;         ///< mu-sensitive updates before an estimate is claimed
+  /// A sample whose force is below regime_ratio x the linear tire's is taken
+  /// to be in Dugoff's saturated regime (lambda < 1, so mu < its breakpoint).
+  double regime_ratio = 0.9;
+
+  void Bind(OptionBinder& b);
+  bool IsValid(std::string* error) const;
+};
+
+class OnlineMuEstimator : public MuEstimator {
+ public:
+  explicit OnlineMuEstimator(const OnlineOptions& o);
+  void Reset() override;
+  MuEstimate Update(const TireSample& sample) override;
+
+ protected:
+  /// One update with a usable sample; returns true when the sample moved mu
+  /// (it was in the mu-sensitive region). `error_n` receives the force error.
+  virtual bool Step(const DugoffTerm& t, double* error_n) = 0;
+  virtual void ResetState() = 0;
+  virtual double mu() const = 0;
+  virtual double stiffness_scale() const { return 1.0; }
+
+  OnlineOptions oo_;
+
+ private:
+  OnlineExcitation excitation_;
+  long long updates_ = 0;
+  long long usable_ = 0;
+  long long last_usable_ = -1, index_ = 0;
+  std::size_t skipped_ = 0;
+  double mean_abs_error_ = 0;
+};
+
+}  // namespace mubench

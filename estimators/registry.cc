@@ -1,0 +1,66 @@
+#include "estimators/registry.h"
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "estimators/ceres_lm.h"
+#include "estimators/exact.h"
+#include "estimators/gradient_descent.h"
+#include "estimators/lm.h"
+#include "estimators/lm_joint.h"
+#include "estimators/nlopt_fit.h"
+#include "estimators/rls.h"
+
+namespace mubench {
+
+namespace {
+
+template <class Options>
+std::function<nlohmann::ordered_json()> Describe() {
+  return [] {
+    Options o;
+    OptionBinder b;
+    o.Bind(b);
+    return b.Describe();
+  };
+}
+
+}  // namespace
+
+const std::vector<EstimatorInfo>& Estimators() {
+  static const std::vector<EstimatorInfo> list = {
+      {"lm", "the seed's Levenberg-Marquardt on the Dugoff model over a sliding window (Ghandour et al. 2010)", "window",
+       Describe<LmOptions>(), CreateLm},
+      {"ceres_lm", "the seed's cost through Ceres (autodiff, bounded Levenberg-Marquardt)", "window", Describe<CeresLmOptions>(),
+       CreateCeresLm},
+      {"nlopt", "the seed's cost through NLopt (gradient-based or derivative-free, by option)", "window", Describe<NloptOptions>(),
+       CreateNlopt},
+      {"exact", "global minimum of the seed's window cost, piecewise quartic in mu, without iterations", "window",
+       Describe<ExactOptions>(), CreateExact},
+      {"lm_joint", "two-parameter Levenberg-Marquardt on mu and a cornering-stiffness scale (avoids the stiffness trap)", "window",
+       Describe<LmJointOptions>(), CreateLmJoint},
+      {"gradient_descent", "online normalised gradient descent on the Dugoff force error (Haffner, Kozek, Shi 2008)", "online",
+       Describe<GradientDescentOptions>(), CreateGradientDescent},
+      {"rls", "online recursive least squares on Dugoff's linear-in-parameters form (after Liu, Peng 1996)", "online",
+       Describe<RlsOptions>(), CreateRls},
+  };
+  return list;
+}
+
+const EstimatorInfo* FindEstimator(const std::string& name) {
+  for (const auto& e : Estimators())
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+std::unique_ptr<MuEstimator> CreateEstimator(const std::string& name, const OptionMap& options) {
+  const EstimatorInfo* info = FindEstimator(name);
+  if (!info) {
+    std::string valid;
+    for (const auto& e : Estimators()) valid += (valid.empty() ? "" : ", ") + e.name;
+    throw InputError(fmt::format("unknown estimator '{}'; valid: {}", name, valid));
+  }
+  return info->create(options);
+}
+
+}  // namespace mubench

@@ -1,0 +1,124 @@
+#include "estimators/sliding_window.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace mubench {
+
+void SolverBounds::Bind(OptionBinder& b) {
+  b.Add("mu_init", &mu_init, "initial mu of the iteration (the seed uses 0.01)");
+  b.Add("mu_min", &mu_min, "lower bound of mu");
+  b.Add("mu_max", &mu_max, "upper bound of mu");
+}
+
+bool SolverBounds::IsValid(std::string* error) const {
+  if (!(mu_min > 0 && mu_min < mu_max && mu_init >= mu_min && mu_init <= mu_max)) {
+    if (error) *error = fmt::format("expected 0 < mu_min <= mu_init <= mu_max, found {}, {}, {}", mu_min, mu_init, mu_max);
+    return false;
+  }
+  return true;
+}
+
+void SlidingWindowOptions::Bind(OptionBinder& b) {
+  b.Add("window", &window, "samples per window (the seed: 2000 = 4.7 s at 426 Hz)");
+  b.Add("step", &step, "samples between fits (the seed: 2000)");
+  b.Add("alpha_min_rad", &alpha_min_rad, "samples with |alpha| below this are skipped (rad)");
+  b.Add("min_samples", &min_samples, "usable samples a window needs for a fit");
+}
+
+bool SlidingWindowOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (window < 1) return fail(fmt::format("window must be at least 1, found {}", window));
+  if (step < 1) return fail(fmt::format("step must be at least 1, found {}", step));
+  if (!(alpha_min_rad >= 0 && alpha_min_rad < 0.5)) return fail(fmt::format("alpha_min_rad must be in [0, 0.5), found {}", alpha_min_rad));
+  if (min_samples < 1) return fail("min_samples must be at least 1");
+  return true;
+}
+
+SlidingWindowEstimator::SlidingWindowEstimator(std::unique_ptr<WindowSolver> solver, const SlidingWindowOptions& window,
+                                               const ExcitationOptions& excitation)
+    : solver_(std::move(solver)), wo_(window), eo_(excitation),
+      ring_(static_cast<std::size_t>(window.window)), usable_(static_cast<std::size_t>(window.window), 0) {
+  Reset();
+}
+
+void SlidingWindowEstimator::Reset() {
+  count_ = 0;
+  skipped_ = 0;
+  std::fill(usable_.begin(), usable_.end(), 0);
+  last_ = MuEstimate{};
+  last_fit_ = WindowFit{};
+  last_verdict_ = ExcitationVerdict{};
+}
+
+MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
+  const std::size_t slot = static_cast<std::size_t>(count_ % wo_.window);
+  const bool ok = IsUsable(s, wo_.alpha_min_rad);
+  ring_[slot] = s;
+  usable_[slot] = ok;
+  if (!ok) ++skipped_;
+  ++count_;
+  if (count_ >= wo_.window && (count_ - wo_.window) % wo_.step == 0) {
+    last_ = FitWindow();
+    return last_;
+  }
+  MuEstimate e = last_;
+  e.fresh = false;
+  e.samples_skipped = skipped_;
+  return e;
+}
+
+MuEstimate SlidingWindowEstimator::FitWindow() {
+  window_.Clear();
+  // Oldest first, so solvers see the samples in time order.
+  for (long long i = count_ - wo_.window; i < count_; ++i) {
+    const std::size_t slot = static_cast<std::size_t>(i % wo_.window);
+    if (usable_[slot]) window_.Add(ring_[slot]);
+  }
+  MuEstimate e;
+  e.fresh = true;
+  e.samples_used = window_.size();
+  e.samples_skipped = skipped_;
+  if (!window_.empty()) e.mu_lower = WindowLowerBound(window_, eo_.bound_quantile);
+  if (window_.size() < static_cast<std::size_t>(wo_.min_samples)) {
+    e.status = MuStatus::kNoData;
+    return e;
+  }
+  last_fit_ = solver_->Fit(window_);
+  e.iterations = last_fit_.iterations;
+  e.final_cost = last_fit_.cost;
+  if (!last_fit_.ok || !std::isfinite(last_fit_.mu)) {
+    e.status = MuStatus::kDiverged;
+    return e;
+  }
+  e.mean_force_error_n = window_.MeanAbsError(last_fit_.mu, last_fit_.stiffness_scale);
+  // No sample depends on mu at the solution: the Jacobian is zero.
+  if (last_fit_.mu >= last_fit_.stiffness_scale * window_.MaxBreakpoint()) {
+    e.status = MuStatus::kLowerBound;
+    return e;
+  }
+  if (eo_.enabled) {
+    // The linear tire's error, with the fitted stiffness when there is one.
+    double linear = 0.0;
+    for (const auto& t : window_.terms()) {
+      const double r = last_fit_.stiffness_scale * t.lin - t.y;
+      linear += 0.5 * r * r;
+    }
+    last_verdict_ = AssessWindow(window_, last_fit_.mu, last_fit_.stiffness_scale, linear, last_fit_.cost, eo_);
+    if (!last_verdict_.determined) {
+      e.status = MuStatus::kLowerBound;
+      return e;
+    }
+  }
+  e.status = MuStatus::kConverged;
+  e.mu = last_fit_.mu;
+  return e;
+}
+
+}  // namespace mubench

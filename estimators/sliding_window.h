@@ -1,0 +1,58 @@
+#pragma once
+// The one adapter from a window solver to a MuEstimator: keeps the last
+// `window` samples and fits every `step` samples (the seed: 2000 and 2000 at
+// 426 Hz, 4.7 s). Unusable samples count in the window but are not fed to the
+// solver. After a fit:
+//   - fewer than min_samples usable samples  -> no_data
+//   - the solver failed                      -> diverged
+//   - mu above every breakpoint (no sample depends on mu, zero Jacobian),
+//     or the excitation test fails            -> lower_bound
+//   - otherwise                              -> converged
+// Between fits the last estimate is repeated with fresh = false.
+#include <memory>
+#include <vector>
+
+#include "core/mu_estimator.h"
+#include "estimators/excitation.h"
+#include "estimators/window_solver.h"
+
+namespace mubench {
+
+struct SlidingWindowOptions {
+  int window = 2000;           ///< samples per window
+  int step = 2000;             ///< samples between fits
+  double alpha_min_rad = 1e-3; ///< |alpha| below this is skipped (the seed's singularity test)
+  int min_samples = 20;        ///< usable samples a window needs for a fit
+
+  void Bind(OptionBinder& b);
+  bool IsValid(std::string* error) const;
+};
+
+class SlidingWindowEstimator : public MuEstimator {
+ public:
+  SlidingWindowEstimator(std::unique_ptr<WindowSolver> solver, const SlidingWindowOptions& window,
+                         const ExcitationOptions& excitation);
+  void Reset() override;
+  MuEstimate Update(const TireSample& sample) override;
+
+  /// The fit behind the last estimate (for tests and diagnostics).
+  const WindowFit& last_fit() const { return last_fit_; }
+  const ExcitationVerdict& last_verdict() const { return last_verdict_; }
+
+ private:
+  MuEstimate FitWindow();
+
+  std::unique_ptr<WindowSolver> solver_;
+  SlidingWindowOptions wo_;
+  ExcitationOptions eo_;
+  std::vector<TireSample> ring_;
+  std::vector<char> usable_;
+  long long count_ = 0;
+  std::size_t skipped_ = 0;
+  DugoffWindow window_;
+  MuEstimate last_;
+  WindowFit last_fit_;
+  ExcitationVerdict last_verdict_;
+};
+
+}  // namespace mubench

@@ -1,0 +1,37 @@
+#pragma once
+// Batch solvers fit mu (and possibly a stiffness scale) to one window of
+// samples; SlidingWindowEstimator turns any of them into a MuEstimator.
+#include <cmath>
+#include <string>
+
+#include "core/options.h"
+#include "estimators/dugoff_window.h"
+
+namespace mubench {
+
+struct WindowFit {
+  double mu = NAN;
+  double stiffness_scale = 1.0;  ///< fitted C_alpha scale (1 for mu-only solvers)
+  bool ok = false;               ///< false: the solver failed (status diverged)
+  int iterations = 0;
+  double cost = 0.0;             ///< 1/2 sum of squared force errors at the solution (N^2)
+  std::string message;           ///< the solver's own words on how it stopped
+};
+
+/// Bounds and start shared by the iterative window solvers.
+struct SolverBounds {
+  double mu_init = 0.01;  ///< start of the iteration (the seed's choice)
+  double mu_min = 0.01;   ///< lower bound of mu
+  double mu_max = 2.0;    ///< upper bound of mu
+
+  void Bind(OptionBinder& b);
+  bool IsValid(std::string* error) const;
+};
+
+class WindowSolver {
+ public:
+  virtual ~WindowSolver() = default;
+  virtual WindowFit Fit(const DugoffWindow& w) = 0;
+};
+
+}  // namespace mubench
