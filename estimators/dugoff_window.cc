@@ -5,12 +5,13 @@
 
 namespace mubench {
 
-void DugoffWindow::Add(const TireSample& s) {
+DugoffTerm DugoffWindow::TermOf(const TireSample& s) {
   const double t = std::tan(s.alpha_rad);
-  const double at = std::abs(t);
-  const double lin = s.c_alpha_n_per_rad * at;
-  terms_.push_back({s.fz_n, s.fz_n * s.fz_n / (4.0 * lin), t > 0 ? -s.fy_n : s.fy_n, lin, 2.0 * lin / s.fz_n});
+  const double lin = s.c_alpha_n_per_rad * std::abs(t);
+  return {s.fz_n, s.fz_n * s.fz_n / (4.0 * lin), t > 0 ? -s.fy_n : s.fy_n, lin, 2.0 * lin / s.fz_n};
 }
+
+void DugoffWindow::Add(const TireSample& s) { terms_.push_back(TermOf(s)); }
 
 double DugoffWindow::Model(const DugoffTerm& t, double mu, double k) {
   if (mu >= k * t.breakpoint) return k * t.lin;

@@ -28,6 +28,9 @@ class DugoffWindow {
   void Clear() { terms_.clear(); }
   /// Adds a sample; the caller has checked IsUsable().
   void Add(const TireSample& s);
+  void AddTerm(const DugoffTerm& t) { terms_.push_back(t); }
+  /// The term of one sample (the caller has checked IsUsable()).
+  static DugoffTerm TermOf(const TireSample& s);
   std::size_t size() const { return terms_.size(); }
   bool empty() const { return terms_.empty(); }
   const std::vector<DugoffTerm>& terms() const { return terms_; }

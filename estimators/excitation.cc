@@ -16,8 +16,8 @@ void ExcitationOptions::Bind(OptionBinder& b) {
   b.Add("min_utilisation", &min_utilisation, "median |Fy|/(mu Fz) of those samples needed (1)");
   b.Add("min_improvement", &min_improvement, "share of the linear tire's squared force error the fit must remove");
   b.Add("bound_quantile", &bound_quantile, "quantile of |Fy|/Fz reported as the lower bound");
-  b.Add("online_memory", &online_memory, "online estimators: samples the excitation evidence is kept for");
-  b.Add("online_smoothing", &online_smoothing, "online estimators: samples averaged before a ratio is taken");
+  b.Add("online_memory", &online_memory, "online estimators: usable samples the excitation test looks back over");
+  b.Add("online_assess_every", &online_assess_every, "online estimators: samples between two runs of the excitation test");
 }
 
 bool ExcitationOptions::IsValid(std::string* error) const {
@@ -33,7 +33,7 @@ bool ExcitationOptions::IsValid(std::string* error) const {
   if (!(min_improvement >= 0 && min_improvement < 1)) return fail("min_improvement must be in [0, 1)");
   if (!(bound_quantile > 0 && bound_quantile <= 1)) return fail("bound_quantile must be in (0, 1]");
   if (online_memory < 1) return fail("online_memory must be at least 1");
-  if (online_smoothing < 1) return fail("online_smoothing must be at least 1");
+  if (online_assess_every < 1) return fail("online_assess_every must be at least 1");
   return true;
 }
 
@@ -96,64 +96,30 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double mu_hat, double k_ha
   return v;
 }
 
-void OnlineExcitation::SlidingMax::Push(long long i, double v) {
-  // Drop smaller values from the back, then append.
-  while (size_ > 0) {
-    const int back = (head_ + size_ - 1) % cap_;
-    if (val_[back] > v) break;
-    --size_;
-  }
-  if (size_ == cap_) {  // cannot happen when Expire runs first; keep the newest
-    head_ = (head_ + 1) % cap_;
-    --size_;
-  }
-  const int pos = (head_ + size_) % cap_;
-  idx_[pos] = i;
-  val_[pos] = v;
-  ++size_;
-}
-
-void OnlineExcitation::SlidingMax::Expire(long long oldest) {
-  while (size_ > 0 && idx_[head_] < oldest) {
-    head_ = (head_ + 1) % cap_;
-    --size_;
-  }
-}
-
-OnlineExcitation::OnlineExcitation(const ExcitationOptions& o)
-    : o_(o), deficit_(o.online_memory + 1), bound_(o.online_memory + 1) {}
+OnlineExcitation::OnlineExcitation(const ExcitationOptions& o) : o_(o), ring_(static_cast<std::size_t>(o.online_memory)) {}
 
 void OnlineExcitation::Reset() {
-  n_ = 0;
-  ema_y_ = ema_lin_ = ema_a_ = 0;
-  deficit_.Reset();
-  bound_.Reset();
+  next_ = size_ = 0;
+  since_ = 0;
+  has_verdict_ = false;
+  verdict_ = ExcitationVerdict{};
 }
 
 void OnlineExcitation::Add(const DugoffTerm& t) {
-  const double g = 1.0 / std::min<double>(static_cast<double>(n_ + 1), o_.online_smoothing);
-  ema_y_ += g * (t.y - ema_y_);
-  ema_lin_ += g * (t.lin - ema_lin_);
-  ema_a_ += g * (t.a - ema_a_);
-  const long long oldest = n_ - o_.online_memory + 1;
-  deficit_.Expire(oldest);
-  bound_.Expire(oldest);
-  const double u = std::abs(ema_y_) / ema_a_;
-  bound_.Push(n_, u);
-  // Saturation only where the slip asks for a real share of the load (else noise).
-  if (ema_lin_ > 0.05 * ema_a_) deficit_.Push(n_, 1.0 - ema_y_ / ema_lin_);
-  ++n_;
+  ring_[next_] = t;
+  next_ = (next_ + 1) % ring_.size();
+  size_ = std::min(size_ + 1, ring_.size());
+  ++since_;
 }
 
-double OnlineExcitation::Saturation() const { return deficit_.empty() ? 1.0 : 1.0 - deficit_.max(); }
-
-bool OnlineExcitation::Determined(double mu_hat, double k_hat) const {
-  if (deficit_.empty() || !(mu_hat > 0)) return false;
-  // With a stiffness scale k, a tire of stiffness k C shows saturation/k.
-  const double sat = Saturation() / k_hat;
-  return sat <= o_.max_linear_ratio && bound_.max() >= o_.min_force_ratio && bound_.max() / mu_hat >= o_.min_utilisation;
+void OnlineExcitation::Assess(double mu_hat, double k_hat) {
+  since_ = 0;
+  window_.Clear();
+  for (std::size_t i = 0; i < size_; ++i) window_.AddTerm(ring_[(next_ + ring_.size() - size_ + i) % ring_.size()]);
+  double linear = 0.0;
+  for (const auto& t : window_.terms()) linear += 0.5 * (k_hat * t.lin - t.y) * (k_hat * t.lin - t.y);
+  verdict_ = AssessWindow(window_, mu_hat, k_hat, linear, window_.Cost(mu_hat, k_hat), o_);
+  has_verdict_ = true;
 }
-
-double OnlineExcitation::LowerBound() const { return bound_.empty() ? 0.0 : bound_.max(); }
 
 }  // namespace mubench

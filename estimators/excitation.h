@@ -39,8 +39,8 @@ struct ExcitationOptions {
   double min_utilisation = 0.5;      ///< |Fy| / (mu_hat Fz) needed (1)
   double min_improvement = 0.3;      ///< share of the linear tire's squared error the fit must remove
   double bound_quantile = 0.98;      ///< quantile of |Fy| / Fz taken as the lower bound
-  int online_memory = 2000;          ///< online estimators: samples the evidence is kept for
-  int online_smoothing = 20;         ///< online estimators: samples averaged before a ratio is taken
+  int online_memory = 2000;          ///< online estimators: usable samples the test looks back over
+  int online_assess_every = 200;     ///< online estimators: samples between two runs of the test
 
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
@@ -63,41 +63,28 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double mu_hat, double k_ha
 /// The model-free bound over a window: quantile q of |Fy| / Fz.
 double WindowLowerBound(const DugoffWindow& w, double q);
 
-/// The same test for online estimators, over a sliding memory of samples:
-/// saturation from smoothed forces, the bound as a sliding maximum.
+/// The same test for online estimators: the last `online_memory` usable
+/// samples are kept, and every `online_assess_every` samples AssessWindow runs
+/// over them with the current estimate; the verdict holds until the next run.
 class OnlineExcitation {
  public:
   explicit OnlineExcitation(const ExcitationOptions& o);
   void Reset();
   void Add(const DugoffTerm& t);
-  /// Whether the recent data determines mu, given the current estimate.
-  bool Determined(double mu_hat, double k_hat = 1.0) const;
-  /// Lower bound over the memory, or 0 when empty.
-  double LowerBound() const;
-  double Saturation() const;
+  /// True when enough samples arrived since the last assessment.
+  bool Due() const { return since_ >= o_.online_assess_every; }
+  void Assess(double mu_hat, double k_hat = 1.0);
+  bool has_verdict() const { return has_verdict_; }
+  const ExcitationVerdict& verdict() const { return verdict_; }
 
  private:
-  // Sliding maximum over the last `memory` samples (monotonic queue in a ring).
-  class SlidingMax {
-   public:
-    explicit SlidingMax(int capacity) : cap_(capacity), idx_(capacity), val_(capacity) {}
-    void Reset() { head_ = size_ = 0; }
-    void Push(long long i, double v);
-    void Expire(long long oldest);
-    bool empty() const { return size_ == 0; }
-    double max() const { return val_[head_]; }
-
-   private:
-    int cap_, head_ = 0, size_ = 0;
-    std::vector<long long> idx_;
-    std::vector<double> val_;
-  };
-
   ExcitationOptions o_;
-  long long n_ = 0;
-  double ema_y_ = 0, ema_lin_ = 0, ema_a_ = 0;
-  SlidingMax deficit_;   // 1 - saturation, for samples of significant demand
-  SlidingMax bound_;     // smoothed |Fy| / Fz (also the utilisation, divided by mu_hat)
+  std::vector<DugoffTerm> ring_;
+  std::size_t next_ = 0, size_ = 0;
+  int since_ = 0;
+  DugoffWindow window_;
+  bool has_verdict_ = false;
+  ExcitationVerdict verdict_;
 };
 
 }  // namespace mubench

@@ -54,6 +54,7 @@ WindowFit LmSolver::Fit(const DugoffWindow& w) {
     // Damped steps until one lowers the cost (or the damping gives up).
     bool accepted = false;
     double step = 0;
+    const double cost_before = cost;
     while (lambda < 1e16) {
       step = -g / (h * (1.0 + lambda));
       const double mu_new = std::clamp(mu + step, o_.bounds.mu_min, o_.bounds.mu_max);
@@ -68,8 +69,9 @@ WindowFit LmSolver::Fit(const DugoffWindow& w) {
       }
       lambda *= o_.damping_up;
     }
-    if (!accepted || std::abs(step) <= o_.step_tol * (1.0 + std::abs(mu))) {
-      fit.message = accepted ? "step below tolerance" : "no step lowers the cost";
+    const bool stalled = accepted && cost_before - cost <= 1e-15 * cost_before;
+    if (!accepted || stalled || std::abs(step) <= o_.step_tol * (1.0 + std::abs(mu))) {
+      fit.message = !accepted ? "no step lowers the cost" : stalled ? "cost no longer decreases" : "step below tolerance";
       fit.ok = true;
       break;
     }

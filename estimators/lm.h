@@ -5,8 +5,8 @@
 // iteration solves (J'J + lambda J'J) delta = -J' eps (Marquardt's scaling),
 // accepts the step when the cost falls (lambda /= down) or raises lambda
 // (lambda *= up) and retries. It stops when the RMS force error ||eps||/sqrt(n)
-// falls below residual_tol_n, when the accepted step is below step_tol, or at
-// max_iterations. mu stays in [mu_min, mu_max]. A zero Jacobian (no sample in
+// falls below residual_tol_n, when the accepted step is below step_tol, when
+// the cost no longer decreases (relative 1e-15), or at max_iterations. mu stays in [mu_min, mu_max]. A zero Jacobian (no sample in
 // the mu-sensitive region) ends the iteration: the window shows only a bound.
 #include <memory>
 

@@ -18,6 +18,7 @@ void LmJointOptions::Bind(OptionBinder& b) {
   b.Add("k_max", &k_max, "upper bound of the stiffness scale");
   b.Add("max_iterations", &max_iterations, "iterations before giving up (status diverged)");
   b.Add("step_tol", &step_tol, "stop when the step is below step_tol (1 + |x|)");
+  b.Add("residual_tol_n", &residual_tol_n, "stop when the RMS force error is below this (N)");
   b.Add("initial_damping", &initial_damping, "Marquardt damping lambda at the start");
 }
 
@@ -35,8 +36,14 @@ WindowFit LmJointSolver::Fit(const DugoffWindow& w) {
   double mu = o_.bounds.mu_init, k = o_.k_init;
   double lambda = o_.initial_damping;
   double cost = w.Cost(mu, k);
+  const double n = static_cast<double>(w.size());
   for (int it = 1; it <= o_.max_iterations; ++it) {
     fit.iterations = it;
+    if (std::sqrt(2.0 * cost / n) < o_.residual_tol_n) {
+      fit.message = "residual below tolerance";
+      fit.ok = true;
+      break;
+    }
     // Normal equations of the 2-parameter Gauss-Newton model.
     double hmm = 0, hmk = 0, hkk = 0, gm = 0, gk = 0;
     for (const auto& t : w.terms()) {
@@ -55,6 +62,7 @@ WindowFit LmJointSolver::Fit(const DugoffWindow& w) {
     }
     bool accepted = false;
     double dm = 0, dk = 0;
+    const double cost_before = cost;
     while (lambda < 1e16) {
       // (H + lambda diag(H)) d = -g, with a floor on the diagonal for a zero mu column.
       const double a11 = hmm * (1 + lambda) + 1e-12 * (hkk + 1.0), a22 = hkk * (1 + lambda) + 1e-12 * (hmm + 1.0);
@@ -76,8 +84,9 @@ WindowFit LmJointSolver::Fit(const DugoffWindow& w) {
       }
       lambda *= 10.0;
     }
-    if (!accepted || (std::abs(dm) <= o_.step_tol * (1 + mu) && std::abs(dk) <= o_.step_tol * (1 + k))) {
-      fit.message = accepted ? "step below tolerance" : "no step lowers the cost";
+    const bool stalled = accepted && cost_before - cost <= 1e-15 * cost_before;
+    if (!accepted || stalled || (std::abs(dm) <= o_.step_tol * (1 + mu) && std::abs(dk) <= o_.step_tol * (1 + k))) {
+      fit.message = !accepted ? "no step lowers the cost" : stalled ? "cost no longer decreases" : "step below tolerance";
       fit.ok = true;
       break;
     }

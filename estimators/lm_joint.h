@@ -23,6 +23,7 @@ struct LmJointOptions {
   double k_max = 1.5;
   int max_iterations = 200;       ///< iterations before giving up (status diverged)
   double step_tol = 1e-12;        ///< stop when the step is below step_tol (1 + |x|)
+  double residual_tol_n = 1e-6;   ///< stop when the RMS force error is below this (N)
   double initial_damping = 1e-3;  ///< Marquardt lambda at the start
 
   void Bind(OptionBinder& b);

@@ -46,9 +46,7 @@ MuEstimate OnlineMuEstimator::Update(const TireSample& s) {
   e.fresh = true;
   const long long i = index_++;
   if (IsUsable(s, oo_.alpha_min_rad)) {
-    DugoffWindow one;  // builds the term with the same formulas as the window solvers
-    one.Add(s);
-    const DugoffTerm& t = one.terms().front();
+    const DugoffTerm t = DugoffWindow::TermOf(s);  // the window solvers' formulas
     excitation_.Add(t);
     double err = 0;
     if (Step(t, &err)) ++updates_;
@@ -65,11 +63,12 @@ MuEstimate OnlineMuEstimator::Update(const TireSample& s) {
     e.status = MuStatus::kNoData;
     return e;
   }
-  e.mu_lower = excitation_.LowerBound();
-  e.mean_force_error_n = mean_abs_error_;
   const double m = mu();
+  if (excitation_.Due() || !excitation_.has_verdict()) excitation_.Assess(m, stiffness_scale());
+  e.mu_lower = excitation_.verdict().mu_lower;
+  e.mean_force_error_n = mean_abs_error_;
   const bool enough = updates_ >= oo_.min_updates;
-  const bool excited = !oo_.excitation.enabled || excitation_.Determined(m, stiffness_scale());
+  const bool excited = !oo_.excitation.enabled || excitation_.verdict().determined;
   if (enough && excited && std::isfinite(m)) {
     e.status = MuStatus::kConverged;
     e.mu = m;

@@ -19,7 +19,7 @@ namespace mubench {
 
 struct RlsOptions {
   OnlineOptions online;
-  double forgetting = 0.999;  ///< forgetting factor per used sample (memory ~ 1/(1 - f) samples)
+  double forgetting = 0.998;  ///< forgetting factor per used sample (memory ~ 1/(1 - f) samples)
   double initial_variance = 1.0;  ///< initial covariance of theta (1)
 
   void Bind(OptionBinder& b);

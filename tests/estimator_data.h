@@ -1,0 +1,42 @@
+#pragma once
+// Synthetic tire data for estimator tests: a slip-angle sweep at a varying
+// load, forces from the Dugoff model itself (so an estimator can be exact).
+#include <cmath>
+#include <vector>
+
+#include "core/dugoff.h"
+#include "core/mu_estimator.h"
+#include "core/rng.h"
+
+namespace mubench::testing {
+
+struct SweepSpec {
+  double mu = 0.6;
+  int samples = 2000;
+  double alpha_amp_rad = 0.12;  ///< slip-angle amplitude
+  double stiffness_scale = 1.0; ///< truth C_alpha / nominal
+  double fy_noise_n = 0.0;
+  double t0_s = 0.0;
+  unsigned seed = 1;
+};
+
+inline constexpr double kNominalC = 60000.0;
+
+inline std::vector<TireSample> DugoffSweep(const SweepSpec& s) {
+  std::vector<TireSample> out;
+  Rng rng(s.seed);
+  for (int i = 0; i < s.samples; ++i) {
+    const double ph = 2.0 * M_PI * i / 400.0;
+    const double alpha = s.alpha_amp_rad * std::sin(ph);
+    const double fz = 4000.0 + 800.0 * std::sin(ph + 0.5);
+    double fy = DugoffLateralForce(s.stiffness_scale * kNominalC, std::tan(alpha), fz, s.mu);
+    if (s.fy_noise_n > 0) fy += s.fy_noise_n * rng.Gaussian();
+    out.push_back({s.t0_s + i / 426.0, fy, fz, alpha, kNominalC});
+  }
+  return out;
+}
+
+/// Slip amplitude keeping every sample below half the grip (lambda >= 1).
+inline double LinearAmplitude(double mu) { return std::atan(0.45 * mu * 3200.0 / kNominalC); }
+
+}  // namespace mubench::testing

@@ -1,0 +1,224 @@
+// One conformance suite instantiated for every registered estimator
+// (issue: exact recovery, honest bounds, bad input, a step change of mu, and the
+// real case of Magic-Formula truth from the simulator).
+#include <cmath>
+#include <iostream>
+#include <map>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/force_source.h"
+#include "datasets/simulator.h"
+#include "estimators/registry.h"
+#include "tests/estimator_data.h"
+
+namespace mubench {
+namespace {
+
+using testing::DugoffSweep;
+using testing::SweepSpec;
+
+class Conformance : public ::testing::TestWithParam<std::string> {
+ protected:
+  bool online() const { return FindEstimator(GetParam())->kind == "online"; }
+  std::unique_ptr<MuEstimator> Make(const OptionMap& o = {}) { return CreateEstimator(GetParam(), o); }
+  static void CheckSane(const MuEstimate& e) {
+    if (e.mu) {
+      ASSERT_TRUE(std::isfinite(*e.mu));
+      ASSERT_EQ(e.status, MuStatus::kConverged);
+    }
+    if (e.mu_lower) {
+      ASSERT_TRUE(std::isfinite(*e.mu_lower));
+    }
+    if (e.mean_force_error_n) {
+      ASSERT_TRUE(std::isfinite(*e.mean_force_error_n));
+    }
+    ASSERT_TRUE(std::isfinite(e.final_cost));
+  }
+};
+
+// 1. Noise-free Dugoff truth with enough excitation.
+TEST_P(Conformance, RecoversMuFromExcitedDugoffData) {
+  for (double mu : {0.05, 0.2, 0.6, 0.9, 1.2}) {
+    auto est = Make();
+    const auto data = DugoffSweep({.mu = mu, .samples = online() ? 6000 : 2000, .alpha_amp_rad = 0.15});
+    MuEstimate e;
+    for (const auto& s : data) {
+      e = est->Update(s);
+      CheckSane(e);
+    }
+    ASSERT_EQ(e.status, MuStatus::kConverged) << GetParam() << " mu " << mu;
+    EXPECT_NEAR(*e.mu, mu, online() ? 1e-2 : 1e-3) << GetParam();
+    ASSERT_TRUE(e.mu_lower);
+    EXPECT_LE(*e.mu_lower, mu * (1 + 1e-9));
+  }
+}
+
+// 2. Entirely below half the grip: only a bound, and a correct one.
+TEST_P(Conformance, BelowHalfTheGripGivesOnlyABound) {
+  for (double mu : {0.2, 0.9}) {
+    auto est = Make();
+    const auto data = DugoffSweep({.mu = mu, .samples = 4000, .alpha_amp_rad = testing::LinearAmplitude(mu)});
+    bool any_bound = false;
+    for (const auto& s : data) {
+      const MuEstimate e = est->Update(s);
+      CheckSane(e);
+      ASSERT_NE(e.status, MuStatus::kConverged) << GetParam() << ": a number from data that cannot determine mu";
+      if (e.status == MuStatus::kLowerBound) {
+        any_bound = true;
+        ASSERT_TRUE(e.mu_lower);
+        EXPECT_GT(*e.mu_lower, 0.0);
+        EXPECT_LE(*e.mu_lower, mu * (1 + 1e-9));
+      }
+    }
+    EXPECT_TRUE(any_bound) << GetParam();
+  }
+}
+
+// 3. Unusable samples are skipped, never fed in, never NaN out.
+TEST_P(Conformance, SkipsBadSamples) {
+  auto est = Make();
+  const double nan = std::nan("");
+  const std::vector<TireSample> bad = {
+      {0, -500, 4000, 0.0, 60000},       {0, -500, 0.0, 0.02, 60000},    {0, -500, -10, 0.02, 60000},
+      {0, nan, 4000, 0.02, 60000},       {0, -500, nan, 0.02, 60000},    {0, -500, 4000, nan, 60000},
+      {0, -500, 4000, 0.02, nan},        {0, -1e12, 4000, 0.02, 60000},  {0, -500, 1e12, 0.02, 60000},
+      {0, -500, 4000, 0.02, 0.0},        {0, -500, 4000, 1e9, 60000},    {0, -1e300, 1e300, 1e300, 1e300},
+      {0, INFINITY, 4000, 0.02, 60000},  {0, -500, 4000, -INFINITY, 60000}};
+  std::size_t fed = 0;
+  MuEstimate e;
+  for (int rep = 0; rep < 300; ++rep)
+    for (const auto& s : bad) {
+      e = est->Update(s);
+      ++fed;
+      CheckSane(e);
+      ASSERT_NE(e.status, MuStatus::kConverged);
+    }
+  EXPECT_EQ(e.samples_skipped, fed);
+  // Good data afterwards still works.
+  const auto data = DugoffSweep({.mu = 0.6, .samples = online() ? 6000 : 2000 + 2000, .alpha_amp_rad = 0.15});
+  for (const auto& s : data) {
+    e = est->Update(s);
+    CheckSane(e);
+  }
+  ASSERT_EQ(e.status, MuStatus::kConverged) << GetParam();
+  EXPECT_NEAR(*e.mu, 0.6, 1e-2);
+}
+
+// 4. A step change of mu mid-stream.
+TEST_P(Conformance, ReconvergesAfterAStepChange) {
+  auto est = Make();
+  auto first = DugoffSweep({.mu = 0.9, .samples = 4000, .alpha_amp_rad = 0.15});
+  const auto second = DugoffSweep({.mu = 0.2, .samples = 8000, .alpha_amp_rad = 0.15, .t0_s = 4000 / 426.0});
+  for (const auto& s : first) est->Update(s);
+  long settled = -1;
+  MuEstimate e;
+  for (std::size_t i = 0; i < second.size(); ++i) {
+    e = est->Update(second[i]);
+    CheckSane(e);
+    const bool close = e.mu && std::abs(*e.mu - 0.2) < 0.01;
+    if (close && settled < 0) settled = static_cast<long>(i);
+    if (!close && e.status == MuStatus::kConverged) settled = -1;  // must enter and stay
+  }
+  ASSERT_GE(settled, 0) << GetParam() << " did not re-converge";
+  ASSERT_EQ(e.status, MuStatus::kConverged);
+  std::cout << fmt::format("[ step 0.9 -> 0.2 ] {}: within 0.01 after {} samples ({:.2f} s at 426 Hz)\n", GetParam(), settled,
+                           settled / 426.0);
+  ::testing::Test::RecordProperty("reconverge_samples", static_cast<int>(settled));
+  // A window solver needs one full window of new data; an online one far less.
+  EXPECT_LE(settled, online() ? 3000 : 4000);
+}
+
+// 5. The real case: Magic-Formula truth from the simulator, with sensor noise.
+struct SimCase {
+  std::string scenario, road, forces;
+};
+
+const std::vector<std::pair<SimCase, Dataset>>& SimData() {
+  static const std::vector<std::pair<SimCase, Dataset>> data = [] {
+    std::vector<std::pair<SimCase, Dataset>> out;
+    const std::vector<SimCase> cases = {
+        {"chicane", "dry", "true_"}, {"chicane", "wet", "true_"}, {"chicane", "snow", "true_"}, {"chicane", "ice", "true_"},
+        {"chicane", "dry", ""},      {"slalom", "dry", ""},       {"slalom", "wet", ""},       {"double_lane_change", "dry", ""},
+        {"straight", "dry", ""},     {"circle", "dry", "true_"},  {"circle", "snow", ""}};
+    for (const auto& c : cases) {
+      SimulationConfig cfg;
+      cfg.scenario = c.scenario;
+      cfg.roads = {ParseRoadState(c.road, "test")};
+      if (c.scenario == "circle") cfg.scenario_params["duration_s"] = 30.0;
+      out.push_back({c, Simulate(cfg)});
+    }
+    return out;
+  }();
+  return data;
+}
+
+TEST_P(Conformance, MagicFormulaTruthNoConfidentWrongNumberInTheLinearRange) {
+  int near = 0, near_converged = 0, linear = 0, linear_wrong = 0;
+  double near_err = 0;
+  for (const auto& [c, ds] : SimData()) {
+    for (int w : {kFL, kRL}) {
+      auto est = Make();
+      const auto samples = TireSamplesFromColumns(ds, c.forces, w);
+      const auto mu = TrueMu(ds, w);
+      const std::string sw(kWheelNames[w]);
+      const auto& fx = ds.Get("true_fx_" + sw);
+      const auto& fy = ds.Get("true_fy_" + sw);
+      const auto& fz = ds.Get("true_fz_" + sw);
+      std::vector<double> util(samples.size());
+      for (std::size_t i = 0; i < util.size(); ++i) util[i] = std::hypot(fx[i], fy[i]) / (mu[i] * fz[i]);
+      for (std::size_t i = 0; i < samples.size(); ++i) {
+        const MuEstimate e = est->Update(samples[i]);
+        CheckSane(e);
+        if (!e.fresh || (online() && i % 100 != 0)) continue;
+        // The truth's combined utilisation over the last 2000 samples.
+        double peak = 0;
+        for (std::size_t j = i >= 1999 ? i - 1999 : 0; j <= i; ++j) peak = std::max(peak, util[j]);
+        const double err = e.mu ? std::abs(*e.mu - mu[i]) : 0.0;
+        if (peak < 0.6) {
+          ++linear;
+          if (e.status == MuStatus::kConverged && err > 0.15) ++linear_wrong;
+        } else if (peak > 0.9) {
+          ++near;
+          if (e.status == MuStatus::kConverged) {
+            ++near_converged;
+            near_err += err;
+          }
+        }
+      }
+    }
+  }
+  std::cout << fmt::format(
+      "[ MF truth ] {}: linear range {} estimates, {} confident and wrong (> 0.15); near the limit {} estimates, {} converged, "
+      "mean |error| {:.3f}\n",
+      GetParam(), linear, linear_wrong, near, near_converged, near_converged ? near_err / near_converged : 0.0);
+  ::testing::Test::RecordProperty("near_limit_mean_abs_error", near_converged ? near_err / near_converged : -1.0);
+  EXPECT_GT(linear, 0);
+  EXPECT_EQ(linear_wrong, 0) << GetParam();
+  EXPECT_GT(near_converged, 0) << GetParam() << ": never estimates, even near the limit";
+}
+
+std::vector<std::string> AllEstimators() {
+  std::vector<std::string> names;
+  for (const auto& e : Estimators()) names.push_back(e.name);
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, Conformance, ::testing::ValuesIn(AllEstimators()),
+                         [](const auto& info) { return info.param; });
+
+TEST(Registry, EveryEstimatorHasOptionsAndRejectsUnknownOnes) {
+  for (const auto& e : Estimators()) {
+    EXPECT_FALSE(e.options().empty()) << e.name;
+    EXPECT_THROW(CreateEstimator(e.name, {{"no_such_option", "1"}}), InputError) << e.name;
+  }
+  EXPECT_THROW(CreateEstimator("kalman_magic"), InputError);
+  EXPECT_THROW(CreateEstimator("lm", {{"window", "0"}}), InputError);
+  EXPECT_THROW(CreateEstimator("lm", {{"window", "ten"}}), InputError);
+  EXPECT_THROW(CreateEstimator("nlopt", {{"algorithm", "GN_MAGIC"}}), InputError);
+}
+
+}  // namespace
+}  // namespace mubench
