@@ -98,18 +98,20 @@ MuEstimate SlidingWindowEstimator::FitWindow() {
     return e;
   }
   e.mean_force_error_n = window_.MeanAbsError(last_fit_.mu, last_fit_.stiffness_scale);
-  // No sample depends on mu at the solution: the Jacobian is zero.
-  if (last_fit_.mu >= last_fit_.stiffness_scale * window_.MaxBreakpoint()) {
+  // The linear tire (every sample on the lambda >= 1 branch), with the fitted stiffness.
+  double linear = 0.0;
+  for (const auto& t : window_.terms()) {
+    const double r = last_fit_.stiffness_scale * t.lin - t.y;
+    linear += 0.5 * r * r;
+  }
+  // No sample depends on mu at the solution (zero Jacobian), or mu explains
+  // nothing the linear tire does not: the window shows only a bound.
+  if (last_fit_.mu >= last_fit_.stiffness_scale * window_.MaxBreakpoint() ||
+      linear - last_fit_.cost <= 1e-9 * linear + 1e-12) {
     e.status = MuStatus::kLowerBound;
     return e;
   }
   if (eo_.enabled) {
-    // The linear tire's error, with the fitted stiffness when there is one.
-    double linear = 0.0;
-    for (const auto& t : window_.terms()) {
-      const double r = last_fit_.stiffness_scale * t.lin - t.y;
-      linear += 0.5 * r * r;
-    }
     last_verdict_ = AssessWindow(window_, last_fit_.mu, last_fit_.stiffness_scale, linear, last_fit_.cost, eo_);
     if (!last_verdict_.determined) {
       e.status = MuStatus::kLowerBound;

@@ -5,8 +5,9 @@
 // solver. After a fit:
 //   - fewer than min_samples usable samples  -> no_data
 //   - the solver failed                      -> diverged
-//   - mu above every breakpoint (no sample depends on mu, zero Jacobian),
-//     or the excitation test fails            -> lower_bound
+//   - mu above every breakpoint (no sample depends on mu, zero Jacobian), or
+//     a fit no better than the linear tire's, or the excitation test fails
+//                                            -> lower_bound
 //   - otherwise                              -> converged
 // Between fits the last estimate is repeated with fresh = false.
 #include <memory>
