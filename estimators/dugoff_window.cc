@@ -50,6 +50,25 @@ void DugoffWindow::GradientAndCurvature(double mu, double* gradient, double* cur
   *curvature = c;
 }
 
+double DugoffWindow::CostGradientCurvature(double mu, double* gradient, double* curvature) const {
+  double cost = 0.0, g = 0.0, c = 0.0;
+  for (const auto& t : terms_) {
+    if (mu >= t.breakpoint) {
+      const double r = t.lin - t.y;
+      cost += r * r;
+      continue;
+    }
+    const double j = t.a - 2.0 * t.b * mu;
+    const double r = mu * (t.a - t.b * mu) - t.y;
+    cost += r * r;
+    g += r * j;
+    c += j * j;
+  }
+  *gradient = g;
+  *curvature = c;
+  return 0.5 * cost;
+}
+
 double DugoffWindow::LinearCost() const {
   double sum = 0.0;
   for (const auto& t : terms_) sum += (t.lin - t.y) * (t.lin - t.y);

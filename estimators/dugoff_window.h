@@ -44,6 +44,8 @@ class DugoffWindow {
   double Cost(double mu, double k = 1.0) const;
   /// dL/dmu and the Gauss-Newton curvature sum (dy/dmu)^2, in one pass.
   void GradientAndCurvature(double mu, double* gradient, double* curvature) const;
+  /// Cost, gradient and curvature in one pass (k = 1).
+  double CostGradientCurvature(double mu, double* gradient, double* curvature) const;
   /// Cost of the linear tire (every sample on the lambda >= 1 branch).
   double LinearCost() const;
   double MeanAbsError(double mu, double k = 1.0) const;

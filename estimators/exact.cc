@@ -85,9 +85,10 @@ bool ExactOptions::IsValid(std::string* error) const {
 WindowFit ExactSolver::Fit(const DugoffWindow& w) {
   const auto& t = w.terms();
   const std::size_t n = t.size();
+  // Sort (breakpoint, index) pairs: contiguous keys sort faster than indices.
   order_.resize(n);
-  std::iota(order_.begin(), order_.end(), std::size_t{0});
-  std::sort(order_.begin(), order_.end(), [&](std::size_t i, std::size_t j) { return t[i].breakpoint < t[j].breakpoint; });
+  for (std::size_t i = 0; i < n; ++i) order_[i] = {t[i].breakpoint, static_cast<std::uint32_t>(i)};
+  std::sort(order_.begin(), order_.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
 
   // Start above every breakpoint: all samples insensitive, cost constant.
   double flat = 0.0;  // 2 x cost of the insensitive samples
@@ -97,7 +98,7 @@ WindowFit ExactSolver::Fit(const DugoffWindow& w) {
   WindowFit best;
   best.ok = true;
   // The flat region above the largest breakpoint is the first candidate, when in range.
-  const double top = n ? t[order_.back()].breakpoint : 0.0;
+  const double top = n ? order_.back().first : 0.0;
   double best_cost2 = top <= o_.mu_max ? flat_all : std::numeric_limits<double>::infinity();
   best.mu = std::max(top, o_.mu_min);
   auto consider = [&](double mu) {
@@ -109,7 +110,7 @@ WindowFit ExactSolver::Fit(const DugoffWindow& w) {
   };
   // Pieces from the top: [bp_(k-1), bp_(k)) has samples k..n-1 sensitive.
   for (std::size_t k = n; k-- > 0;) {
-    const DugoffTerm& x = t[order_[k]];
+    const DugoffTerm& x = t[order_[k].second];
     flat -= (x.lin - x.y) * (x.lin - x.y);
     p.c4 += x.b * x.b;
     p.c3 += -2 * x.a * x.b;
@@ -117,7 +118,7 @@ WindowFit ExactSolver::Fit(const DugoffWindow& w) {
     p.c1 += -2 * x.a * x.y;
     p.c0 += x.y * x.y;
     const double hi = std::min(x.breakpoint, o_.mu_max);
-    const double lo = std::max(k > 0 ? t[order_[k - 1]].breakpoint : 0.0, o_.mu_min);
+    const double lo = std::max(k > 0 ? order_[k - 1].first : 0.0, o_.mu_min);
     if (lo > hi) continue;
     consider(lo);
     consider(hi);

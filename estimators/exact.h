@@ -7,7 +7,10 @@
 // of a cubic. O(n log n) for the sort, O(n) for the sweep.
 // Above the largest breakpoint the cost is flat (no sample depends on mu):
 // when the flat part is the global minimum, the window supports only a bound.
+#include <cstdint>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "core/mu_estimator.h"
 #include "estimators/excitation.h"
@@ -33,7 +36,7 @@ class ExactSolver : public WindowSolver {
 
  private:
   ExactOptions o_;
-  std::vector<std::size_t> order_;
+  std::vector<std::pair<double, std::uint32_t>> order_;
 };
 
 std::unique_ptr<MuEstimator> CreateExact(const OptionMap& options);

@@ -116,10 +116,15 @@ void OnlineExcitation::Assess(double mu_hat, double k_hat) {
   since_ = 0;
   window_.Clear();
   for (std::size_t i = 0; i < size_; ++i) window_.AddTerm(ring_[(next_ + ring_.size() - size_ + i) % ring_.size()]);
+  has_verdict_ = true;
+  if (!o_.enabled) {
+    verdict_ = ExcitationVerdict{};
+    verdict_.mu_lower = WindowLowerBound(window_, o_.bound_quantile);
+    return;
+  }
   double linear = 0.0;
   for (const auto& t : window_.terms()) linear += 0.5 * (k_hat * t.lin - t.y) * (k_hat * t.lin - t.y);
   verdict_ = AssessWindow(window_, mu_hat, k_hat, linear, window_.Cost(mu_hat, k_hat), o_);
-  has_verdict_ = true;
 }
 
 }  // namespace mubench

@@ -40,7 +40,7 @@ struct ExcitationOptions {
   double min_improvement = 0.3;      ///< share of the linear tire's squared error the fit must remove
   double bound_quantile = 0.98;      ///< quantile of |Fy| / Fz taken as the lower bound
   int online_memory = 2000;          ///< online estimators: usable samples the test looks back over
-  int online_assess_every = 200;     ///< online estimators: samples between two runs of the test
+  int online_assess_every = 426;     ///< online estimators: samples between two runs of the test (1 s at 426 Hz)
 
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
@@ -73,6 +73,7 @@ class OnlineExcitation {
   void Add(const DugoffTerm& t);
   /// True when enough samples arrived since the last assessment.
   bool Due() const { return since_ >= o_.online_assess_every; }
+  /// Runs the test (or, when the options disable it, only the lower bound).
   void Assess(double mu_hat, double k_hat = 1.0);
   bool has_verdict() const { return has_verdict_; }
   const ExcitationVerdict& verdict() const { return verdict_; }

@@ -35,7 +35,8 @@ WindowFit LmSolver::Fit(const DugoffWindow& w) {
   WindowFit fit;
   double mu = o_.bounds.mu_init;
   double lambda = o_.initial_damping;
-  double cost = w.Cost(mu);
+  double g = 0, h = 0;  // J' eps and J'J at mu
+  double cost = w.CostGradientCurvature(mu, &g, &h);
   const double n = static_cast<double>(w.size());
   for (int it = 1; it <= o_.max_iterations; ++it) {
     fit.iterations = it;
@@ -44,14 +45,13 @@ WindowFit LmSolver::Fit(const DugoffWindow& w) {
       fit.ok = true;
       break;
     }
-    double g = 0, h = 0;  // J' eps and J'J
-    w.GradientAndCurvature(mu, &g, &h);
     if (h == 0.0) {
       fit.message = "zero Jacobian: no sample depends on mu";
       fit.ok = true;
       break;
     }
-    // Damped steps until one lowers the cost (or the damping gives up).
+    // Damped steps until one lowers the cost (or the damping gives up). Each
+    // trial evaluates cost, gradient and curvature in one pass over the window.
     bool accepted = false;
     double step = 0;
     const double cost_before = cost;
@@ -59,10 +59,13 @@ WindowFit LmSolver::Fit(const DugoffWindow& w) {
       step = -g / (h * (1.0 + lambda));
       const double mu_new = std::clamp(mu + step, o_.bounds.mu_min, o_.bounds.mu_max);
       step = mu_new - mu;
-      const double cost_new = w.Cost(mu_new);
+      double g_new = 0, h_new = 0;
+      const double cost_new = w.CostGradientCurvature(mu_new, &g_new, &h_new);
       if (cost_new <= cost) {
         mu = mu_new;
         cost = cost_new;
+        g = g_new;
+        h = h_new;
         lambda = std::max(lambda / o_.damping_down, 1e-12);
         accepted = true;
         break;

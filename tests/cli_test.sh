@@ -55,5 +55,24 @@ printf 'scenario: chicane\nroads: [wet, snow]\nparams: {duration_s: 1}\n' >"$TMP
 expect 0 "" -- "$MUBENCH" simulate --scenario "$TMP/s.yaml" --out "$TMP/f"
 expect 0 "snow" -- "$MUBENCH" inspect --dataset "$TMP/f"
 
+# mubench estimate
+"$MUBENCH" simulate --scenario chicane --road snow --set duration_s=5 --out "$TMP/snow" 2>/dev/null
+expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/snow" --estimator lm --forces truth --wheel fl --out "$TMP/est.csv"
+if head -1 "$TMP/est.csv" | grep -q '^t,wheel,mu,status,mu_lower,true_mu' && grep -q ',fl,0\.[0-9]*,converged,' "$TMP/est.csv"; then
+  passes=$((passes + 1))
+else
+  echo "FAIL: estimate output lacks the spec's columns or a converged estimate"; head -3 "$TMP/est.csv"; fails=$((fails + 1))
+fi
+expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/snow" --estimator rls --forces measured --wheel all --set min_updates=10 --out "$TMP/est2.csv"
+rows=$(($(wc -l <"$TMP/est2.csv") - 1))
+if [ "$rows" -eq $((4 * 2130)) ]; then passes=$((passes + 1)); else echo "FAIL: expected 8520 rows, got $rows"; fails=$((fails + 1)); fi
+if grep -qi 'nan' "$TMP/est2.csv"; then echo "FAIL: NaN in estimate output"; fails=$((fails + 1)); else passes=$((passes + 1)); fi
+expect 2 "unknown estimator 'magic'" -- "$MUBENCH" estimate --dataset "$TMP/snow" --estimator magic --out "$TMP/e.csv"
+expect 2 "unknown option 'windw'" -- "$MUBENCH" estimate --dataset "$TMP/snow" --set windw=5 --out "$TMP/e.csv"
+expect 2 "option 'window': expected an integer" -- "$MUBENCH" estimate --dataset "$TMP/snow" --set window=big --out "$TMP/e.csv"
+expect 2 "--forces" -- "$MUBENCH" estimate --dataset "$TMP/snow" --forces guess --out "$TMP/e.csv"
+expect 2 "cannot open file" -- "$MUBENCH" estimate --dataset "$TMP/none" --out "$TMP/e.csv"
+expect 0 '"estimators"' -- "$MUBENCH" list --json
+
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]
