@@ -37,11 +37,11 @@ bool ExcitationOptions::IsValid(std::string* error) const {
   return true;
 }
 
-double WindowLowerBound(const DugoffWindow& w, double q) {
+double WindowLowerBound(const DugoffWindow& w, double q, double noise_n) {
   if (w.empty()) return 0.0;
   std::vector<double> u;
   u.reserve(w.size());
-  for (const auto& t : w.terms()) u.push_back(std::abs(t.y) / t.a);
+  for (const auto& t : w.terms()) u.push_back((std::abs(t.y) - 2.0 * noise_n) / t.a);
   const auto k = static_cast<std::size_t>(std::floor(q * static_cast<double>(u.size() - 1)));
   std::nth_element(u.begin(), u.begin() + static_cast<long>(k), u.end());
   return std::max(0.0, u[k]);
@@ -50,7 +50,8 @@ double WindowLowerBound(const DugoffWindow& w, double q) {
 ExcitationVerdict AssessWindow(const DugoffWindow& w, double mu_hat, double k_hat, double linear_cost, double fit_cost,
                                const ExcitationOptions& o) {
   ExcitationVerdict v;
-  v.mu_lower = WindowLowerBound(w, o.bound_quantile);
+  const double rms = w.empty() ? 0.0 : std::sqrt(2.0 * fit_cost / static_cast<double>(w.size()));
+  v.mu_lower = WindowLowerBound(w, o.bound_quantile, std::isfinite(rms) ? rms : 0.0);
   if (w.empty() || !(mu_hat > 0)) return v;
   // The most loaded samples: largest |Fy| / Fz. (Ranking by the slip demand
   // C|tan a|/Fz instead would pick the samples whose slip-angle noise is
@@ -119,7 +120,8 @@ void OnlineExcitation::Assess(double mu_hat, double k_hat) {
   has_verdict_ = true;
   if (!o_.enabled) {
     verdict_ = ExcitationVerdict{};
-    verdict_.mu_lower = WindowLowerBound(window_, o_.bound_quantile);
+    const double cost = window_.Cost(mu_hat, k_hat);
+    verdict_.mu_lower = WindowLowerBound(window_, o_.bound_quantile, std::sqrt(2.0 * cost / std::max<double>(1.0, window_.size())));
     return;
   }
   double linear = 0.0;

@@ -20,7 +20,8 @@
 //  3. improvement: the fit must explain at least min_improvement of the
 //     linear tire's squared error; otherwise the curvature is noise.
 // When any fails, the estimate becomes `lower_bound`. The bound itself is
-// model-free: mu >= |Fy| / Fz (taken at a high quantile, robust to outliers).
+// model-free: mu >= |Fy| / Fz, taken at a high quantile after removing twice
+// the fit's RMS force error, so that neither outliers nor noise lift it.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -60,8 +61,10 @@ struct ExcitationVerdict {
 ExcitationVerdict AssessWindow(const DugoffWindow& w, double mu_hat, double k_hat, double linear_cost,
                                double fit_cost, const ExcitationOptions& o);
 
-/// The model-free bound over a window: quantile q of |Fy| / Fz.
-double WindowLowerBound(const DugoffWindow& w, double q);
+/// The model-free bound over a window: quantile q of (|Fy| - 2 noise_n) / Fz,
+/// where noise_n is the RMS force error of the fit (so noise on small forces,
+/// as on ice, does not lift the bound above the truth).
+double WindowLowerBound(const DugoffWindow& w, double q, double noise_n = 0.0);
 
 /// The same test for online estimators: the last `online_memory` usable
 /// samples are kept, and every `online_assess_every` samples AssessWindow runs

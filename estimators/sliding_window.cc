@@ -85,12 +85,15 @@ MuEstimate SlidingWindowEstimator::FitWindow() {
   e.fresh = true;
   e.samples_used = window_.size();
   e.samples_skipped = skipped_;
-  if (!window_.empty()) e.mu_lower = WindowLowerBound(window_, eo_.bound_quantile);
   if (window_.size() < static_cast<std::size_t>(wo_.min_samples)) {
+    if (!window_.empty()) e.mu_lower = WindowLowerBound(window_, eo_.bound_quantile);
     e.status = MuStatus::kNoData;
     return e;
   }
   last_fit_ = solver_->Fit(window_);
+  // The bound, with the fit's RMS force error taken as the noise to discount.
+  const double rms = std::sqrt(2.0 * last_fit_.cost / static_cast<double>(window_.size()));
+  e.mu_lower = WindowLowerBound(window_, eo_.bound_quantile, std::isfinite(rms) ? rms : 0.0);
   e.iterations = last_fit_.iterations;
   e.final_cost = last_fit_.cost;
   if (!last_fit_.ok || !std::isfinite(last_fit_.mu)) {
