@@ -8,6 +8,8 @@
 #include "core/dataset_io.h"
 #include "core/error.h"
 #include "core/force_source.h"
+#include "core/sensor_sample.h"
+#include "estimators/observer_registry.h"
 #include "core/wheels.h"
 #include "estimators/registry.h"
 
@@ -33,7 +35,8 @@ Action AddEstimate(CLI::App& app) {
   auto a = std::make_shared<EstimateArgs>();
   app.add_option("--dataset", a->dataset, "Dataset stem DIR/NAME")->required();
   app.add_option("--estimator", a->estimator, "Estimator name (mubench list)")->capture_default_str();
-  app.add_option("--forces", a->forces, "Tire forces from: truth (true_* columns) or measured (fy_*, fz_*, alpha_*)")
+  app.add_option("--forces", a->forces,
+                 "Tire forces from an observer: truth (true_* columns), measured (fy_*, fz_*, alpha_*), ekf or ukf (sensors only)")
       ->capture_default_str();
   app.add_option("--wheel", a->wheel, "fl, fr, rl, rr or all")->capture_default_str()->check(CLI::IsMember({"fl", "fr", "rl", "rr", "all"}));
   app.add_option("--out", a->out, "Output CSV (one row per sample and wheel)")->required();
@@ -46,11 +49,12 @@ Action AddEstimate(CLI::App& app) {
     }
     // Validate the estimator and its options before reading the data.
     (void)CreateEstimator(a->estimator, options);
-    std::string prefix;
-    if (a->forces == "truth")
-      prefix = "true_";
-    else if (a->forces != "measured")
-      throw InputError(fmt::format("--forces: expected truth or measured, found '{}' (ekf and ukf come with the observers)", a->forces));
+    std::unique_ptr<Observer> observer;
+    try {
+      observer = CreateObserver(a->forces);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--forces: ") + e.what());
+    }
     std::vector<std::string> warnings;
     const Dataset ds = ReadDataset(a->dataset, &warnings);
     for (const auto& w : warnings) Warn(w);
@@ -63,11 +67,15 @@ Action AddEstimate(CLI::App& app) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(fmt::format("{}: cannot write file", tmp));
     out << "t,wheel,mu,status,mu_lower,true_mu,iterations,final_cost,mean_force_error_n,samples_used,samples_skipped,fresh\n";
+    // Every force source is an observer: one code path for truth, hubs and filters.
+    if (a->forces == "truth" || a->forces == "measured")
+      (void)TireSamplesFromColumns(ds, a->forces == "truth" ? "true_" : "", wheels.front());  // names a missing column
+    const std::vector<TireStates> states = RunObserver(*observer, ds);
     std::vector<std::vector<TireSample>> samples;
     std::vector<std::vector<double>> truth;
     std::vector<std::unique_ptr<MuEstimator>> est;
     for (int w : wheels) {
-      samples.push_back(TireSamplesFromColumns(ds, prefix, w));
+      samples.push_back(TireSamplesFromStates(ds, states, w));
       truth.push_back(TrueMu(ds, w));
       est.push_back(CreateEstimator(a->estimator, options));
     }

@@ -16,6 +16,7 @@ Action AddList(CLI::App& app);
 Action AddInspect(CLI::App& app);
 Action AddSimulate(CLI::App& app);
 Action AddEstimate(CLI::App& app);
+Action AddObserve(CLI::App& app);
 
 /// Prints a warning line to stderr.
 void Warn(const std::string& message);

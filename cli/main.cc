@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   add("inspect", "Validate a dataset and summarise it", cli::AddInspect);
   add("simulate", "Simulate a scenario on one or more roads and write a dataset", cli::AddSimulate);
   add("estimate", "Run one mu_max estimator over a dataset's tire forces", cli::AddEstimate);
+  add("observe", "Run an observer over a dataset's sensor columns", cli::AddObserve);
   if (argc > 1 && argv[1][0] != '-' && !actions_by_name.count(argv[1])) {
     std::string valid;
     for (const auto& [name, sub] : actions_by_name) valid += (valid.empty() ? "" : ", ") + name;

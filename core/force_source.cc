@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/sensor_sample.h"
 #include "core/wheels.h"
 
 namespace mubench {
@@ -21,6 +22,26 @@ std::vector<TireSample> TireSamplesFromColumns(const Dataset& ds, const std::str
   const double c = ds.meta.vehicle.cornering_stiffness_n_per_rad(wheel);
   std::vector<TireSample> out(ds.rows());
   for (std::size_t i = 0; i < ds.rows(); ++i) out[i] = {t[i], fy[i], fz[i], alpha[i], c};
+  return out;
+}
+
+std::vector<TireStates> RunObserver(Observer& observer, const Dataset& ds, bool production_only) {
+  observer.Reset(ds.meta.vehicle);
+  const auto samples = SensorSamples(ds, production_only);
+  std::vector<TireStates> out;
+  out.reserve(samples.size());
+  for (const auto& s : samples) out.push_back(observer.Update(s));
+  return out;
+}
+
+std::vector<TireSample> TireSamplesFromStates(const Dataset& ds, const std::vector<TireStates>& states, int wheel) {
+  const auto& t = ds.Get("t");
+  const double c = ds.meta.vehicle.cornering_stiffness_n_per_rad(wheel);
+  std::vector<TireSample> out(states.size());
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const TireState& s = states[i].tires[wheel];
+    out[i] = {t[i], s.fy_n, s.fz_n, s.alpha_rad, c};
+  }
   return out;
 }
 

@@ -7,12 +7,19 @@
 
 #include "core/dataset.h"
 #include "core/mu_estimator.h"
+#include "core/observer.h"
 
 namespace mubench {
 
 /// Samples of one wheel from the columns PREFIXfy_W, PREFIXfz_W, PREFIXalpha_W
 /// (prefix "true_" or ""). Throws InputError naming the missing column.
 std::vector<TireSample> TireSamplesFromColumns(const Dataset& ds, const std::string& prefix, int wheel);
+
+/// Runs an observer over every row of a dataset (reset with its vehicle first).
+std::vector<TireStates> RunObserver(Observer& observer, const Dataset& ds, bool production_only = false);
+
+/// Samples of one wheel from an observer's output.
+std::vector<TireSample> TireSamplesFromStates(const Dataset& ds, const std::vector<TireStates>& states, int wheel);
 
 /// The true friction under a wheel per sample: true_mu_W when present, else
 /// the segments' mu (NaN where unknown).

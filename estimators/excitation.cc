@@ -76,9 +76,10 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double mu_hat, double k_ha
   std::vector<double> low;
   for (const auto& [d, i] : demand)
     if (d >= 0.05 * top_demand && d <= 0.3 * top_demand) low.push_back(terms[i].y / terms[i].lin);
-  // Clamped to what a tire's linear range can plausibly be (+/- 25 %): outside
-  // that, the small-slip samples are noise (tiny slip angles) or not linear.
-  const double k_seen = low.size() >= 20 ? std::clamp(median(low), 0.75, 1.25) : k_hat;
+  // Clamped to [0.75, 1.05]: a tire may well be softer than nominal (the
+  // stiffness trap), rarely stiffer, and small-slip ratios from an observer's
+  // slip-angle errors run high; a high k would only fake saturation.
+  const double k_seen = low.size() >= 20 ? std::clamp(median(low), 0.75, 1.05) : k_hat;
   v.stiffness_seen = k_seen;
   std::vector<double> sat(n_top), util(n_top), force(n_top);
   for (std::size_t j = 0; j < n_top; ++j) {

@@ -10,7 +10,8 @@
 //     straight road they are noise.
 //  1. saturation: their median ratio of observed force to the linear tire's
 //     force k C|tan alpha|, where k is the tire's own stiffness seen at small
-//     slip in the same window (|Fy|/Fz at 5-30 % of the top samples'). A tire in its linear
+//     slip in the same window (|Fy|/Fz at 5-30 % of the top samples', clamped
+//     to 0.75-1.05). A tire in its linear
 //     range gives ~1 whatever its stiffness; load transfer moves it by up to
 //     30 % (the inner tire is softer, MF 5.2), so only a tire near its limit
 //     falls below max_linear_ratio (0.58: a Magic Formula tire at about 95 %

@@ -1,0 +1,32 @@
+#pragma once
+// The interface of the observers that turn sensors into per-tire forces, loads
+// and slip angles (DESIGN.md; Doumiati et al. 2009).
+#include <array>
+#include <string>
+
+#include "core/sensor_sample.h"
+#include "core/vehicle_params.h"
+
+namespace mubench {
+
+struct TireState {
+  double fy_n = kNaN, fz_n = kNaN, alpha_rad = kNaN;
+  double var_fy = kNaN, var_fz = kNaN, var_alpha = kNaN;  ///< variances (N^2, N^2, rad^2)
+};
+
+struct TireStates {
+  std::array<TireState, kNumWheels> tires;
+  double vx = kNaN, beta = kNaN;          ///< m/s, rad (sideslip at the cg)
+  double var_vx = kNaN, var_beta = kNaN;
+  bool ok = true;                          ///< false: numerical trouble this step (see message)
+  std::string message;
+};
+
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  virtual void Reset(const VehicleParams& vehicle) = 0;
+  virtual TireStates Update(const SensorSample& s) = 0;
+};
+
+}  // namespace mubench

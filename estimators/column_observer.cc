@@ -1,0 +1,18 @@
+#include "estimators/column_observer.h"
+
+namespace mubench {
+
+TireStates ColumnObserver::Update(const SensorSample& s) {
+  TireStates out;
+  for (int w = 0; w < kNumWheels; ++w) {
+    TireState& t = out.tires[w];
+    t.fy_n = truth_ ? s.true_fy[w] : s.fy[w];
+    t.fz_n = truth_ ? s.true_fz[w] : s.fz[w];
+    t.alpha_rad = truth_ ? s.true_alpha[w] : s.alpha[w];
+    t.var_fy = t.var_fz = t.var_alpha = 0.0;
+  }
+  out.vx = s.vx;
+  return out;
+}
+
+}  // namespace mubench

@@ -1,0 +1,46 @@
+#include "estimators/ekf.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Dense>
+
+namespace mubench {
+
+bool EkfObserver::Predict(const FilterInputs& u, std::string*) {
+  const FMat F = model_->F(x_, u);
+  x_ = model_->f(x_, u);
+  p_ = F * p_ * F.transpose() + ProcessNoise(u.dt);
+  return true;
+}
+
+bool EkfObserver::Correct(const MVec& z, const std::array<bool, fx::kM>& mask, const FilterInputs& u, std::string* message) {
+  const MVec zh = model_->h(x_, u);
+  const HMat Hf = model_->H(x_, u);
+  const MVec rv = MeasurementVariance();
+  // Keep only the measurements this sample has.
+  int m = 0;
+  Eigen::Matrix<double, fx::kM, fx::kN> H;
+  Eigen::Matrix<double, fx::kM, 1> y, r;
+  for (int i = 0; i < fx::kM; ++i)
+    if (mask[i]) {
+      H.row(m) = Hf.row(i);
+      y(m) = z(i) - zh(i);
+      r(m) = rv(i);
+      ++m;
+    }
+  if (m == 0) return true;
+  const Eigen::MatrixXd Hm = H.topRows(m);
+  const Eigen::MatrixXd R = r.head(m).asDiagonal();
+  const Eigen::MatrixXd S = Hm * p_ * Hm.transpose() + R;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
+    *message = "innovation covariance not positive definite";
+    return false;
+  }
+  const Eigen::MatrixXd K = ldlt.solve(Hm * p_).transpose();  // P H' S^-1 (S symmetric)
+  x_ += K * y.head(m);
+  const FMat I_KH = FMat::Identity() - K * Hm;
+  p_ = I_KH * p_ * I_KH.transpose() + K * R * K.transpose();  // Joseph form
+  return true;
+}
+
+}  // namespace mubench
