@@ -94,7 +94,10 @@ TireStates FilterObserver::Update(const SensorSample& s) {
   const MVec z(s.yaw_rate, le.ay_cg, s.vx);
   const std::array<bool, fx::kM> mask = {std::isfinite(s.yaw_rate), std::isfinite(s.ay), std::isfinite(s.vx)};
   if (ok) ok = Correct(z, mask, u, &msg);
-  if (!ok || !x_.allFinite() || !p_.allFinite()) {
+  // A state no car reaches is a diverged filter, as is a non-finite one.
+  const bool plausible = std::abs(x_(fx::kVx)) < 150.0 && std::abs(x_(fx::kVy)) < 50.0 && std::abs(x_(fx::kR)) < 10.0;
+  if (ok && !plausible) msg = "implausible state (filter diverged)";
+  if (!ok || !plausible || !x_.allFinite() || !p_.allFinite()) {
     // Numerical trouble: a status, then a fresh start from the measurements.
     out.ok = false;
     out.message = msg.empty() ? "non-finite state" : msg;

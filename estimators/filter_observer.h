@@ -13,14 +13,14 @@
 namespace mubench {
 
 struct KalmanOptions {
-  double q_vx = 0.25;        ///< process noise density of vx ((m/s^2)^2 s)
-  double q_vy = 0.25;        ///< of vy ((m/s^2)^2 s)
-  double q_r = 0.04;         ///< of the yaw rate ((rad/s^2)^2 s)
-  double q_force = 1e8;      ///< of each axle force random walk (N^2/s)
+  double q_vx = 0.05;        ///< process noise density of vx ((m/s^2)^2 s)
+  double q_vy = 0.05;        ///< of vy ((m/s^2)^2 s)
+  double q_r = 0.01;         ///< of the yaw rate ((rad/s^2)^2 s)
+  double q_force = 3e7;      ///< of each axle force random walk (N^2/s)
   double q_mu = 0.01;        ///< of each axle mu random walk (1/s), mu mode
-  double r_yaw = 2.5e-5;     ///< yaw-rate measurement variance ((rad/s)^2)
-  double r_ay = 0.01;        ///< lateral-acceleration measurement variance ((m/s^2)^2)
-  double r_vx = 0.01;        ///< speed measurement variance ((m/s)^2)
+  double r_yaw = 1.5e-5;     ///< yaw-rate measurement variance ((rad/s)^2)
+  double r_ay = 0.0025;        ///< lateral-acceleration measurement variance ((m/s^2)^2)
+  double r_vx = 0.0025;        ///< speed measurement variance ((m/s)^2)
   double p0_force = 1e6;     ///< initial variance of the axle forces (N^2)
   double p0_mu = 0.25;       ///< initial variance of mu (mu mode)
   double mu_init = 0.5;      ///< initial mu (mu mode)
