@@ -48,7 +48,12 @@ Action AddEstimate(CLI::App& app) {
       options[k] = v;
     }
     // Validate the estimator and its options before reading the data.
-    (void)CreateEstimator(a->estimator, options);
+    const EstimatorInfo* info = FindEstimator(a->estimator);
+    const bool vehicle = info && !info->create;
+    if (vehicle)
+      (void)CreateVehicleEstimator(a->estimator, options);
+    else
+      (void)CreateEstimator(a->estimator, options);
     std::unique_ptr<Observer> observer;
     try {
       observer = CreateObserver(a->forces);
@@ -67,6 +72,23 @@ Action AddEstimate(CLI::App& app) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(fmt::format("{}: cannot write file", tmp));
     out << "t,wheel,mu,status,mu_lower,true_mu,iterations,final_cost,mean_force_error_n,samples_used,samples_skipped,fresh\n";
+    auto write = [&](double t, int w, const MuEstimate& e, double tm) {
+      out << Num(t) << ',' << kWheelNames[w] << ',' << Num(e.mu) << ',' << ToString(e.status) << ',' << Num(e.mu_lower) << ','
+          << (std::isnan(tm) ? "" : Num(tm)) << ',' << e.iterations << ',' << Num(e.final_cost) << ','
+          << Num(e.mean_force_error_n) << ',' << e.samples_used << ',' << e.samples_skipped << ',' << (e.fresh ? 1 : 0) << '\n';
+    };
+    if (vehicle) {
+      // Joint state-and-friction filters read the sensors; --forces does not apply.
+      auto est = CreateVehicleEstimator(a->estimator, options);
+      est->Reset(ds.meta.vehicle);
+      std::vector<std::vector<double>> truth;
+      for (int w : wheels) truth.push_back(TrueMu(ds, w));
+      const auto sensors = SensorSamples(ds);
+      for (std::size_t i = 0; i < sensors.size(); ++i) {
+        const auto all = est->Update(sensors[i]);
+        for (std::size_t k = 0; k < wheels.size(); ++k) write(sensors[i].t, wheels[k], all[wheels[k]], truth[k][i]);
+      }
+    } else {
     // Every force source is an observer: one code path for truth, hubs and filters.
     if (a->forces == "truth" || a->forces == "measured")
       (void)TireSamplesFromColumns(ds, a->forces == "truth" ? "true_" : "", wheels.front());  // names a missing column
@@ -81,12 +103,9 @@ Action AddEstimate(CLI::App& app) {
     }
     for (std::size_t i = 0; i < ds.rows(); ++i) {
       for (std::size_t k = 0; k < wheels.size(); ++k) {
-        const MuEstimate e = est[k]->Update(samples[k][i]);
-        const double tm = truth[k][i];
-        out << Num(samples[k][i].t_s) << ',' << kWheelNames[wheels[k]] << ',' << Num(e.mu) << ',' << ToString(e.status) << ','
-            << Num(e.mu_lower) << ',' << (std::isnan(tm) ? "" : Num(tm)) << ',' << e.iterations << ',' << Num(e.final_cost) << ','
-            << Num(e.mean_force_error_n) << ',' << e.samples_used << ',' << e.samples_skipped << ',' << (e.fresh ? 1 : 0) << '\n';
+        write(samples[k][i].t_s, wheels[k], est[k]->Update(samples[k][i]), truth[k][i]);
       }
+    }
     }
     out.close();
     if (!out) throw InputError(fmt::format("{}: write failed", tmp));

@@ -16,6 +16,21 @@ bool EkfObserver::Correct(const MVec& z, const std::array<bool, fx::kM>& mask, c
   const MVec zh = model_->h(x_, u);
   const HMat Hf = model_->H(x_, u);
   const MVec rv = MeasurementVariance();
+  if (mask[0] && mask[1] && mask[2]) {
+    // Every measurement present (the usual case): fixed sizes, no allocation.
+    const Eigen::Matrix3d R = rv.asDiagonal();
+    const Eigen::Matrix3d S = Hf * p_ * Hf.transpose() + R;
+    Eigen::LDLT<Eigen::Matrix3d> ldlt(S);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
+      *message = "innovation covariance not positive definite";
+      return false;
+    }
+    const Eigen::Matrix<double, fx::kN, fx::kM> K = ldlt.solve(Hf * p_).transpose();
+    x_ += K * (z - zh);
+    const FMat I_KH = FMat::Identity() - K * Hf;
+    p_ = I_KH * p_ * I_KH.transpose() + K * R * K.transpose();  // Joseph form
+    return true;
+  }
   // Keep only the measurements this sample has.
   int m = 0;
   Eigen::Matrix<double, fx::kM, fx::kN> H;

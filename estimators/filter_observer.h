@@ -17,7 +17,7 @@ struct KalmanOptions {
   double q_vy = 0.05;        ///< of vy ((m/s^2)^2 s)
   double q_r = 0.01;         ///< of the yaw rate ((rad/s^2)^2 s)
   double q_force = 3e7;      ///< of each axle force random walk (N^2/s)
-  double q_mu = 0.01;        ///< of each axle mu random walk (1/s), mu mode
+  double q_mu = 0.001;       ///< of each axle mu random walk (1/s), mu mode
   double r_yaw = 1.5e-5;     ///< yaw-rate measurement variance ((rad/s)^2)
   double r_ay = 0.0025;        ///< lateral-acceleration measurement variance ((m/s^2)^2)
   double r_vx = 0.0025;        ///< speed measurement variance ((m/s)^2)

@@ -25,24 +25,40 @@ std::function<nlohmann::ordered_json()> Describe() {
   };
 }
 
+template <bool kUnscented>
+std::unique_ptr<FilterMuEstimator> CreateFilterMu(const OptionMap& options) {
+  const char* name = kUnscented ? "ukf_mu" : "ekf_mu";
+  FilterMuOptions o;
+  OptionBinder b;
+  o.Bind(b);
+  b.Apply(options, name);
+  std::string err;
+  if (!o.IsValid(&err)) throw InputError(fmt::format("{}: {}", name, err));
+  return std::make_unique<FilterMuEstimator>(o, kUnscented);
+}
+
 }  // namespace
 
 const std::vector<EstimatorInfo>& Estimators() {
   static const std::vector<EstimatorInfo> list = {
       {"lm", "the seed's Levenberg-Marquardt on the Dugoff model over a sliding window (Ghandour et al. 2010)", "window",
-       Describe<LmOptions>(), CreateLm},
+       Describe<LmOptions>(), CreateLm, nullptr},
       {"ceres_lm", "the seed's cost through Ceres (autodiff, bounded Levenberg-Marquardt)", "window", Describe<CeresLmOptions>(),
-       CreateCeresLm},
+       CreateCeresLm, nullptr},
       {"nlopt", "the seed's cost through NLopt (gradient-based or derivative-free, by option)", "window", Describe<NloptOptions>(),
-       CreateNlopt},
+       CreateNlopt, nullptr},
       {"exact", "global minimum of the seed's window cost, piecewise quartic in mu, without iterations", "window",
-       Describe<ExactOptions>(), CreateExact},
+       Describe<ExactOptions>(), CreateExact, nullptr},
       {"lm_joint", "two-parameter Levenberg-Marquardt on mu and a cornering-stiffness scale (avoids the stiffness trap)", "window",
-       Describe<LmJointOptions>(), CreateLmJoint},
+       Describe<LmJointOptions>(), CreateLmJoint, nullptr},
       {"gradient_descent", "online normalised gradient descent on the Dugoff force error (Haffner, Kozek, Shi 2008)", "online",
-       Describe<GradientDescentOptions>(), CreateGradientDescent},
+       Describe<GradientDescentOptions>(), CreateGradientDescent, nullptr},
       {"rls", "online recursive least squares on Dugoff's linear-in-parameters form (after Liu, Peng 1996)", "online",
-       Describe<RlsOptions>(), CreateRls},
+       Describe<RlsOptions>(), CreateRls, nullptr},
+      {"ekf_mu", "extended Kalman filter with mu per axle as a state and Dugoff forces (joint estimation, sensors only)",
+       "vehicle", Describe<FilterMuOptions>(), nullptr, CreateFilterMu<false>},
+      {"ukf_mu", "unscented Kalman filter with mu per axle as a state and Dugoff forces (joint estimation, sensors only)",
+       "vehicle", Describe<FilterMuOptions>(), nullptr, CreateFilterMu<true>},
   };
   return list;
 }
@@ -60,7 +76,15 @@ std::unique_ptr<MuEstimator> CreateEstimator(const std::string& name, const Opti
     for (const auto& e : Estimators()) valid += (valid.empty() ? "" : ", ") + e.name;
     throw InputError(fmt::format("unknown estimator '{}'; valid: {}", name, valid));
   }
+  if (!info->create)
+    throw InputError(fmt::format("estimator '{}' reads the vehicle's sensors, not tire samples", name));
   return info->create(options);
+}
+
+std::unique_ptr<FilterMuEstimator> CreateVehicleEstimator(const std::string& name, const OptionMap& options) {
+  const EstimatorInfo* info = FindEstimator(name);
+  if (!info || !info->create_vehicle) throw InputError(fmt::format("'{}' is not a vehicle-level estimator (ekf_mu, ukf_mu)", name));
+  return info->create_vehicle(options);
 }
 
 }  // namespace mubench

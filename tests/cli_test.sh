@@ -70,9 +70,19 @@ if grep -qi 'nan' "$TMP/est2.csv"; then echo "FAIL: NaN in estimate output"; fai
 expect 2 "unknown estimator 'magic'" -- "$MUBENCH" estimate --dataset "$TMP/snow" --estimator magic --out "$TMP/e.csv"
 expect 2 "unknown option 'windw'" -- "$MUBENCH" estimate --dataset "$TMP/snow" --set windw=5 --out "$TMP/e.csv"
 expect 2 "option 'window': expected an integer" -- "$MUBENCH" estimate --dataset "$TMP/snow" --set window=big --out "$TMP/e.csv"
-expect 2 "--forces" -- "$MUBENCH" estimate --dataset "$TMP/snow" --forces guess --out "$TMP/e.csv"
 expect 2 "cannot open file" -- "$MUBENCH" estimate --dataset "$TMP/none" --out "$TMP/e.csv"
 expect 0 '"estimators"' -- "$MUBENCH" list --json
+
+# mubench observe and the filter force sources
+expect 0 "" -- "$MUBENCH" observe --dataset "$TMP/snow" --observer ukf --out "$TMP/obs.csv"
+if head -1 "$TMP/obs.csv" | grep -q '^t,vx,beta,fy_fl,fy_fr,fy_rl,fy_rr,fz_fl,fz_fr,fz_rl,fz_rr,alpha_fl,alpha_fr,alpha_rl,alpha_rr'; then
+  passes=$((passes + 1)); else echo "FAIL: observe header"; head -1 "$TMP/obs.csv"; fails=$((fails + 1)); fi
+expect 0 "" -- "$MUBENCH" observe --dataset "$TMP/snow" --observer ekf --production-sensors --out "$TMP/obs2.csv"
+expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/snow" --estimator exact --forces ekf --out "$TMP/est3.csv"
+expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/snow" --estimator ukf_mu --wheel all --out "$TMP/est4.csv"
+expect 2 "unknown observer 'kalman'" -- "$MUBENCH" observe --dataset "$TMP/snow" --observer kalman --out "$TMP/o.csv"
+expect 2 "unknown option 'q'" -- "$MUBENCH" observe --dataset "$TMP/snow" --observer ekf --set q=1 --out "$TMP/o.csv"
+expect 2 "unknown observer 'guess'" -- "$MUBENCH" estimate --dataset "$TMP/snow" --forces guess --out "$TMP/e.csv"
 
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -202,7 +202,8 @@ TEST_P(Conformance, MagicFormulaTruthNoConfidentWrongNumberInTheLinearRange) {
 
 std::vector<std::string> AllEstimators() {
   std::vector<std::string> names;
-  for (const auto& e : Estimators()) names.push_back(e.name);
+  for (const auto& e : Estimators())
+    if (e.create) names.push_back(e.name);  // vehicle-level ones have their own test
   return names;
 }
 
@@ -212,7 +213,10 @@ INSTANTIATE_TEST_SUITE_P(Registered, Conformance, ::testing::ValuesIn(AllEstimat
 TEST(Registry, EveryEstimatorHasOptionsAndRejectsUnknownOnes) {
   for (const auto& e : Estimators()) {
     EXPECT_FALSE(e.options().empty()) << e.name;
-    EXPECT_THROW(CreateEstimator(e.name, {{"no_such_option", "1"}}), InputError) << e.name;
+    if (e.create)
+      EXPECT_THROW(CreateEstimator(e.name, {{"no_such_option", "1"}}), InputError) << e.name;
+    else
+      EXPECT_THROW(CreateVehicleEstimator(e.name, {{"no_such_option", "1"}}), InputError) << e.name;
   }
   EXPECT_THROW(CreateEstimator("kalman_magic"), InputError);
   EXPECT_THROW(CreateEstimator("lm", {{"window", "0"}}), InputError);

@@ -1,0 +1,53 @@
+// Observer step times: EKF and UKF (forces mode) and their mu variants, on the
+// seed's chicane (dry, default noise). One iteration is one sensor sample.
+#include <benchmark/benchmark.h>
+
+#include "core/sensor_sample.h"
+#include "datasets/simulator.h"
+#include "estimators/observer_registry.h"
+#include "estimators/registry.h"
+
+namespace mubench {
+namespace {
+
+const Dataset& Data() {
+  static const Dataset ds = Simulate(SimulationConfig{});
+  return ds;
+}
+
+void BM_ObserverStep(benchmark::State& state, const char* name) {
+  auto obs = CreateObserver(name);
+  obs->Reset(Data().meta.vehicle);
+  const auto samples = SensorSamples(Data());
+  std::size_t i = 0;
+  double t = 0;
+  for (auto _ : state) {
+    SensorSample s = samples[i];
+    s.t = (t += 1 / 426.0);
+    benchmark::DoNotOptimize(obs->Update(s).tires[0].fy_n);
+    if (++i == samples.size()) i = 0;
+  }
+}
+BENCHMARK_CAPTURE(BM_ObserverStep, ekf, "ekf");
+BENCHMARK_CAPTURE(BM_ObserverStep, ukf, "ukf");
+
+void BM_JointStep(benchmark::State& state, const char* name) {
+  auto est = CreateVehicleEstimator(name);
+  est->Reset(Data().meta.vehicle);
+  const auto samples = SensorSamples(Data());
+  std::size_t i = 0;
+  double t = 0;
+  for (auto _ : state) {
+    SensorSample s = samples[i];
+    s.t = (t += 1 / 426.0);
+    benchmark::DoNotOptimize(est->Update(s)[0].status);
+    if (++i == samples.size()) i = 0;
+  }
+}
+BENCHMARK_CAPTURE(BM_JointStep, ekf_mu, "ekf_mu");
+BENCHMARK_CAPTURE(BM_JointStep, ukf_mu, "ukf_mu");
+
+}  // namespace
+}  // namespace mubench
+
+BENCHMARK_MAIN();
