@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "core/tire_model.h"
 #include "datasets/road.h"
+#include "estimators/observer_registry.h"
 #include "estimators/registry.h"
 #include "datasets/scenario.h"
 
@@ -31,6 +32,10 @@ Action AddList(CLI::App& app) {
     for (const auto& e : Estimators())
       estimators.push_back({{"name", e.name}, {"kind", e.kind}, {"description", e.description}, {"options", e.options()}});
     out["estimators"] = estimators;
+    Json observers = Json::array();
+    for (const auto& o : Observers())
+      observers.push_back({{"name", o.name}, {"description", o.description}, {"options", o.options()}});
+    out["observers"] = observers;
     out["scenarios"] = scenarios;
     out["roads"] = roads;
     out["tire_models"] = tires;
@@ -39,6 +44,7 @@ Action AddList(CLI::App& app) {
       return 0;
     }
     for (const auto& e : Estimators()) std::cout << fmt::format("estimator  {:<20} {} ({})\n", e.name, e.description, e.kind);
+    for (const auto& o : Observers()) std::cout << fmt::format("observer   {:<20} {}\n", o.name, o.description);
     for (const auto& s : BuiltinScenarios()) std::cout << fmt::format("scenario   {:<20} {}\n", s.name, s.description);
     for (const auto& r : NamedRoadStates())
       std::cout << fmt::format("road       {:<20} mu = {} (or give any number)\n", r.name, r.mu);
