@@ -36,11 +36,21 @@ find_package(fmt REQUIRED)
 file(GLOB MUBENCH_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/core/*.cc
   ${CMAKE_SOURCE_DIR}/datasets/*.cc
-  ${CMAKE_SOURCE_DIR}/estimators/*.cc)
+  ${CMAKE_SOURCE_DIR}/estimators/*.cc
+  ${CMAKE_SOURCE_DIR}/benchmarks/harness/*.cc)
 add_library(mubench_lib STATIC ${MUBENCH_SOURCES})
 target_include_directories(mubench_lib PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(mubench_lib PUBLIC
   Eigen3::Eigen Ceres::ceres NLopt::nlopt nlohmann_json::nlohmann_json yaml-cpp fmt::fmt)
+
+# Provenance of results.json.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE MUBENCH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT MUBENCH_GIT_COMMIT)
+  set(MUBENCH_GIT_COMMIT "unknown")
+endif()
+set_source_files_properties(${CMAKE_SOURCE_DIR}/benchmarks/harness/report.cc PROPERTIES COMPILE_DEFINITIONS
+  "MUBENCH_GIT_COMMIT=\"${MUBENCH_GIT_COMMIT}\";MUBENCH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 
 add_executable(mubench cli/main.cc)
 file(GLOB MUBENCH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/cmd_*.cc)

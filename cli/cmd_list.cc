@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "benchmarks/harness/suite.h"
 #include "cli/commands.h"
 #include "core/tire_model.h"
 #include "datasets/road.h"
@@ -36,6 +37,9 @@ Action AddList(CLI::App& app) {
     for (const auto& o : Observers())
       observers.push_back({{"name", o.name}, {"description", o.description}, {"options", o.options()}});
     out["observers"] = observers;
+    Json suites = Json::array();
+    for (const auto& [n, d] : BuiltinSuites()) suites.push_back({{"name", n}, {"description", d}});
+    out["suites"] = suites;
     out["scenarios"] = scenarios;
     out["roads"] = roads;
     out["tire_models"] = tires;
@@ -49,6 +53,7 @@ Action AddList(CLI::App& app) {
     for (const auto& r : NamedRoadStates())
       std::cout << fmt::format("road       {:<20} mu = {} (or give any number)\n", r.name, r.mu);
     for (const auto& [n, d] : TireModelNames()) std::cout << fmt::format("tire       {:<20} {}\n", n, d);
+    for (const auto& [n, d] : BuiltinSuites()) std::cout << fmt::format("suite      {:<20} {}\n", n, d);
     return 0;
   };
 }

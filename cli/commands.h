@@ -17,6 +17,9 @@ Action AddInspect(CLI::App& app);
 Action AddSimulate(CLI::App& app);
 Action AddEstimate(CLI::App& app);
 Action AddObserve(CLI::App& app);
+Action AddRun(CLI::App& app);
+Action AddMerge(CLI::App& app);
+Action AddGate(CLI::App& app);
 
 /// Prints a warning line to stderr.
 void Warn(const std::string& message);

@@ -62,6 +62,9 @@ int main(int argc, char** argv) {
   add("simulate", "Simulate a scenario on one or more roads and write a dataset", cli::AddSimulate);
   add("estimate", "Run one mu_max estimator over a dataset's tire forces", cli::AddEstimate);
   add("observe", "Run an observer over a dataset's sensor columns", cli::AddObserve);
+  add("run", "Run a suite and write results.json, leaderboards and plots", cli::AddRun);
+  add("merge", "Merge the results of shards into one results folder", cli::AddMerge);
+  add("gate", "Compare a run with a baseline; exit 1 on a regression", cli::AddGate);
   if (argc > 1 && argv[1][0] != '-' && !actions_by_name.count(argv[1])) {
     std::string valid;
     for (const auto& [name, sub] : actions_by_name) valid += (valid.empty() ? "" : ", ") + name;

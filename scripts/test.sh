@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Quick start, part 2: build and run every test, in the Release build and in the
-# AddressSanitizer + UndefinedBehaviorSanitizer build.
+# AddressSanitizer + UndefinedBehaviorSanitizer build; then the `quick` suite
+# and the regression gate against the committed baseline.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -9,3 +10,5 @@ for preset in release asan; do
   cmake --build --preset "$preset"
   ctest --preset "$preset"
 done
+build/release/mubench run --suite quick --jobs "$(nproc)" --out build/release/quick >/dev/null
+build/release/mubench gate --baseline results/baseline.json --current build/release/quick/results.json

@@ -1,0 +1,71 @@
+#include "benchmarks/harness/gate.h"
+
+#include <cmath>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "benchmarks/harness/report.h"
+
+namespace mubench {
+
+namespace {
+using J = nlohmann::ordered_json;
+std::string Key(const J& j) {
+  return fmt::format("{} | {} | {} | {}", j.value("estimator", "?"), j.value("force", "?"), j.value("dataset", "?"), j.value("wheel", "?"));
+}
+}  // namespace
+
+GateResult Gate(const J& base, const J& cur, const GateTolerances& tol) {
+  GateResult g;
+  auto mismatch = [&](const std::string& why) {
+    g.exit_code = 2;
+    g.table = why + "\n";
+    return g;
+  };
+  if (base.value("schema", "") != kResultsSchema || cur.value("schema", "") != kResultsSchema)
+    return mismatch(fmt::format("not both {} files", kResultsSchema));
+  if (base["suite"] != cur["suite"])
+    return mismatch(fmt::format("suites differ: baseline '{}', current '{}'", base["suite"].get<std::string>(), cur["suite"].get<std::string>()));
+  std::map<std::string, const J*> b, c;
+  for (const auto& j : base["jobs"]) b[Key(j)] = &j;
+  for (const auto& j : cur["jobs"]) c[Key(j)] = &j;
+  std::string missing;
+  for (const auto& [k, j] : b)
+    if (!c.count(k)) missing += "  missing in current: " + k + "\n";
+  for (const auto& [k, j] : c)
+    if (!b.count(k)) missing += "  missing in baseline: " + k + "\n";
+  if (!missing.empty()) return mismatch("the runs do not have the same jobs:\n" + missing);
+  const double ref_b = base["reference_workload_ns"].get<double>(), ref_c = cur["reference_workload_ns"].get<double>();
+  std::string rows;
+  int regressions = 0, changes = 0;
+  auto row = [&](const std::string& key, const char* metric, const J& vb, const J& vc, bool worse) {
+    const std::string sb = vb.is_null() ? "-" : fmt::format("{:.4g}", vb.get<double>());
+    const std::string sc = vc.is_null() ? "-" : fmt::format("{:.4g}", vc.get<double>());
+    if (!worse && (sb == sc || std::string(metric) == "latency / reference")) return;  // timings vary; show only regressions
+    ++changes;
+    regressions += worse;
+    rows += fmt::format("| {} | {} | {} | {} | {} |\n", key, metric, sb, sc, worse ? "REGRESSION" : "ok");
+  };
+  for (const auto& [k, jb] : b) {
+    const J& x = *jb;
+    const J& y = *c[k];
+    auto num = [](const J& v, double dflt) { return v.is_null() ? dflt : v.get<double>(); };
+    // An estimate that disappears counts as infinitely worse accuracy.
+    row(k, "mae", x["mae"], y["mae"], !x["mae"].is_null() && (y["mae"].is_null() || num(y["mae"], 0) > num(x["mae"], 0) + tol.mae));
+    row(k, "overconfident", x["overconfident"], y["overconfident"], num(y["overconfident"], 0) > num(x["overconfident"], 0) + tol.overconfident);
+    row(k, "availability", x["availability"], y["availability"], num(y["availability"], 0) < num(x["availability"], 0) - tol.availability);
+    row(k, "correct_abstention", x["correct_abstention"], y["correct_abstention"],
+        num(y["correct_abstention"], 1) < num(x["correct_abstention"], 1) - tol.correct_abstention);
+    row(k, "score", x["score"], y["score"], num(y["score"], 0) < num(x["score"], 0) - tol.score);
+    const double lb = num(x["latency_median_ns"], 0) / ref_b, lc = num(y["latency_median_ns"], 0) / ref_c;
+    row(k, "latency / reference", J(lb), J(lc), lc > tol.latency_ratio * lb && lc - lb > 1e-6);
+  }
+  g.table = fmt::format("| job (estimator, forces, dataset, wheel) | metric | baseline | current | verdict |\n|---|---|---|---|---|\n{}", rows);
+  g.table += fmt::format("\n{} jobs compared, {} values changed, {} regressions (reference workload: baseline {:.0f} ns, current {:.0f} ns)\n",
+                         b.size(), changes, regressions, ref_b, ref_c);
+  g.exit_code = regressions ? 1 : 0;
+  return g;
+}
+
+}  // namespace mubench

@@ -1,0 +1,363 @@
+#include "benchmarks/harness/report.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "estimators/dugoff_window.h"
+
+#ifndef MUBENCH_GIT_COMMIT
+#define MUBENCH_GIT_COMMIT "unknown"
+#endif
+#ifndef MUBENCH_BUILD_TYPE
+#define MUBENCH_BUILD_TYPE "unknown"
+#endif
+
+namespace mubench {
+
+namespace {
+
+using J = nlohmann::ordered_json;
+
+std::uint64_t Fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+std::string Fmt(const J& v, const char* spec = "{:.3f}") {
+  if (v.is_null()) return "-";
+  return fmt::format(fmt::runtime(spec), v.get<double>());
+}
+
+// Downsampled series of a job for the plots (at most ~600 points).
+J Series(const JobResult& r) {
+  J s = J::array();
+  const std::size_t stride = std::max<std::size_t>(1, r.samples.size() / 600);
+  for (std::size_t i = 0; i < r.samples.size(); i += stride) {
+    const auto& x = r.samples[i];
+    s.push_back({x.t, x.mu ? J(*x.mu) : J(nullptr), x.mu_lower ? J(*x.mu_lower) : J(nullptr),
+                 std::isnan(x.true_mu) ? J(nullptr) : J(x.true_mu)});
+  }
+  return s;
+}
+
+std::string Key(const J& j) {
+  return fmt::format("{}|{}|{}|{}", j["dataset"].get<std::string>(), j["force"].get<std::string>(),
+                     j["estimator"].get<std::string>(), j["wheel"].get<std::string>());
+}
+
+void WriteText(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+  if (!out) throw InputError(fmt::format("{}: write failed", p.string()));
+}
+
+std::string Svg(const J& results, const std::string& dataset, const std::string& force, const std::string& wheel) {
+  // mu estimate vs time for every estimator of this dataset x force x wheel, with the truth.
+  const double W = 900, H = 420, L = 60, R = 180, T = 30, B = 50;
+  double tmax = 1, mumax = 1.0;
+  std::vector<const J*> jobs;
+  for (const auto& j : results["jobs"])
+    if (j["dataset"] == dataset && (j["force"] == force || j["force"] == "sensors") && j["wheel"] == wheel) jobs.push_back(&j);
+  for (const auto* j : jobs)
+    for (const auto& p : (*j)["series"]) tmax = std::max(tmax, p[0].get<double>());
+  auto X = [&](double t) { return L + (W - L - R) * t / tmax; };
+  auto Y = [&](double mu) { return T + (H - T - B) * (1 - std::min(mu, mumax) / mumax); };
+  std::string s = fmt::format("<svg xmlns='http://www.w3.org/2000/svg' width='{}' height='{}' font-family='sans-serif' font-size='12'>\n", W, H);
+  s += fmt::format("<text x='{}' y='18'>{} - forces {} - wheel {}: mu estimate vs time</text>\n", L, dataset, force, wheel);
+  s += fmt::format("<rect x='{}' y='{}' width='{}' height='{}' fill='none' stroke='#888'/>\n", L, T, W - L - R, H - T - B);
+  for (double mu = 0; mu <= mumax + 1e-9; mu += 0.2)
+    s += fmt::format("<text x='{}' y='{}' text-anchor='end'>{:.1f}</text><line x1='{}' x2='{}' y1='{}' y2='{}' stroke='#eee'/>\n", L - 5,
+                     Y(mu) + 4, mu, L, W - R, Y(mu), Y(mu));
+  for (int k = 0; k <= 5; ++k)
+    s += fmt::format("<text x='{}' y='{}' text-anchor='middle'>{:.0f} s</text>\n", X(tmax * k / 5), H - B + 18, tmax * k / 5);
+  static const char* colors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf", "#393b79"};
+  // Truth (from the first job).
+  if (!jobs.empty()) {
+    std::string d;
+    for (const auto& p : (*jobs[0])["series"])
+      if (!p[3].is_null()) d += fmt::format("{}{:.1f},{:.1f} ", d.empty() ? "M" : "L", X(p[0].get<double>()), Y(p[3].get<double>()));
+    s += fmt::format("<path d='{}' fill='none' stroke='black' stroke-width='2'/>\n", d);
+    s += fmt::format("<text x='{}' y='{}'>truth</text>\n", W - R + 10, T + 10);
+  }
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    const char* c = colors[k % 11];
+    std::string d;
+    bool pen = false;
+    for (const auto& p : (*jobs[k])["series"]) {
+      if (p[1].is_null()) {
+        pen = false;
+        continue;
+      }
+      d += fmt::format("{}{:.1f},{:.1f} ", pen ? "L" : "M", X(p[0].get<double>()), Y(p[1].get<double>()));
+      pen = true;
+    }
+    s += fmt::format("<path d='{}' fill='none' stroke='{}' stroke-width='1.3'/>\n", d, c);
+    s += fmt::format("<text x='{}' y='{}' fill='{}'>{}</text>\n", W - R + 10, T + 26 + 15 * k, c, (*jobs[k])["estimator"].get<std::string>());
+  }
+  s += "</svg>\n";
+  return s;
+}
+
+std::string ErrorBars(const J& results) {
+  // Mean absolute error per road state, per estimator (forces pooled).
+  std::map<std::string, std::map<std::string, std::pair<double, int>>> acc;  // estimator -> road -> (sum, n)
+  std::set<std::string> roads;
+  for (const auto& j : results["jobs"])
+    for (const auto& s : j["segments"]) {
+      if (s["abs_error"].is_null()) continue;
+      auto& a = acc[j["estimator"].get<std::string>()][s["road"].get<std::string>()];
+      a.first += s["abs_error"].get<double>();
+      ++a.second;
+      roads.insert(s["road"].get<std::string>());
+    }
+  const double W = 900, H = 380, L = 60, T = 30, B = 60;
+  std::string s = fmt::format("<svg xmlns='http://www.w3.org/2000/svg' width='{}' height='{}' font-family='sans-serif' font-size='12'>\n", W, H);
+  s += fmt::format("<text x='{}' y='18'>mean |error| of the estimate (second half of each segment) per road state, when estimated</text>\n", L);
+  const double ymax = 0.5;
+  auto Y = [&](double e) { return T + (H - T - B) * (1 - std::min(e, ymax) / ymax); };
+  for (double e = 0; e <= ymax + 1e-9; e += 0.1)
+    s += fmt::format("<text x='{}' y='{}' text-anchor='end'>{:.1f}</text><line x1='{}' x2='{}' y1='{}' y2='{}' stroke='#eee'/>\n", L - 5, Y(e) + 4, e, L, W - 10, Y(e), Y(e));
+  const double group = (W - L - 10) / std::max<std::size_t>(1, roads.size());
+  const double bar = group / (acc.size() + 1);
+  static const char* colors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf", "#393b79"};
+  int r = 0;
+  for (const auto& road : roads) {
+    int k = 0;
+    for (const auto& [est, m] : acc) {
+      auto it = m.find(road);
+      if (it != m.end()) {
+        const double e = it->second.first / it->second.second;
+        const double x = L + r * group + k * bar;
+        s += fmt::format("<rect x='{:.1f}' y='{:.1f}' width='{:.1f}' height='{:.1f}' fill='{}'><title>{} {}: {:.3f}</title></rect>\n", x,
+                         Y(e), bar * 0.9, Y(0) - Y(e), colors[k % 11], est, road, e);
+      }
+      ++k;
+    }
+    s += fmt::format("<text x='{:.1f}' y='{}' text-anchor='middle'>{}</text>\n", L + r * group + group / 2, H - B + 18, road);
+    ++r;
+  }
+  int k = 0;
+  for (const auto& [est, m] : acc)
+    s += fmt::format("<text x='{:.1f}' y='{}' fill='{}'>{}</text>\n", L + 90.0 * (k % 9), H - 20 + 14 * (k / 9), colors[k % 11], est), ++k;
+  s += "</svg>\n";
+  return s;
+}
+
+}  // namespace
+
+double ReferenceWorkloadNs() {
+  // A fixed piece of the estimators' own work: 200 cost evaluations of a
+  // 2000-sample Dugoff window. The median of 5 repetitions.
+  DugoffWindow w;
+  for (int i = 0; i < 2000; ++i) {
+    const double a = 0.001 + 0.1 * (i % 100) / 100.0;
+    w.Add({0, -1000.0 - i, 4000.0, a, 60000.0});
+  }
+  std::vector<double> times;
+  volatile double sink = 0;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < 200; ++k) sink = sink + w.Cost(0.3 + 1e-4 * k);
+    times.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(times.begin(), times.end());
+  return times[2];
+}
+
+J BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard_index, int shard_count) {
+  J r;
+  r["schema"] = kResultsSchema;
+  r["suite"] = suite.name;
+  r["suite_description"] = suite.description;
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char date[64];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  J seeds = J::array();
+  for (const auto& d : suite.datasets) seeds.push_back({{"dataset", d.label}, {"seed", d.seed}});
+  r["provenance"] = {{"git_commit", MUBENCH_GIT_COMMIT}, {"build_type", MUBENCH_BUILD_TYPE}, {"compiler", __VERSION__},
+                     {"date", date},  {"host", host}, {"suite_hash", fmt::format("{:016x}", Fnv1a(suite.source_text))},
+                     {"seeds", seeds}, {"shard", fmt::format("{}/{}", shard_index, shard_count)}};
+  r["reference_workload_ns"] = ReferenceWorkloadNs();
+  J arr = J::array();
+  for (const auto& job : jobs) {
+    J j = ToJson(Score(job));
+    j["series"] = Series(job);
+    arr.push_back(j);
+  }
+  r["jobs"] = arr;
+  return r;
+}
+
+J MergeResults(const std::vector<J>& shards) {
+  if (shards.empty()) throw InputError("merge: no results given");
+  J out = shards.front();
+  J jobs = J::array();
+  std::set<std::string> keys;
+  double ref = 0;
+  for (const auto& s : shards) {
+    if (s.value("schema", "") != kResultsSchema) throw InputError("merge: a results file of another schema");
+    if (s["suite"] != out["suite"] || s["provenance"]["suite_hash"] != out["provenance"]["suite_hash"])
+      throw InputError("merge: results of different suites");
+    ref = std::max(ref, s["reference_workload_ns"].get<double>());
+    for (const auto& j : s["jobs"]) {
+      if (!keys.insert(Key(j)).second) throw InputError(fmt::format("merge: job {} appears twice", Key(j)));
+      jobs.push_back(j);
+    }
+  }
+  out["jobs"] = jobs;
+  out["reference_workload_ns"] = ref;
+  out["provenance"]["shard"] = "merged";
+  return out;
+}
+
+std::string LeaderboardMarkdown(const J& results) {
+  // Overall: mean per estimator x force over datasets and wheels, ranked by score.
+  struct Row {
+    std::string est, force;
+    double score = 0, mae = 0, avail = 0, over = 0, abst = 0, cls = 0, lat = 0;
+    int n = 0, n_mae = 0, n_abst = 0, n_cls = 0;
+  };
+  std::map<std::pair<std::string, std::string>, Row> rows;
+  for (const auto& j : results["jobs"]) {
+    Row& r = rows[{j["estimator"].get<std::string>(), j["force"].get<std::string>()}];
+    r.est = j["estimator"];
+    r.force = j["force"];
+    r.score += j["score"].get<double>();
+    r.avail += j["availability"].get<double>();
+    r.over += j["overconfident"].get<double>();
+    r.lat += j["latency_median_ns"].get<double>();
+    ++r.n;
+    if (!j["mae"].is_null()) r.mae += j["mae"].get<double>(), ++r.n_mae;
+    if (!j["correct_abstention"].is_null()) r.abst += j["correct_abstention"].get<double>(), ++r.n_abst;
+    if (!j["classification"].is_null()) r.cls += j["classification"].get<double>(), ++r.n_cls;
+  }
+  std::vector<Row> v;
+  for (auto& [k, r] : rows) v.push_back(r);
+  std::sort(v.begin(), v.end(), [](const Row& a, const Row& b) {
+    return a.score / a.n != b.score / b.n ? a.score / a.n > b.score / b.n : std::tie(a.est, a.force) < std::tie(b.est, b.force);
+  });
+  std::string md = fmt::format("# Leaderboard: suite `{}`\n\n{}\n\n", results["suite"].get<std::string>(),
+                               results["suite_description"].get<std::string>());
+  md += "| rank | estimator | forces | score | MAE | availability | correct abstentions | overconfident | road class | median latency (ns) |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|\n";
+  int rank = 0;
+  for (const auto& r : v)
+    md += fmt::format("| {} | {} | {} | {:.1f} | {} | {:.2f} | {} | {:.3f} | {} | {:.0f} |\n", ++rank, r.est, r.force, r.score / r.n,
+                      r.n_mae ? fmt::format("{:.3f}", r.mae / r.n_mae) : "-", r.avail / r.n,
+                      r.n_abst ? fmt::format("{:.2f}", r.abst / r.n_abst) : "-", r.over / r.n,
+                      r.n_cls ? fmt::format("{:.2f}", r.cls / r.n_cls) : "-", r.lat / r.n);
+  // Per road state: mean estimate over the segment's second half and its error.
+  md += "\n## Per road state (mean estimate over each segment's second half; `-`: no estimate, the data gave only a bound)\n\n";
+  std::set<std::string> roads;
+  for (const auto& j : results["jobs"])
+    for (const auto& s : j["segments"]) roads.insert(s["road"].get<std::string>());
+  md += "| estimator | forces | dataset | wheel |";
+  for (const auto& r : roads) md += fmt::format(" {} |", r);
+  md += "\n|---|---|---|---|";
+  for (std::size_t i = 0; i < roads.size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& j : results["jobs"]) {
+    md += fmt::format("| {} | {} | {} | {} |", j["estimator"].get<std::string>(), j["force"].get<std::string>(),
+                      j["dataset"].get<std::string>(), j["wheel"].get<std::string>());
+    for (const auto& road : roads) {
+      std::string cell = " |";
+      for (const auto& s : j["segments"])
+        if (s["road"] == road)
+          cell = fmt::format(" {} (true {}, err {}) |", Fmt(s["mean_second_half"]), Fmt(s["true_mu"], "{:.2f}"), Fmt(s["abs_error"]));
+      md += cell;
+    }
+    md += "\n";
+  }
+  if (results["suite"] == "paper") {
+    md += "\n## Next to the seed paper (front-left wheel; seed Table I: estimate, mean force error; Table II: windows 1, 2)\n\n";
+    md += "| road (true mu) | seed Table I | seed Table II | lm on ukf: windows 1, 2 | lm-seed on ukf: windows 1, 2 | mean force error lm on ukf (N) |\n";
+    md += "|---|---|---|---|---|---|\n";
+    const std::vector<std::array<const char*, 4>> seed = {{"dry", "0.9361, 70.7 N", "0.9362, 0.9088", "0.9"},
+                                                          {"wet", "0.9301 (printed), 174.8 N", "0.6354, 0.6350", "0.6"},
+                                                          {"snow", "0.2284, 641.0 N", "0.3686, 0.2282", "0.2"},
+                                                          {"ice", "0.0667, 179.6 N", "0.0987, 0.0794", "0.05"}};
+    // The estimate a window fit produced: held from the window's last sample
+    // (2000 and 4000 samples into each road's run) until the next fit.
+    auto windows = [&](const std::string& est, const std::string& road, bool force_err) -> std::string {
+      for (const auto& j : results["jobs"]) {
+        if (j["estimator"] != est || j["force"] != "ukf" || j["wheel"] != "fl") continue;
+        if (force_err) {
+          for (const auto& seg : j["segments"])
+            if (seg["road"] == road) return Fmt(seg["force_error_n"], "{:.0f}");
+          return "-";
+        }
+        const auto& series = j["series"];
+        double first = -1;
+        for (const auto& p : series)
+          if (!p[3].is_null() && RoadClass(p[3].get<double>()) == road) {
+            first = p[0].get<double>();
+            break;
+          }
+        std::string out;
+        for (int w = 1; w <= 2; ++w) {
+          const double target = first + (2000.0 * w - 1) / 426.0;
+          std::string v = "-";
+          for (const auto& p : series)
+            if (p[0].get<double>() >= target - 1e-9) {
+              v = !p[1].is_null() ? fmt::format("{:.4f}", p[1].get<double>())
+                  : !p[2].is_null() ? fmt::format("bound {:.3f}", p[2].get<double>()) : "-";
+              break;
+            }
+          out += (w == 1 ? "" : ", ") + v;
+        }
+        return out;
+      }
+      return "-";
+    };
+    for (const auto& s : seed)
+      md += fmt::format("| {} ({}) | {} | {} | {} | {} | {} |\n", s[0], s[3], s[1], s[2], windows("lm", s[0], false),
+                        windows("lm-seed", s[0], false), windows("lm", s[0], true));
+  }
+  return md;
+}
+
+void WriteRunFolder(const J& results, const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path target(dir);
+  const fs::path tmp = target.string() + ".tmp-" + std::to_string(getpid());
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp / "plots", ec);
+  if (ec) throw InputError(fmt::format("{}: cannot create folder: {}", tmp.string(), ec.message()));
+  WriteText(tmp / "results.json", results.dump(1) + "\n");
+  WriteText(tmp / "leaderboard.md", LeaderboardMarkdown(results));
+  std::string csv = "dataset,force,estimator,wheel,score,mae,rmse,convergence_time_s,availability,correct_abstention,overconfident,classification,force_error_n,latency_median_ns,latency_p99_ns,latency_max_ns\n";
+  auto c = [](const J& v) { return v.is_null() ? std::string() : fmt::format("{}", v.get<double>()); };
+  for (const auto& j : results["jobs"])
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", j["dataset"].get<std::string>(), j["force"].get<std::string>(),
+                       j["estimator"].get<std::string>(), j["wheel"].get<std::string>(), c(j["score"]), c(j["mae"]), c(j["rmse"]),
+                       c(j["convergence_time_s"]), c(j["availability"]), c(j["correct_abstention"]), c(j["overconfident"]),
+                       c(j["classification"]), c(j["force_error_n"]), c(j["latency_median_ns"]), c(j["latency_p99_ns"]),
+                       c(j["latency_max_ns"]));
+  WriteText(tmp / "leaderboard.csv", csv);
+  std::set<std::tuple<std::string, std::string, std::string>> plots;
+  for (const auto& j : results["jobs"])
+    if (j["force"] != "sensors") plots.insert({j["dataset"].get<std::string>(), j["force"].get<std::string>(), j["wheel"].get<std::string>()});
+  for (const auto& [d, f, w] : plots) WriteText(tmp / "plots" / fmt::format("mu-{}-{}-{}.svg", d, f, w), Svg(results, d, f, w));
+  WriteText(tmp / "plots" / "error-per-road.svg", ErrorBars(results));
+  fs::remove_all(target, ec);
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+  fs::rename(tmp, target, ec);
+  if (ec) throw InputError(fmt::format("{}: cannot rename to {}: {}", tmp.string(), target.string(), ec.message()));
+}
+
+}  // namespace mubench

@@ -1,0 +1,33 @@
+#pragma once
+// Run outputs (docs/metrics.md): results.json (schema-versioned, with
+// provenance), leaderboard.md and .csv (ranked, overall and per road), SVG
+// plots, and for the paper suite a table next to the seed's Tables I and II.
+// Everything is rendered from the results JSON, so shards merge exactly.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "benchmarks/harness/metrics.h"
+#include "benchmarks/harness/runner.h"
+#include "benchmarks/harness/suite.h"
+
+namespace mubench {
+
+inline constexpr const char* kResultsSchema = "mubench.results/1";
+
+/// results.json content for a run (or one shard of it).
+nlohmann::ordered_json BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard_index, int shard_count);
+/// Combines shard results into one (jobs in suite order); InputError when they do not fit.
+nlohmann::ordered_json MergeResults(const std::vector<nlohmann::ordered_json>& shards);
+/// The leaderboard as markdown (what `mubench run` prints).
+std::string LeaderboardMarkdown(const nlohmann::ordered_json& results);
+/// Writes results.json, leaderboard.md, leaderboard.csv and plots/ into `dir`
+/// (through a temporary folder renamed at the end: no half-written results).
+void WriteRunFolder(const nlohmann::ordered_json& results, const std::string& dir);
+
+/// Time of the reference workload (ns), measured in the same run as the
+/// estimators so the gate can compare latencies as ratios across machines.
+double ReferenceWorkloadNs();
+
+}  // namespace mubench

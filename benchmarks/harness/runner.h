@@ -1,0 +1,41 @@
+#pragma once
+// Runs a suite: every dataset x force source x estimator x wheel is a job;
+// jobs run on `jobs` threads and each job's result depends only on its inputs,
+// so a parallel run equals a serial one (latencies aside, which are timings).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "benchmarks/harness/suite.h"
+#include "core/dataset.h"
+#include "core/mu_estimator.h"
+
+namespace mubench {
+
+struct SampleRecord {
+  double t;
+  std::optional<double> mu, mu_lower;
+  MuStatus status;
+  double true_mu;       ///< NaN where unknown
+  double utilisation;   ///< true combined utilisation, peak over the last 2000 samples (NaN unknown)
+  bool fresh;
+  std::optional<double> force_error_n;
+};
+
+struct JobResult {
+  std::string dataset, force, estimator, wheel;
+  std::vector<Segment> segments;
+  std::vector<SampleRecord> samples;
+  std::vector<double> latency_ns;  ///< per update
+};
+
+struct RunOptions {
+  int jobs = 1;
+  int shard_index = 0, shard_count = 1;  ///< run every shard_count-th job from shard_index
+  bool progress = false;                 ///< progress bar on stderr
+};
+
+std::vector<JobResult> RunSuite(const Suite& suite, const RunOptions& options);
+
+}  // namespace mubench

@@ -1,0 +1,45 @@
+#pragma once
+// Suites: datasets x force sources x estimators x wheels (YAML). Built-in:
+// `paper` (the seed's protocol), `quick` (the CI subset), `full` (every
+// scenario x road x noise x seeds, concatenated and continuous).
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/options.h"
+
+namespace mubench {
+
+struct SuiteDataset {
+  std::string label;                       ///< unique name in the suite
+  std::string file;                        ///< a dataset stem, or empty to simulate
+  std::string scenario = "chicane";
+  std::map<std::string, double> params;    ///< scenario parameters
+  std::vector<std::string> roads = {"dry"};
+  std::string mode = "concat";             ///< single, concat, continuous
+  std::uint64_t seed = 1;
+  bool noise = true;
+};
+
+struct SuiteEstimator {
+  std::string label;  ///< name shown in the leaderboard (name, or name[options])
+  std::string name;
+  OptionMap options;
+};
+
+struct Suite {
+  std::string name, description;
+  std::vector<SuiteDataset> datasets;
+  std::vector<std::string> forces = {"truth"};
+  std::vector<SuiteEstimator> estimators;
+  std::vector<std::string> wheels = {"fl"};
+  std::string source_text;  ///< the YAML it came from (hashed into the provenance)
+};
+
+/// A built-in suite by name, or a YAML file. Errors name the file, line and column.
+Suite LoadSuite(const std::string& name_or_file);
+/// Names and descriptions of the built-in suites.
+std::vector<std::pair<std::string, std::string>> BuiltinSuites();
+
+}  // namespace mubench

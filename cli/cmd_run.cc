@@ -1,0 +1,116 @@
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "benchmarks/harness/gate.h"
+#include "benchmarks/harness/report.h"
+#include "benchmarks/harness/runner.h"
+#include "benchmarks/harness/suite.h"
+#include "cli/commands.h"
+#include "core/error.h"
+
+namespace mubench::cli {
+
+namespace {
+
+nlohmann::ordered_json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open file", path));
+  try {
+    return nlohmann::ordered_json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: invalid JSON: {}", path, e.what()));
+  }
+}
+
+}  // namespace
+
+Action AddRun(CLI::App& app) {
+  struct Args {
+    std::string suite, out, shard;
+    int jobs = 2;
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("--suite", a->suite, "paper, quick, full or a suite FILE.yaml")->required();
+  app.add_option("--jobs", a->jobs, "Worker threads")->capture_default_str();
+  app.add_option("--out", a->out, "Results folder (default results/SUITE)");
+  app.add_option("--shard", a->shard, "I/N: run every N-th job starting at I (merge the shards with mubench merge)");
+  return [a] {
+    const Suite suite = LoadSuite(a->suite);
+    RunOptions ro;
+    ro.jobs = a->jobs;
+    ro.progress = isatty(2);
+    if (!a->shard.empty()) {
+      const auto slash = a->shard.find('/');
+      if (slash == std::string::npos) throw InputError(fmt::format("--shard: expected I/N, found '{}'", a->shard));
+      ro.shard_index = static_cast<int>(ParseNumber(a->shard.substr(0, slash), "--shard"));
+      ro.shard_count = static_cast<int>(ParseNumber(a->shard.substr(slash + 1), "--shard"));
+    }
+    const auto jobs = RunSuite(suite, ro);
+    const auto results = BuildResults(suite, jobs, ro.shard_index, ro.shard_count);
+    const std::string out = a->out.empty() ? "results/" + suite.name : a->out;
+    WriteRunFolder(results, out);
+    std::cout << LeaderboardMarkdown(results);
+    std::cerr << fmt::format("wrote {}/results.json, leaderboard.md, leaderboard.csv and plots/ ({} jobs)\n", out, jobs.size());
+    return 0;
+  };
+}
+
+Action AddMerge(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> inputs;
+    std::string out;
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("inputs", a->inputs, "Shard results folders or results.json files")->required();
+  app.add_option("--out", a->out, "Merged results folder")->required();
+  return [a] {
+    std::vector<nlohmann::ordered_json> shards;
+    for (const auto& in : a->inputs) {
+      const bool file = in.size() > 5 && in.ends_with(".json");
+      shards.push_back(ReadJson(file ? in : in + "/results.json"));
+    }
+    const auto merged = MergeResults(shards);
+    WriteRunFolder(merged, a->out);
+    std::cout << LeaderboardMarkdown(merged);
+    return 0;
+  };
+}
+
+Action AddGate(CLI::App& app) {
+  struct Args {
+    std::string baseline, current;
+    bool update = false;
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("--baseline", a->baseline, "Baseline results.json")->required();
+  app.add_option("--current", a->current, "Current results.json")->required();
+  app.add_flag("--update-baseline", a->update, "Write the current results as the new baseline (deliberately) and exit 0");
+  return [a] {
+    const auto current = ReadJson(a->current);
+    if (a->update) {
+      std::ofstream out(a->baseline + ".tmp");
+      out << current.dump(1) << "\n";
+      out.close();
+      if (!out || std::rename((a->baseline + ".tmp").c_str(), a->baseline.c_str()) != 0)
+        throw InputError(fmt::format("{}: cannot write", a->baseline));
+      std::cerr << fmt::format("baseline {} updated from {}\n", a->baseline, a->current);
+      return 0;
+    }
+    const auto baseline = ReadJson(a->baseline);
+    const GateResult g = Gate(baseline, current);
+    if (g.exit_code == 2) {
+      std::cerr << "mubench: error: gate: " << g.table;
+      return 2;
+    }
+    std::cout << g.table;
+    std::cout << (g.exit_code == 0 ? "gate: pass\n" : "gate: FAIL\n");
+    return g.exit_code;
+  };
+}
+
+}  // namespace mubench::cli

@@ -1,0 +1,157 @@
+// The harness: suites, parallel runs equal to serial ones, shards that merge
+// into the single-machine result, and the gate (passes on an identical run,
+// fails on injected accuracy and latency regressions and on missing jobs).
+#include <gtest/gtest.h>
+
+#include "benchmarks/harness/gate.h"
+#include "benchmarks/harness/report.h"
+#include "benchmarks/harness/runner.h"
+#include "benchmarks/harness/suite.h"
+#include "core/error.h"
+#include "tests/test_util.h"
+
+namespace mubench {
+namespace {
+
+using J = nlohmann::ordered_json;
+
+const char* kTiny = R"(name: tiny
+description: a small suite for the harness tests
+datasets:
+  - {label: two-roads, scenario: chicane, roads: [wet, snow], mode: concat, seed: 3, params: {duration_s: 5}}
+  - {label: circle, scenario: circle, roads: [snow], mode: single, seed: 4, params: {duration_s: 10}}
+forces: [truth, measured]
+wheels: [fl, rl]
+estimators:
+  - {name: lm}
+  - {name: rls}
+  - {name: lm, label: lm-w1000, options: {window: "1000", step: "500"}}
+)";
+
+Suite Tiny() {
+  testing::TempDir dir;
+  testing::WriteText(dir / "tiny.yaml", kTiny);
+  return LoadSuite(dir / "tiny.yaml");
+}
+
+// Everything but timings and provenance.
+J Accuracy(J r) {
+  r.erase("provenance");
+  r.erase("reference_workload_ns");
+  for (auto& j : r["jobs"]) {
+    j.erase("latency_median_ns");
+    j.erase("latency_p99_ns");
+    j.erase("latency_max_ns");
+  }
+  return r;
+}
+
+const J& TinyResults() {
+  static const J r = [] {
+    const Suite s = Tiny();
+    return BuildResults(s, RunSuite(s, {.jobs = 1}), 0, 1);
+  }();
+  return r;
+}
+
+TEST(Harness, BuiltinSuitesLoad) {
+  for (const char* name : {"paper", "quick", "full"}) {
+    const Suite s = LoadSuite(name);
+    EXPECT_EQ(s.name, name);
+    EXPECT_FALSE(s.datasets.empty());
+    EXPECT_FALSE(s.estimators.empty());
+  }
+  EXPECT_GT(LoadSuite("full").datasets.size(), 50u);
+  EXPECT_THROW(LoadSuite("nonesuch.yaml"), InputError);
+  testing::TempDir dir;
+  testing::WriteText(dir / "bad.yaml", "name: x\ndatasets: [{scenario: chicane}]\nestimators: [{name: lm, options: {windw: 3}}]\n");
+  try {
+    LoadSuite(dir / "bad.yaml");
+    ADD_FAILURE() << "accepted a bad option";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("windw"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(":3:"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Harness, ParallelRunEqualsSerialRun) {
+  const Suite s = Tiny();
+  const J parallel = BuildResults(s, RunSuite(s, {.jobs = 2}), 0, 1);
+  EXPECT_EQ(Accuracy(parallel).dump(), Accuracy(TinyResults()).dump());
+  EXPECT_EQ(TinyResults()["jobs"].size(), 2u * 2 * 2 * 3);
+}
+
+TEST(Harness, ShardsMergeIntoTheSingleRun) {
+  const Suite s = Tiny();
+  std::vector<J> shards;
+  for (int i = 0; i < 3; ++i) shards.push_back(BuildResults(s, RunSuite(s, {.jobs = 1, .shard_index = i, .shard_count = 3}), i, 3));
+  J merged = MergeResults(shards);
+  // Merged jobs come shard by shard; order them as the single run does.
+  std::map<std::string, J> by_key;
+  for (const auto& j : merged["jobs"]) by_key[j["dataset"].get<std::string>() + j["force"].get<std::string>() + j["estimator"].get<std::string>() + j["wheel"].get<std::string>()] = j;
+  J single = Accuracy(TinyResults());
+  J m = Accuracy(merged);
+  ASSERT_EQ(m["jobs"].size(), single["jobs"].size());
+  for (const auto& j : single["jobs"]) {
+    J k = Accuracy(J{{"jobs", J::array({by_key.at(j["dataset"].get<std::string>() + j["force"].get<std::string>() + j["estimator"].get<std::string>() + j["wheel"].get<std::string>())})}})["jobs"][0];
+    EXPECT_EQ(k.dump(), j.dump());
+  }
+  EXPECT_THROW(MergeResults({shards[0], shards[0]}), InputError);  // a job twice
+}
+
+TEST(Harness, GatePassesOnAnIdenticalRun) {
+  const GateResult g = Gate(TinyResults(), TinyResults());
+  EXPECT_EQ(g.exit_code, 0) << g.table;
+}
+
+TEST(Harness, GateFailsOnAnAccuracyRegression) {
+  J worse = TinyResults();
+  for (auto& j : worse["jobs"])
+    if (j["estimator"] == "rls" && !j["mae"].is_null()) {
+      j["mae"] = j["mae"].get<double>() + 0.05;
+      break;
+    }
+  const GateResult g = Gate(TinyResults(), worse);
+  EXPECT_EQ(g.exit_code, 1);
+  EXPECT_NE(g.table.find("REGRESSION"), std::string::npos);
+  J less_honest = TinyResults();
+  less_honest["jobs"][0]["overconfident"] = less_honest["jobs"][0]["overconfident"].get<double>() + 0.2;
+  EXPECT_EQ(Gate(TinyResults(), less_honest).exit_code, 1);
+}
+
+TEST(Harness, GateFailsOnALargeSlowdownButNotOnASlowerMachine) {
+  J slow = TinyResults();
+  slow["jobs"][1]["latency_median_ns"] = slow["jobs"][1]["latency_median_ns"].get<double>() * 10 + 100;
+  EXPECT_EQ(Gate(TinyResults(), slow).exit_code, 1);
+  // Everything 5x slower, the reference workload too: a slower machine, not a regression.
+  J machine = TinyResults();
+  machine["reference_workload_ns"] = machine["reference_workload_ns"].get<double>() * 5;
+  for (auto& j : machine["jobs"]) j["latency_median_ns"] = j["latency_median_ns"].get<double>() * 5;
+  EXPECT_EQ(Gate(TinyResults(), machine).exit_code, 0);
+}
+
+TEST(Harness, GateFailsClosedOnMissingEntries) {
+  J missing = TinyResults();
+  J jobs = J::array();
+  for (const auto& j : missing["jobs"])
+    if (j["estimator"] != "rls") jobs.push_back(j);
+  missing["jobs"] = jobs;
+  EXPECT_EQ(Gate(missing, TinyResults()).exit_code, 2);  // baseline lacks an estimator
+  EXPECT_EQ(Gate(TinyResults(), missing).exit_code, 2);
+  J other = TinyResults();
+  other["suite"] = "quick";
+  EXPECT_EQ(Gate(TinyResults(), other).exit_code, 2);
+}
+
+TEST(Harness, RunFolderHasEveryOutput) {
+  testing::TempDir dir;
+  WriteRunFolder(TinyResults(), dir / "run");
+  for (const char* f : {"results.json", "leaderboard.md", "leaderboard.csv", "plots/error-per-road.svg", "plots/mu-two-roads-truth-fl.svg"})
+    EXPECT_TRUE(std::filesystem::exists(dir / (std::string("run/") + f))) << f;
+  const std::string md = testing::ReadText(dir / "run/leaderboard.md");
+  EXPECT_NE(md.find("| rank | estimator"), std::string::npos);
+  EXPECT_EQ(TinyResults()["schema"], kResultsSchema);
+}
+
+}  // namespace
+}  // namespace mubench
