@@ -150,7 +150,7 @@ std::string ErrorBars(const J& results) {
   }
   int k = 0;
   for (const auto& [est, m] : acc)
-    s += fmt::format("<text x='{:.1f}' y='{}' fill='{}'>{}</text>\n", L + 90.0 * (k % 9), H - 20 + 14 * (k / 9), colors[k % 11], est), ++k;
+    s += fmt::format("<text x='{:.1f}' y='{}' fill='{}'>{}</text>\n", L + 120.0 * (k % 7), H - 24 + 14 * (k / 7), colors[k % 11], est), ++k;
   s += "</svg>\n";
   return s;
 }
