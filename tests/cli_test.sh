@@ -84,5 +84,19 @@ expect 2 "unknown observer 'kalman'" -- "$MUBENCH" observe --dataset "$TMP/snow"
 expect 2 "unknown option 'q'" -- "$MUBENCH" observe --dataset "$TMP/snow" --observer ekf --set q=1 --out "$TMP/o.csv"
 expect 2 "unknown observer 'guess'" -- "$MUBENCH" estimate --dataset "$TMP/snow" --forces guess --out "$TMP/e.csv"
 
+# mubench run, merge and gate
+printf 'name: cli\ndatasets:\n  - {label: c, scenario: chicane, roads: [snow], mode: single, params: {duration_s: 5}}\nforces: [truth]\nestimators:\n  - {name: lm}\n  - {name: rls}\n' >"$TMP/suite.yaml"
+expect 0 "| rank | estimator" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --jobs 2 --out "$TMP/run"
+expect 0 "" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 0/2 --out "$TMP/s0"
+expect 0 "" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 1/2 --out "$TMP/s1"
+expect 0 "| rank | estimator" -- "$MUBENCH" merge "$TMP/s0" "$TMP/s1" --out "$TMP/merged"
+expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/merged/results.json"
+expect 2 "do not have the same jobs" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/s0/results.json"
+expect 2 "cannot open file" -- "$MUBENCH" gate --baseline "$TMP/none.json" --current "$TMP/run/results.json"
+printf 'name: bad\ndatasets: [{scenario: chicane}]\nestimators: [{name: magic}]\n' >"$TMP/bad.yaml"
+expect 2 "unknown estimator 'magic'" -- "$MUBENCH" run --suite "$TMP/bad.yaml" --out "$TMP/x"
+expect 2 "--shard" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 3/2 --out "$TMP/x"
+expect 0 "suite      paper" -- "$MUBENCH" list
+
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]
