@@ -32,10 +32,10 @@ GateResult Gate(const J& base, const J& cur, const GateTolerances& tol) {
   for (const auto& j : cur["jobs"]) c[Key(j)] = &j;
   std::string missing;
   for (const auto& [k, j] : b)
-    if (!c.count(k)) missing += "  missing in current: " + k + "\n";
+    if (!c.count(k)) missing += (missing.empty() ? "" : "; ") + std::string("missing in current: ") + k;
   for (const auto& [k, j] : c)
-    if (!b.count(k)) missing += "  missing in baseline: " + k + "\n";
-  if (!missing.empty()) return mismatch("the runs do not have the same jobs:\n" + missing);
+    if (!b.count(k)) missing += (missing.empty() ? "" : "; ") + std::string("missing in baseline: ") + k;
+  if (!missing.empty()) return mismatch("the runs do not have the same jobs: " + missing);
   const double ref_b = base["reference_workload_ns"].get<double>(), ref_c = cur["reference_workload_ns"].get<double>();
   std::string rows;
   int regressions = 0, changes = 0;
