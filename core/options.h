@@ -37,4 +37,21 @@ class OptionBinder {
 
 using OptionMap = std::map<std::string, std::string>;
 
+/// An Options struct (with Bind and IsValid) from named values; errors name `owner`.
+template <class Options>
+Options ParseOptions(const OptionMap& values, const std::string& owner);
+
 }  // namespace mubench
+
+#include "core/error.h"
+
+template <class Options>
+Options mubench::ParseOptions(const OptionMap& values, const std::string& owner) {
+  Options o;
+  OptionBinder b;
+  o.Bind(b);
+  b.Apply(values, owner);
+  std::string err;
+  if (!o.IsValid(&err)) throw InputError(owner + ": " + err);
+  return o;
+}

@@ -81,12 +81,7 @@ WindowFit CeresLmSolver::Fit(const DugoffWindow& w) {
 }
 
 std::unique_ptr<MuEstimator> CreateCeresLm(const OptionMap& options) {
-  CeresLmOptions o;
-  OptionBinder b;
-  o.Bind(b);
-  b.Apply(options, "ceres_lm");
-  std::string err;
-  if (!o.IsValid(&err)) throw InputError("ceres_lm: " + err);
+  const auto o = ParseOptions<CeresLmOptions>(options, "ceres_lm");
   return std::make_unique<SlidingWindowEstimator>(std::make_unique<CeresLmSolver>(o), o.window, o.excitation);
 }
 

@@ -132,12 +132,7 @@ WindowFit ExactSolver::Fit(const DugoffWindow& w) {
 }
 
 std::unique_ptr<MuEstimator> CreateExact(const OptionMap& options) {
-  ExactOptions o;
-  OptionBinder b;
-  o.Bind(b);
-  b.Apply(options, "exact");
-  std::string err;
-  if (!o.IsValid(&err)) throw InputError("exact: " + err);
+  const auto o = ParseOptions<ExactOptions>(options, "exact");
   return std::make_unique<SlidingWindowEstimator>(std::make_unique<ExactSolver>(o), o.window, o.excitation);
 }
 

@@ -41,13 +41,7 @@ bool GradientDescentEstimator::Step(const DugoffTerm& t, double* error_n) {
 }
 
 std::unique_ptr<MuEstimator> CreateGradientDescent(const OptionMap& options) {
-  GradientDescentOptions o;
-  OptionBinder b;
-  o.Bind(b);
-  b.Apply(options, "gradient_descent");
-  std::string err;
-  if (!o.IsValid(&err)) throw InputError("gradient_descent: " + err);
-  return std::make_unique<GradientDescentEstimator>(o);
+  return std::make_unique<GradientDescentEstimator>(ParseOptions<GradientDescentOptions>(options, "gradient_descent"));
 }
 
 }  // namespace mubench

@@ -86,12 +86,7 @@ WindowFit LmSolver::Fit(const DugoffWindow& w) {
 }
 
 std::unique_ptr<MuEstimator> CreateLm(const OptionMap& options) {
-  LmOptions o;
-  OptionBinder b;
-  o.Bind(b);
-  b.Apply(options, "lm");
-  std::string err;
-  if (!o.IsValid(&err)) throw InputError("lm: " + err);
+  const auto o = ParseOptions<LmOptions>(options, "lm");
   return std::make_unique<SlidingWindowEstimator>(std::make_unique<LmSolver>(o), o.window, o.excitation);
 }
 

@@ -99,12 +99,7 @@ WindowFit LmJointSolver::Fit(const DugoffWindow& w) {
 }
 
 std::unique_ptr<MuEstimator> CreateLmJoint(const OptionMap& options) {
-  LmJointOptions o;
-  OptionBinder b;
-  o.Bind(b);
-  b.Apply(options, "lm_joint");
-  std::string err;
-  if (!o.IsValid(&err)) throw InputError("lm_joint: " + err);
+  const auto o = ParseOptions<LmJointOptions>(options, "lm_joint");
   return std::make_unique<SlidingWindowEstimator>(std::make_unique<LmJointSolver>(o), o.window, o.excitation);
 }
 

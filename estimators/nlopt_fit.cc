@@ -117,12 +117,7 @@ WindowFit NloptSolver::Fit(const DugoffWindow& w) {
 }
 
 std::unique_ptr<MuEstimator> CreateNlopt(const OptionMap& options) {
-  NloptOptions o;
-  OptionBinder b;
-  o.Bind(b);
-  b.Apply(options, "nlopt");
-  std::string err;
-  if (!o.IsValid(&err)) throw InputError("nlopt: " + err);
+  const auto o = ParseOptions<NloptOptions>(options, "nlopt");
   return std::make_unique<SlidingWindowEstimator>(std::make_unique<NloptSolver>(o), o.window, o.excitation);
 }
 

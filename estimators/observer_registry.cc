@@ -21,13 +21,7 @@ nlohmann::ordered_json KalmanDescribe() {
 template <class Filter>
 std::function<std::unique_ptr<Observer>(const OptionMap&)> KalmanFactory(const char* name, bool mu_mode) {
   return [name, mu_mode](const OptionMap& options) -> std::unique_ptr<Observer> {
-    KalmanOptions o;
-    OptionBinder b;
-    o.Bind(b);
-    b.Apply(options, name);
-    std::string err;
-    if (!o.IsValid(&err)) throw InputError(fmt::format("{}: {}", name, err));
-    return std::make_unique<Filter>(o, mu_mode);
+    return std::make_unique<Filter>(ParseOptions<KalmanOptions>(options, name), mu_mode);
   };
 }
 

@@ -27,14 +27,7 @@ std::function<nlohmann::ordered_json()> Describe() {
 
 template <bool kUnscented>
 std::unique_ptr<FilterMuEstimator> CreateFilterMu(const OptionMap& options) {
-  const char* name = kUnscented ? "ukf_mu" : "ekf_mu";
-  FilterMuOptions o;
-  OptionBinder b;
-  o.Bind(b);
-  b.Apply(options, name);
-  std::string err;
-  if (!o.IsValid(&err)) throw InputError(fmt::format("{}: {}", name, err));
-  return std::make_unique<FilterMuEstimator>(o, kUnscented);
+  return std::make_unique<FilterMuEstimator>(ParseOptions<FilterMuOptions>(options, kUnscented ? "ukf_mu" : "ekf_mu"), kUnscented);
 }
 
 }  // namespace

@@ -50,13 +50,7 @@ bool RlsEstimator::Step(const DugoffTerm& t, double* error_n) {
 }
 
 std::unique_ptr<MuEstimator> CreateRls(const OptionMap& options) {
-  RlsOptions o;
-  OptionBinder b;
-  o.Bind(b);
-  b.Apply(options, "rls");
-  std::string err;
-  if (!o.IsValid(&err)) throw InputError("rls: " + err);
-  return std::make_unique<RlsEstimator>(o);
+  return std::make_unique<RlsEstimator>(ParseOptions<RlsOptions>(options, "rls"));
 }
 
 }  // namespace mubench
