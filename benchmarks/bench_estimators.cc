@@ -74,9 +74,9 @@ void BM_WindowEstimator(benchmark::State& state, const char* name) {
 BENCHMARK_CAPTURE(BM_WindowEstimator, lm, "lm")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowEstimator, exact, "exact")->Unit(benchmark::kMicrosecond);
 
-// Online estimators: time per sample.
-void BM_OnlinePerSample(benchmark::State& state, const char* name) {
-  auto est = CreateEstimator(name);
+// Online estimators: time per sample, with and without the excitation test.
+void BM_OnlinePerSample(benchmark::State& state, const char* name, bool excitation) {
+  auto est = CreateEstimator(name, {{"excitation", excitation ? "true" : "false"}});
   const auto& s = Samples();
   std::size_t i = 0;
   for (auto _ : state) {
@@ -85,20 +85,10 @@ void BM_OnlinePerSample(benchmark::State& state, const char* name) {
     if (++i == s.size()) i = 0;
   }
 }
-BENCHMARK_CAPTURE(BM_OnlinePerSample, gradient_descent, "gradient_descent");
-BENCHMARK_CAPTURE(BM_OnlinePerSample, rls, "rls");
-void BM_OnlineNoExcitationTest(benchmark::State& state, const char* name) {
-  auto est = CreateEstimator(name, {{"excitation", "false"}});
-  const auto& s = Samples();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const MuEstimate e = est->Update(s[i]);
-    benchmark::DoNotOptimize(e.status);
-    if (++i == s.size()) i = 0;
-  }
-}
-BENCHMARK_CAPTURE(BM_OnlineNoExcitationTest, gradient_descent, "gradient_descent");
-BENCHMARK_CAPTURE(BM_OnlineNoExcitationTest, rls, "rls");
+BENCHMARK_CAPTURE(BM_OnlinePerSample, gradient_descent, "gradient_descent", true);
+BENCHMARK_CAPTURE(BM_OnlinePerSample, rls, "rls", true);
+BENCHMARK_CAPTURE(BM_OnlinePerSample, gradient_descent_no_excitation_test, "gradient_descent", false);
+BENCHMARK_CAPTURE(BM_OnlinePerSample, rls_no_excitation_test, "rls", false);
 
 }  // namespace
 }  // namespace mubench
