@@ -69,9 +69,9 @@ double DugoffWindow::CostGradientCurvature(double mu, double* gradient, double* 
   return 0.5 * cost;
 }
 
-double DugoffWindow::LinearCost() const {
+double DugoffWindow::LinearCost(double k) const {
   double sum = 0.0;
-  for (const auto& t : terms_) sum += (t.lin - t.y) * (t.lin - t.y);
+  for (const auto& t : terms_) sum += (k * t.lin - t.y) * (k * t.lin - t.y);
   return 0.5 * sum;
 }
 

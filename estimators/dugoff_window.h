@@ -46,8 +46,8 @@ class DugoffWindow {
   void GradientAndCurvature(double mu, double* gradient, double* curvature) const;
   /// Cost, gradient and curvature in one pass (k = 1).
   double CostGradientCurvature(double mu, double* gradient, double* curvature) const;
-  /// Cost of the linear tire (every sample on the lambda >= 1 branch).
-  double LinearCost() const;
+  /// Cost of the linear tire (every sample on the lambda >= 1 branch), stiffness k C.
+  double LinearCost(double k = 1.0) const;
   double MeanAbsError(double mu, double k = 1.0) const;
   /// Largest breakpoint: above it no sample depends on mu.
   double MaxBreakpoint() const;

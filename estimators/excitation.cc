@@ -125,9 +125,7 @@ void OnlineExcitation::Assess(double mu_hat, double k_hat) {
     verdict_.mu_lower = WindowLowerBound(window_, o_.bound_quantile, std::sqrt(2.0 * cost / std::max<double>(1.0, window_.size())));
     return;
   }
-  double linear = 0.0;
-  for (const auto& t : window_.terms()) linear += 0.5 * (k_hat * t.lin - t.y) * (k_hat * t.lin - t.y);
-  verdict_ = AssessWindow(window_, mu_hat, k_hat, linear, window_.Cost(mu_hat, k_hat), o_);
+  verdict_ = AssessWindow(window_, mu_hat, k_hat, window_.LinearCost(k_hat), window_.Cost(mu_hat, k_hat), o_);
 }
 
 }  // namespace mubench

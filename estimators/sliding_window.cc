@@ -102,11 +102,7 @@ MuEstimate SlidingWindowEstimator::FitWindow() {
   }
   e.mean_force_error_n = window_.MeanAbsError(last_fit_.mu, last_fit_.stiffness_scale);
   // The linear tire (every sample on the lambda >= 1 branch), with the fitted stiffness.
-  double linear = 0.0;
-  for (const auto& t : window_.terms()) {
-    const double r = last_fit_.stiffness_scale * t.lin - t.y;
-    linear += 0.5 * r * r;
-  }
+  const double linear = window_.LinearCost(last_fit_.stiffness_scale);
   // No sample depends on mu at the solution (zero Jacobian), or mu explains
   // nothing the linear tire does not: the window shows only a bound.
   if (last_fit_.mu >= last_fit_.stiffness_scale * window_.MaxBreakpoint() ||

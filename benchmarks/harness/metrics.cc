@@ -50,7 +50,7 @@ JobMetrics Score(const JobResult& r) {
     s.road = seg.road;
     s.true_mu = seg.mu;
     double se = 0, sb = 0, sum2 = 0, last = NAN, fe = 0;
-    std::size_t n2 = 0, nfe = 0, n_class_ok = 0;
+    std::size_t n2 = 0, nfe = 0, n_class_ok = 0, abstained = 0;
     std::optional<double> entered;
     const double mid = 0.5 * (seg.start_s + seg.end_s);
     for (const auto& x : r.samples) {
@@ -60,7 +60,7 @@ JobMetrics Score(const JobResult& r) {
       const bool unobservable = !std::isnan(x.utilisation) && x.utilisation < kObservable;
       if (unobservable) {
         ++s.unobservable;
-        if (x.status != MuStatus::kConverged) ++n_abst;
+        if (x.status != MuStatus::kConverged) ++abstained;
       }
       if (x.fresh && x.force_error_n) {
         fe += *x.force_error_n;
@@ -94,20 +94,13 @@ JobMetrics Score(const JobResult& r) {
       if (!std::isnan(seg.mu)) s.abs_error = std::abs(*s.mean_second_half - seg.mu);
     }
     s.convergence_time_s = entered;
-    if (s.unobservable) {
-      // Count abstentions of this segment only.
-      std::size_t a = 0;
-      for (const auto& x : r.samples)
-        if (x.t >= seg.start_s - 1e-9 && x.t <= seg.end_s + 1e-9 && !std::isnan(x.utilisation) && x.utilisation < kObservable &&
-            x.status != MuStatus::kConverged)
-          ++a;
-      s.correct_abstention = static_cast<double>(a) / s.unobservable;
-    }
+    if (s.unobservable) s.correct_abstention = static_cast<double>(abstained) / s.unobservable;
     if (nfe) s.force_error_n = fe / nfe;
     // Pool.
     n_all += s.samples;
     n_conv += s.converged;
     n_unobs += s.unobservable;
+    n_abst += abstained;
     err_sq += se;
     if (s.abs_error) err_abs += *s.abs_error, ++n_cls;
     if (s.convergence_time_s) conv_time += *s.convergence_time_s, ++n_ct;
