@@ -37,6 +37,7 @@ file(GLOB MUBENCH_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/core/*.cc
   ${CMAKE_SOURCE_DIR}/datasets/*.cc
   ${CMAKE_SOURCE_DIR}/estimators/*.cc
+  ${CMAKE_SOURCE_DIR}/estimators/observers/*.cc
   ${CMAKE_SOURCE_DIR}/benchmarks/harness/*.cc)
 add_library(mubench_lib STATIC ${MUBENCH_SOURCES})
 target_include_directories(mubench_lib PUBLIC ${CMAKE_SOURCE_DIR})

@@ -8,3 +8,9 @@ foreach(src ${MUBENCH_BENCH_SOURCES})
   add_test(NAME smoke.${name} COMMAND ${name} --benchmark_min_time=0.001)
   set_tests_properties(smoke.${name} PROPERTIES TIMEOUT 300 ENVIRONMENT "MUBENCH_BENCH_SMOKE=1")
 endforeach()
+
+# The observers' accuracy table of docs/observers.md (not a timing program).
+add_executable(observer_table observer_table.cc)
+target_link_libraries(observer_table PRIVATE mubench_lib)
+add_test(NAME smoke.observer_table COMMAND observer_table --quick)
+set_tests_properties(smoke.observer_table PROPERTIES TIMEOUT 300)

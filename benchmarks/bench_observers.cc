@@ -4,7 +4,7 @@
 
 #include "core/sensor_sample.h"
 #include "datasets/simulator.h"
-#include "estimators/observer_registry.h"
+#include "estimators/observers/observer_registry.h"
 #include "estimators/registry.h"
 
 namespace mubench {

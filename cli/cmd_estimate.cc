@@ -9,7 +9,7 @@
 #include "core/error.h"
 #include "core/force_source.h"
 #include "core/sensor_sample.h"
-#include "estimators/observer_registry.h"
+#include "estimators/observers/observer_registry.h"
 #include "core/wheels.h"
 #include "estimators/registry.h"
 

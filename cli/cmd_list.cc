@@ -7,7 +7,7 @@
 #include "cli/commands.h"
 #include "core/tire_model.h"
 #include "datasets/road.h"
-#include "estimators/observer_registry.h"
+#include "estimators/observers/observer_registry.h"
 #include "estimators/registry.h"
 #include "datasets/scenario.h"
 

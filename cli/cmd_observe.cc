@@ -8,7 +8,9 @@
 #include "core/dataset_io.h"
 #include "core/error.h"
 #include "core/sensor_sample.h"
-#include "estimators/observer_registry.h"
+#include "benchmarks/harness/observer_metrics.h"
+#include "core/force_source.h"
+#include "estimators/observers/observer_registry.h"
 
 namespace mubench::cli {
 
@@ -16,7 +18,7 @@ namespace {
 
 struct ObserveArgs {
   std::string dataset, observer = "ukf", out;
-  bool production = false;
+  bool production = false, score = false;
   std::vector<std::string> sets;
 };
 
@@ -25,8 +27,9 @@ struct ObserveArgs {
 Action AddObserve(CLI::App& app) {
   auto a = std::make_shared<ObserveArgs>();
   app.add_option("--dataset", a->dataset, "Dataset stem DIR/NAME")->required();
-  app.add_option("--observer", a->observer, "truth, measured, ekf or ukf")->capture_default_str();
-  app.add_option("--out", a->out, "Output CSV, one row per sample")->required();
+  app.add_option("--observer", a->observer, "linear_kf, ekf, ukf (or truth, measured)")->capture_default_str();
+  app.add_option("--out", a->out, "Output CSV, one row per sample (required unless --score)");
+  app.add_flag("--score", a->score, "Print the accuracy against the dataset's true_* columns as JSON on stdout (docs/observers.md)");
   app.add_flag("--production-sensors", a->production, "Ignore roll rate and deflections: ax, ay, yaw_rate, steer, vx/omega only");
   app.add_option("--set", a->sets, "Observer option KEY=VALUE (repeatable; mubench list --json shows them)");
   return [a] {
@@ -41,34 +44,47 @@ Action AddObserve(CLI::App& app) {
     for (const auto& w : warnings) Warn(w);
     for (const auto& key : ds.meta.vehicle.defaulted_keys)
       Warn(fmt::format("{}: vehicle.{} not given; using the default {}", a->dataset, key, "of core/vehicle_params.h"));
-    obs->Reset(ds.meta.vehicle);
-    const auto samples = SensorSamples(ds, a->production);
+    if (a->out.empty() && !a->score) throw InputError("--out: required (or --score)");
+    const std::vector<TireStates> states = RunObserver(*obs, ds, a->production);
+    std::size_t failures = 0, reinits = 0;
+    for (const auto& st : states) {
+      failures += !st.ok;
+      reinits += st.reinitialised;
+    }
+    if (a->score) {
+      nlohmann::ordered_json j;
+      j["dataset"] = ds.meta.name;
+      j["observer"] = a->observer;
+      j["accuracy"] = ToJson(ScoreObserver(ds, states));
+      std::cout << j.dump() << '\n';
+    }
+    if (failures) Warn(fmt::format("{} steps reported numerical trouble (column ok = 0)", failures));
+    if (reinits) Warn(fmt::format("the observer re-initialised {} times (column reinit = 1)", reinits));
+    if (a->out.empty()) return 0;
+    const auto& t = ds.Get("t");
     const std::string tmp = a->out + ".tmp";
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(fmt::format("{}: cannot write file", tmp));
     out << "t,vx,beta";
     for (const char* p : {"fy_", "fz_", "alpha_", "var_fy_", "var_fz_", "var_alpha_"})
       for (auto w : kWheelNames) out << ',' << p << w;
-    out << ",var_beta,ok\n";
+    out << ",var_beta,ok,reinit\n";
     char buf[64];
     auto num = [&](double v) { return std::string(buf, static_cast<std::size_t>(FormatNumber(v, buf, sizeof buf))); };
-    std::size_t failures = 0;
-    for (const auto& s : samples) {
-      const TireStates st = obs->Update(s);
-      failures += !st.ok;
-      out << num(s.t) << ',' << num(st.vx) << ',' << num(st.beta);
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      const TireStates& st = states[i];
+      out << num(t[i]) << ',' << num(st.vx) << ',' << num(st.beta);
       for (int k = 0; k < 6; ++k)
         for (int w = 0; w < kNumWheels; ++w) {
           const TireState& t = st.tires[w];
           const double v[] = {t.fy_n, t.fz_n, t.alpha_rad, t.var_fy, t.var_fz, t.var_alpha};
           out << ',' << num(v[k]);
         }
-      out << ',' << num(st.var_beta) << ',' << (st.ok ? 1 : 0) << '\n';
+      out << ',' << num(st.var_beta) << ',' << (st.ok ? 1 : 0) << ',' << (st.reinitialised ? 1 : 0) << '\n';
     }
     out.close();
     if (!out) throw InputError(fmt::format("{}: write failed", tmp));
     if (std::rename(tmp.c_str(), a->out.c_str()) != 0) throw InputError(fmt::format("{}: cannot rename to {}", tmp, a->out));
-    if (failures) Warn(fmt::format("{} steps reported numerical trouble (column ok = 0)", failures));
     return 0;
   };
 }

@@ -23,7 +23,7 @@ struct SimulateArgs {
   std::string noise;
   std::string tire;
   bool concat = false, continuous = false;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, mismatch;
   std::vector<std::string> argv;
 };
 
@@ -37,13 +37,20 @@ Action AddSimulate(CLI::App& app) {
   auto* seed = app.add_option("--seed", a->seed, "Seed of the sensor noise")->capture_default_str();
   auto* rate = app.add_option("--rate", a->rate, "Output sample rate (Hz); the integrator runs at the smallest multiple of it >= 1 kHz")
                    ->capture_default_str();
-  app.add_option("--noise", a->noise, "Sensor noise: default (production ESC cluster, docs/simulator.md) or none")
-      ->check(CLI::IsMember({"default", "none"}));
+  app.add_option("--noise", a->noise,
+                 "Sensor noise: default (production ESC cluster, docs/simulator.md), realistic (plus larger and drifting "
+                 "inertial biases and a steering offset) or none")
+      ->check(CLI::IsMember({"default", "realistic", "none"}));
+  app.add_option("--vehicle-mismatch", a->mismatch,
+                 "KEY=VALUE: write a vehicle description off from the simulated car by a relative VALUE; keys mass, "
+                 "cornering_stiffness, cg_position (repeatable)");
   app.add_option("--tire", a->tire, "Tire truth: magic_formula (default), dugoff or brush")
       ->check(CLI::IsMember({"magic_formula", "dugoff", "brush"}));
   auto* concat = app.add_flag("--concat", a->concat, "One run per road, concatenated in time (the seed's protocol)");
   app.add_flag("--continuous", a->continuous, "One drive whose road changes under the car at equal distances")->excludes(concat);
-  app.add_option("--set", a->sets, "Scenario parameter KEY=VALUE (repeatable; mubench list --json shows them)");
+  app.add_option("--set", a->sets,
+                 "Scenario parameter KEY=VALUE (repeatable; mubench list --json shows them); with --concat, "
+                 "KEY=V1,V2,... gives one value per road (e.g. speed_kmh=60,60,40,30)");
   return [a, seed, rate] {
     SimulationConfig cfg;
     const bool from_file = a->scenario.size() > 5 &&
@@ -67,11 +74,30 @@ Action AddSimulate(CLI::App& app) {
     if (!seed->empty() || !from_file) cfg.seed = a->seed;
     if (!rate->empty() || !from_file) cfg.rate_hz = a->rate;
     if (!(cfg.rate_hz > 0.0)) throw InputError(fmt::format("--rate: expected a positive number, found {}", cfg.rate_hz));
-    if (!a->noise.empty()) cfg.noise = a->noise == "default";
+    if (!a->noise.empty()) {
+      cfg.noise = a->noise != "none";
+      if (a->noise != "none") {
+        cfg.sensors = SensorOptions::Profile(a->noise, "--noise");
+        cfg.noise_profile = a->noise;
+      }
+    }
+    for (const auto& s : a->mismatch) {
+      auto [k, v] = SplitKeyValue(s, "--vehicle-mismatch");
+      cfg.vehicle_mismatch.Set(k, ParseNumber(v, "--vehicle-mismatch " + k), "--vehicle-mismatch");
+    }
     if (!a->tire.empty()) cfg.tire_model = a->tire;
     for (const auto& s : a->sets) {
       auto [k, v] = SplitKeyValue(s, "--set");
-      cfg.scenario_params[k] = ParseNumber(v, "--set " + k);
+      const auto values = SplitComma(v);
+      if (values.size() > 1) {
+        if (cfg.mode != RoadMode::kConcat || values.size() != cfg.roads.size())
+          throw InputError(fmt::format("--set {}: {} values need --concat and one road each ({} roads)", k, values.size(),
+                                       cfg.roads.size()));
+        cfg.road_params.resize(cfg.roads.size());
+        for (std::size_t i = 0; i < values.size(); ++i) cfg.road_params[i][k] = ParseNumber(values[i], "--set " + k);
+      } else {
+        cfg.scenario_params[k] = ParseNumber(v, "--set " + k);
+      }
     }
     const std::string stem = StemOf(a->out);
     if (cfg.name.empty()) cfg.name = std::filesystem::path(stem).filename().string();
@@ -81,7 +107,8 @@ Action AddSimulate(CLI::App& app) {
     if (a->concat) cmd += " --concat";
     if (a->continuous) cmd += " --continuous";
     cmd += fmt::format(" --seed {} --rate {}", cfg.seed, cfg.rate_hz);
-    cmd += std::string(" --noise ") + (cfg.noise ? "default" : "none");
+    cmd += std::string(" --noise ") + (cfg.noise ? cfg.noise_profile : "none");
+    for (const auto& s : a->mismatch) cmd += " --vehicle-mismatch " + s;
     cmd += " --tire " + cfg.tire_model;
     for (const auto& s : a->sets) cmd += " --set " + s;
     cfg.generator = cmd;

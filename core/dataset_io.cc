@@ -24,7 +24,7 @@ using Json = nlohmann::ordered_json;
 const std::set<std::string>& KnownColumns() {
   static const std::set<std::string> known = [] {
     std::set<std::string> s = {"t", "ax", "ay", "yaw_rate", "steer", "vx", "roll_rate",
-                               "true_vx", "true_vy", "true_beta", "true_roll"};
+                               "true_vx", "true_vy", "true_beta", "true_roll", "true_yaw_rate"};
     for (auto w : kWheelNames) {
       for (const char* p : {"omega_", "defl_", "fy_", "fz_", "alpha_", "true_mu_", "true_fx_", "true_fy_",
                             "true_fz_", "true_alpha_", "true_kappa_"})

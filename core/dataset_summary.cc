@@ -36,6 +36,7 @@ std::vector<std::string> OptionalGroups(const Dataset& ds, bool present) {
       {"true_vy", ds.Has("true_vy")},
       {"true_beta", ds.Has("true_beta")},
       {"true_roll", ds.Has("true_roll")},
+      {"true_yaw_rate", ds.Has("true_yaw_rate")},
   };
   for (const auto& [name, has] : groups)
     if (has == present) out.push_back(name);

@@ -40,7 +40,7 @@ std::vector<TireSample> TireSamplesFromStates(const Dataset& ds, const std::vect
   std::vector<TireSample> out(states.size());
   for (std::size_t i = 0; i < states.size(); ++i) {
     const TireState& s = states[i].tires[wheel];
-    out[i] = {t[i], s.fy_n, s.fz_n, s.alpha_rad, c};
+    out[i] = {t[i], s.fy_n, s.fz_n, s.alpha_rad, c, states[i].reinitialised};
   }
   return out;
 }

@@ -17,6 +17,9 @@ struct TireSample {
   double fz_n = 0.0;               ///< vertical load
   double alpha_rad = 0.0;          ///< slip angle
   double c_alpha_n_per_rad = 0.0;  ///< nominal cornering stiffness (seed hypothesis 3)
+  /// The source (an observer) re-initialised here: samples before this one
+  /// do not belong with it, and window estimators drop them.
+  bool discontinuity = false;
 };
 
 enum class MuStatus {

@@ -18,7 +18,14 @@ struct TireStates {
   std::array<TireState, kNumWheels> tires;
   double vx = kNaN, beta = kNaN;          ///< m/s, rad (sideslip at the cg)
   double var_vx = kNaN, var_beta = kNaN;
+  double vy = kNaN, r = kNaN;             ///< lateral speed at the cg (m/s), yaw rate (rad/s)
+  /// Covariance of [vx, vy, r], row-major (NaN when the observer has none).
+  std::array<double, 9> cov_body{kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
   bool ok = true;                          ///< false: numerical trouble this step (see message)
+  /// The observer started afresh at this step (numerical trouble, or its
+  /// consistency monitor found it out of its bounds): what came before is not
+  /// continuous with what follows, and estimators fed by it drop older samples.
+  bool reinitialised = false;
   std::string message;
 };
 

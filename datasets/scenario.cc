@@ -63,6 +63,13 @@ const std::vector<ScenarioInfo>& BuiltinScenarios() {
       {"straight",
        "straight driving at constant speed (no lateral excitation)",
        {{"speed_kmh", 80.0, "constant speed (km/h)"}, {"duration_s", 10.0, "duration (s)"}}},
+      {"country_road",
+       "a long drive on a winding road: bends of 145 m radius and wider from three superposed waves, speed varying around its mean",
+       {{"speed_kmh", 70.0, "mean speed (km/h)"},
+        {"speed_swing_kmh", 10.0, "amplitude of the speed variation (km/h)"},
+        {"speed_period_s", 90.0, "period of the speed variation (s)"},
+        {"curviness", 1.0, "scale of the lateral wave amplitudes (1: 10, 2.5 and 0.4 m at 400, 200 and 90 m)"},
+        {"duration_s", 600.0, "duration (s)"}}},
   };
   return list;
 }
@@ -109,6 +116,23 @@ Scenario BuildScenario(const std::string& name, const std::map<std::string, doub
     sc.speed_ref_mps = [=](double t) { return std::max(1.0, v0 + a * periodic_t(t)); };
     sc.run_length_m = v0 * run_s + 0.5 * a * run_s * run_s;
     sc.path = std::make_shared<CirclePath>(r);
+    return sc;
+  }
+  if (name == "country_road") {
+    const double v0 = positive("speed_kmh") * kKmh, dv = p.at("speed_swing_kmh") * kKmh, period = positive("speed_period_s");
+    const double k = p.at("curviness");
+    if (!(dv < v0)) throw InputError(fmt::format("scenario '{}': speed_swing_kmh must be below speed_kmh", name));
+    sc.initial_speed_mps = v0;
+    sc.speed_ref_mps = [=](double t) { return v0 + dv * std::sin(2.0 * kPi * t / period); };
+    sc.run_length_m = v0 * run_s;  // one run (the mean speed's distance)
+    // Three waves of incommensurate lengths, so the bends never repeat exactly.
+    sc.path = std::make_shared<LateralOffsetPath>([=](double x) {
+      if (x <= 20.0) return 0.0;
+      const double ramp = std::min(1.0, (x - 20.0) / 200.0);
+      return ramp * k *
+             (10.0 * std::sin(2.0 * kPi * x / 400.0) + 2.5 * std::sin(2.0 * kPi * x / 200.0 + 1.0) +
+              0.4 * std::sin(2.0 * kPi * x / 90.0 + 2.0));
+    });
     return sc;
   }
   const double v = positive("speed_kmh") * kKmh;  // every other scenario has a constant speed

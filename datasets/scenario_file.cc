@@ -74,6 +74,19 @@ SimulationConfig LoadSimulationFile(const std::string& path) {
   SimulationConfig cfg;
   cfg.generator = "scenario file " + path;
   if (!root["scenario"]) throw InputError(fmt::format("{}: key 'scenario': required key is missing", path));
+  // The noise profile first, so that a `sensors` map refines it wherever it stands.
+  if (const YAML::Node n = root["noise"]) {
+    const std::string name = ctx.String(n, "noise");
+    if (name != "default" && name != "realistic" && name != "none")
+      ctx.Fail(n, fmt::format("key 'noise': expected default, realistic or none, found '{}'", name));
+    cfg.noise = name != "none";
+    if (name == "realistic") {
+      cfg.sensors = SensorOptions::Realistic();
+      cfg.noise_profile = "realistic";
+    }
+  }
+  std::map<std::string, std::vector<double>> per_road;
+  std::map<std::string, YAML::Node> per_road_node;
 
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
@@ -87,7 +100,15 @@ SimulationConfig LoadSimulationFile(const std::string& path) {
       }
     } else if (key == "params") {
       if (!v.IsMap()) ctx.Fail(v, "key 'params': expected a map");
-      for (const auto& p : v) cfg.scenario_params[p.first.Scalar()] = ctx.Number(p.second, "params." + p.first.Scalar());
+      for (const auto& p : v) {
+        const std::string k = p.first.Scalar();
+        if (p.second.IsSequence()) {  // one value per road (concatenated runs)
+          for (const auto& x : p.second) per_road[k].push_back(ctx.Number(x, "params." + k));
+          per_road_node[k] = p.second;
+        } else {
+          cfg.scenario_params[k] = ctx.Number(p.second, "params." + k);
+        }
+      }
     } else if (key == "roads" || key == "road") {
       cfg.roads.clear();
       if (v.IsSequence()) {
@@ -124,9 +145,16 @@ SimulationConfig LoadSimulationFile(const std::string& path) {
       cfg.min_internal_rate_hz = ctx.Number(v, key);
       if (!(cfg.min_internal_rate_hz >= 1000.0)) ctx.Fail(v, "key 'internal_rate_hz': expected at least 1000");
     } else if (key == "noise") {
-      const std::string n = ctx.String(v, key);
-      if (n != "default" && n != "none") ctx.Fail(v, fmt::format("key 'noise': expected default or none, found '{}'", n));
-      cfg.noise = n == "default";
+      // Read before the loop.
+    } else if (key == "vehicle_mismatch") {
+      if (!v.IsMap()) ctx.Fail(v, "key 'vehicle_mismatch': expected a map of mass, cornering_stiffness, cg_position");
+      for (const auto& p : v) {
+        try {
+          cfg.vehicle_mismatch.Set(p.first.Scalar(), ctx.Number(p.second, "vehicle_mismatch." + p.first.Scalar()), "vehicle_mismatch");
+        } catch (const InputError& e) {
+          ctx.Fail(p.first, e.what());
+        }
+      }
     } else if (key == "name") {
       cfg.name = ctx.String(v, key);
     } else if (key == "vehicle") {
@@ -190,12 +218,31 @@ SimulationConfig LoadSimulationFile(const std::string& path) {
           for (const auto& s : SensorOptions::Names()) valid += (valid.empty() ? "" : ", ") + s;
           ctx.Fail(p.first, fmt::format("unknown key 'sensors.{}'; valid: {}", p.first.Scalar(), valid));
         }
-        ctx.Fields(p.second, "sensors." + p.first.Scalar(), {{"sigma", &n->sigma}, {"bias", &n->bias}});
+        ctx.Fields(p.second, "sensors." + p.first.Scalar(),
+                   {{"sigma", &n->sigma}, {"bias", &n->bias}, {"drift", &n->drift}, {"drift_tau_s", &n->drift_tau_s}});
+        if (!(n->drift >= 0.0) || !(n->drift_tau_s > 0.0))
+          ctx.Fail(p.second, fmt::format("key 'sensors.{}': drift must be non-negative and drift_tau_s positive", p.first.Scalar()));
         if (!(n->sigma >= 0.0)) ctx.Fail(p.second, fmt::format("key 'sensors.{}.sigma': expected a non-negative number", p.first.Scalar()));
       }
     } else {
       ctx.Fail(kv.first, fmt::format("unknown key '{}'; valid: scenario, params, roads, mu_right, mode, seed, rate_hz, "
-                                     "internal_rate_hz, noise, name, vehicle, chassis, tire, driver, sensors", key));
+                                     "internal_rate_hz, noise, name, vehicle, vehicle_mismatch, chassis, tire, driver, sensors", key));
+    }
+  }
+  for (const auto& [k, values] : per_road) {
+    if (values.size() != cfg.roads.size() || cfg.mode != RoadMode::kConcat)
+      ctx.Fail(per_road_node[k], fmt::format("key 'params.{}': a list needs concatenated runs and one value per road ({} roads, {} values)",
+                                             k, cfg.roads.size(), values.size()));
+    cfg.road_params.resize(cfg.roads.size());
+    for (std::size_t i = 0; i < values.size(); ++i) cfg.road_params[i][k] = values[i];
+  }
+  for (const auto& rp : cfg.road_params) {
+    std::map<std::string, double> merged = cfg.scenario_params;
+    for (const auto& [k, x] : rp) merged[k] = x;
+    try {
+      BuildScenario(cfg.scenario, merged, 1);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}: {}", path, e.what()));
     }
   }
   // Scenario parameters are checked against the scenario here, so the error names the file.

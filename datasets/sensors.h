@@ -13,6 +13,11 @@ namespace mubench {
 struct SensorNoise {
   double sigma = 0.0;  ///< standard deviation of the white noise (column's unit)
   double bias = 0.0;   ///< constant offset (column's unit)
+  /// Slowly drifting part of the bias: a first-order Gauss-Markov process
+  /// (stationary standard deviation drift, correlation time drift_tau_s),
+  /// starting at zero. 0 = no drift (the default profile).
+  double drift = 0.0;       ///< column's unit
+  double drift_tau_s = 300.0;  ///< s
 };
 
 struct SensorOptions {
@@ -30,6 +35,12 @@ struct SensorOptions {
 
   /// Every sensor perfect (`--noise none`).
   static SensorOptions None();
+  /// `--noise realistic`: the default cluster plus what a car in service adds:
+  /// larger constant biases of the inertial sensors (mounting tilt, road
+  /// camber, temperature), their slow drift, and a steering-angle offset.
+  static SensorOptions Realistic();
+  /// A profile by name: default, realistic or none (InputError otherwise).
+  static SensorOptions Profile(const std::string& name, const std::string& where);
   /// Names of the sensors above, for YAML keys and errors.
   static const std::vector<std::string>& Names();
   SensorNoise* Find(const std::string& name);

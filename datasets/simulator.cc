@@ -38,7 +38,7 @@ struct Columns {
   std::size_t t, ax, ay, yaw_rate, steer, vx, roll_rate;
   std::size_t omega[4], defl[4], fy[4], fz[4], alpha[4];
   std::size_t true_mu[4], true_fx[4], true_fy[4], true_fz[4], true_alpha[4], true_kappa[4];
-  std::size_t true_vx, true_vy, true_beta, true_roll;
+  std::size_t true_vx, true_vy, true_beta, true_roll, true_yaw_rate;
 
   explicit Columns(Dataset& ds) {
     t = ds.AddEmptyColumn("t");
@@ -63,28 +63,29 @@ struct Columns {
     true_vy = ds.AddEmptyColumn("true_vy");
     true_beta = ds.AddEmptyColumn("true_beta");
     true_roll = ds.AddEmptyColumn("true_roll");
+    true_yaw_rate = ds.AddEmptyColumn("true_yaw_rate");
   }
 };
 
 class Recorder {
  public:
-  Recorder(Dataset& ds, const SensorOptions& sensors, bool noise, Rng& rng)
-      : ds_(ds), cols_(ds), sensors_(sensors), noise_(noise), rng_(rng) {}
+  Recorder(Dataset& ds, const SensorOptions& sensors, bool noise, Rng& rng, double rate_hz)
+      : ds_(ds), cols_(ds), sensors_(sensors), noise_(noise), rng_(rng), dt_(1.0 / rate_hz) {}
 
   void Record(double t, const VehicleState& s, const Controls& u, const VehicleOutputs& o) {
     Put(cols_.t, t);
-    Put(cols_.ax, Measure(o.ax, sensors_.ax));
+    Put(cols_.ax, Measure(cols_.ax, o.ax, sensors_.ax));
     // The accelerometer rolls with the body and so senses g sin(roll).
-    Put(cols_.ay, Measure(o.ay + kGravity * std::sin(s.phi), sensors_.ay));
-    Put(cols_.yaw_rate, Measure(s.r, sensors_.yaw_rate));
-    Put(cols_.steer, Measure(u.steer_rad, sensors_.steer));
-    Put(cols_.vx, Measure(s.vx, sensors_.vx));
-    for (int w = 0; w < 4; ++w) Put(cols_.omega[w], Measure(s.omega[w], sensors_.omega));
-    Put(cols_.roll_rate, Measure(s.phi_dot, sensors_.roll_rate));
-    for (int w = 0; w < 4; ++w) Put(cols_.defl[w], Measure(o.deflection_m[w], sensors_.defl));
-    for (int w = 0; w < 4; ++w) Put(cols_.fy[w], Measure(o.fy[w], sensors_.fy));
-    for (int w = 0; w < 4; ++w) Put(cols_.fz[w], std::max(Measure(o.fz[w], sensors_.fz), 1.0));
-    for (int w = 0; w < 4; ++w) Put(cols_.alpha[w], Measure(o.alpha[w], sensors_.alpha));
+    Put(cols_.ay, Measure(cols_.ay, o.ay + kGravity * std::sin(s.phi), sensors_.ay));
+    Put(cols_.yaw_rate, Measure(cols_.yaw_rate, s.r, sensors_.yaw_rate));
+    Put(cols_.steer, Measure(cols_.steer, u.steer_rad, sensors_.steer));
+    Put(cols_.vx, Measure(cols_.vx, s.vx, sensors_.vx));
+    for (int w = 0; w < 4; ++w) Put(cols_.omega[w], Measure(cols_.omega[w], s.omega[w], sensors_.omega));
+    Put(cols_.roll_rate, Measure(cols_.roll_rate, s.phi_dot, sensors_.roll_rate));
+    for (int w = 0; w < 4; ++w) Put(cols_.defl[w], Measure(cols_.defl[w], o.deflection_m[w], sensors_.defl));
+    for (int w = 0; w < 4; ++w) Put(cols_.fy[w], Measure(cols_.fy[w], o.fy[w], sensors_.fy));
+    for (int w = 0; w < 4; ++w) Put(cols_.fz[w], std::max(Measure(cols_.fz[w], o.fz[w], sensors_.fz), 1.0));
+    for (int w = 0; w < 4; ++w) Put(cols_.alpha[w], Measure(cols_.alpha[w], o.alpha[w], sensors_.alpha));
     for (int w = 0; w < 4; ++w) Put(cols_.true_mu[w], o.mu[w]);
     for (int w = 0; w < 4; ++w) Put(cols_.true_fx[w], o.fx[w]);
     for (int w = 0; w < 4; ++w) Put(cols_.true_fy[w], o.fy[w]);
@@ -96,12 +97,22 @@ class Recorder {
     Put(cols_.true_vy, s.vy);
     Put(cols_.true_beta, std::atan2(s.vy, s.vx));
     Put(cols_.true_roll, s.phi);
+    Put(cols_.true_yaw_rate, s.r);
   }
 
  private:
-  double Measure(double truth, const SensorNoise& n) {
+  double Measure(std::size_t col, double truth, const SensorNoise& n) {
     if (!noise_) return truth;
-    return truth + n.bias + n.sigma * rng_.Gaussian();
+    double drift = 0.0;
+    if (n.drift > 0.0) {
+      // First-order Gauss-Markov bias, exact over one sample. Drawn only for
+      // drifting sensors, so the default profile's draws are unchanged.
+      if (drift_.size() <= col) drift_.resize(col + 1, 0.0);
+      const double phi = std::exp(-dt_ / n.drift_tau_s);
+      drift_[col] = phi * drift_[col] + n.drift * std::sqrt(1.0 - phi * phi) * rng_.Gaussian();
+      drift = drift_[col];
+    }
+    return truth + n.bias + drift + n.sigma * rng_.Gaussian();
   }
   void Put(std::size_t c, double v) { ds_.mutable_column(c).push_back(Round9(v)); }
 
@@ -110,6 +121,8 @@ class Recorder {
   const SensorOptions& sensors_;
   bool noise_;
   Rng& rng_;
+  double dt_;
+  std::vector<double> drift_;
 };
 
 struct RunInfo {
@@ -151,6 +164,20 @@ RunInfo RunOnce(const SimulationConfig& cfg, const Scenario& sc, const Road& roa
 
 }  // namespace
 
+const std::vector<std::string>& VehicleMismatch::Keys() {
+  static const std::vector<std::string> keys = {"mass", "cornering_stiffness", "cg_position"};
+  return keys;
+}
+
+void VehicleMismatch::Set(const std::string& key, double value, const std::string& where) {
+  if (!std::isfinite(value) || value <= -0.9 || value >= 10.0)
+    throw InputError(fmt::format("{}: vehicle_mismatch.{}: expected a relative change in (-0.9, 10), found {}", where, key, value));
+  if (key == "mass") mass = value;
+  else if (key == "cornering_stiffness") cornering_stiffness = value;
+  else if (key == "cg_position") cg_position = value;
+  else throw InputError(fmt::format("{}: unknown vehicle_mismatch key '{}'; valid: mass, cornering_stiffness, cg_position", where, key));
+}
+
 TireParams AxleTireParams(const SimulationConfig& cfg, bool front) {
   TireParams p = cfg.tire;
   p.cornering_stiffness_n_per_rad =
@@ -169,6 +196,9 @@ Dataset Simulate(const SimulationConfig& cfg) {
     throw InputError(fmt::format("road: {} roads given; several roads need --concat or --continuous", cfg.roads.size()));
   if (!cfg.mu_right.empty() && cfg.mu_right.size() != cfg.roads.size())
     throw InputError("road: mu_right must give one value per road");
+  if (!cfg.road_params.empty() && (cfg.road_params.size() != cfg.roads.size() || cfg.mode != RoadMode::kConcat))
+    throw InputError(fmt::format("params: per-road values need --concat and one value per road ({} roads, {} values)",
+                                 cfg.roads.size(), cfg.road_params.size()));
   std::string err;
   if (!cfg.vehicle.IsValid(&err)) throw InputError(err);
 
@@ -179,7 +209,7 @@ Dataset Simulate(const SimulationConfig& cfg) {
 
   Dataset ds;
   Rng rng(cfg.seed);
-  Recorder rec(ds, sensors, cfg.noise, rng);
+  Recorder rec(ds, sensors, cfg.noise, rng, cfg.rate_hz);
   auto mu_right = [&](std::size_t i) { return cfg.mu_right.empty() ? cfg.roads[i].mu : cfg.mu_right[i]; };
   auto segment_mu = [&](std::size_t i) { return mu_right(i) == cfg.roads[i].mu ? cfg.roads[i].mu : kNaN; };
 
@@ -188,7 +218,7 @@ Dataset Simulate(const SimulationConfig& cfg) {
 
   if (cfg.mode == RoadMode::kContinuous) {
     const Scenario sc = BuildScenario(cfg.scenario, cfg.scenario_params, static_cast<int>(cfg.roads.size()));
-    const double run_m = sc.run_length_m / static_cast<double>(cfg.roads.size());
+    const double run_m = sc.run_length_m;  // one run of the scenario per road
     std::vector<RoadStretch> stretches;
     for (std::size_t i = 0; i < cfg.roads.size(); ++i)
       stretches.push_back({i == 0 ? -1e12 : run_m * static_cast<double>(i), cfg.roads[i].mu, mu_right(i), cfg.roads[i].name});
@@ -203,8 +233,11 @@ Dataset Simulate(const SimulationConfig& cfg) {
                                   cfg.roads[i].name, segment_mu(i)});
     }
   } else {
-    const Scenario sc = BuildScenario(cfg.scenario, cfg.scenario_params, 1);
     for (std::size_t i = 0; i < cfg.roads.size(); ++i) {
+      std::map<std::string, double> params = cfg.scenario_params;
+      if (!cfg.road_params.empty())
+        for (const auto& [k, v] : cfg.road_params[i]) params[k] = v;
+      const Scenario sc = BuildScenario(cfg.scenario, params, 1);
       const Road road({RoadStretch{-1e12, cfg.roads[i].mu, mu_right(i), cfg.roads[i].name}});
       const std::size_t offset = ds.rows();
       RunOnce(cfg, sc, road, *tf, *tr, offset, substeps, rec);
@@ -215,11 +248,25 @@ Dataset Simulate(const SimulationConfig& cfg) {
 
   ds.meta.name = cfg.name.empty() ? cfg.scenario + "-" + roads_text : cfg.name;
   const char* mode = cfg.mode == RoadMode::kContinuous ? "continuous drive" : cfg.mode == RoadMode::kConcat ? "concatenated runs" : "single run";
+  const std::string noise_name = cfg.noise ? cfg.noise_profile : "none";
   ds.meta.description = fmt::format("mubench simulation: {} on {} ({}), {} tire truth, noise {}", cfg.scenario, roads_text,
-                                    mode, cfg.tire_model, cfg.noise ? "default" : "none");
+                                    mode, cfg.tire_model, noise_name);
+  if (cfg.vehicle_mismatch.any()) ds.meta.description += ", vehicle description mismatched";
   ds.meta.sample_rate_hz = cfg.rate_hz;
   ds.meta.vehicle = cfg.vehicle;
   ds.meta.vehicle.defaulted_keys.clear();
+  {
+    const VehicleMismatch& mm = cfg.vehicle_mismatch;
+    VehicleParams& wv = ds.meta.vehicle;
+    const double L = wv.wheelbase_m();
+    wv.mass_kg *= 1.0 + mm.mass;
+    wv.cornering_stiffness_front_n_per_rad *= 1.0 + mm.cornering_stiffness;
+    wv.cornering_stiffness_rear_n_per_rad *= 1.0 + mm.cornering_stiffness;
+    wv.cg_to_front_axle_m *= 1.0 + mm.cg_position;
+    wv.cg_to_rear_axle_m = L - wv.cg_to_front_axle_m;
+    std::string err;
+    if (!wv.IsValid(&err)) throw InputError("vehicle_mismatch: the written vehicle is not valid: " + err);
+  }
   nlohmann::ordered_json src;
   src["generator"] = cfg.generator.empty() ? "mubench simulate" : cfg.generator;
   src["seed"] = cfg.seed;
@@ -227,11 +274,24 @@ Dataset Simulate(const SimulationConfig& cfg) {
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
   for (const auto& [k, v] : cfg.scenario_params) params[k] = v;
   src["scenario_params"] = params;
+  if (!cfg.road_params.empty()) {
+    nlohmann::ordered_json per_road = nlohmann::ordered_json::array();
+    for (const auto& m : cfg.road_params) {
+      nlohmann::ordered_json o = nlohmann::ordered_json::object();
+      for (const auto& [k, v] : m) o[k] = v;
+      per_road.push_back(o);
+    }
+    src["road_params"] = per_road;
+  }
   src["mode"] = cfg.mode == RoadMode::kContinuous ? "continuous" : cfg.mode == RoadMode::kConcat ? "concat" : "single";
   src["tire_model"] = cfg.tire_model;
   src["tire_stiffness_scale"] = cfg.tire.stiffness_scale;
   src["tire_load_sensitivity_p"] = AxleTireParams(cfg, true).load_sensitivity_p;
-  src["noise"] = cfg.noise ? "default" : "none";
+  src["noise"] = noise_name;
+  if (cfg.vehicle_mismatch.any())
+    src["vehicle_mismatch"] = {{"mass", cfg.vehicle_mismatch.mass},
+                               {"cornering_stiffness", cfg.vehicle_mismatch.cornering_stiffness},
+                               {"cg_position", cfg.vehicle_mismatch.cg_position}};
   src["internal_rate_hz"] = cfg.rate_hz * substeps;
   ds.meta.source = src;
   return ds;

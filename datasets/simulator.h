@@ -23,9 +23,25 @@ enum class RoadMode {
   kContinuous,  ///< one drive whose road changes under the car at equal distances
 };
 
+/// What the dataset's vehicle description gets wrong about the simulated car
+/// (a real car never matches its data sheet). Relative changes of the written
+/// values; the simulation itself uses the true vehicle.
+struct VehicleMismatch {
+  double mass = 0.0;                 ///< written mass = true x (1 + mass)
+  double cornering_stiffness = 0.0;  ///< both axles' nominal stiffness x (1 + value)
+  double cg_position = 0.0;          ///< cg_to_front_axle_m x (1 + value), wheelbase kept
+  bool any() const { return mass != 0.0 || cornering_stiffness != 0.0 || cg_position != 0.0; }
+  /// Sets one key (mass, cornering_stiffness, cg_position); InputError names `where`.
+  void Set(const std::string& key, double value, const std::string& where);
+  static const std::vector<std::string>& Keys();
+};
+
 struct SimulationConfig {
   std::string scenario = "chicane";
   std::map<std::string, double> scenario_params;  ///< overrides of the scenario's defaults
+  /// With kConcat: per-road overrides on top of scenario_params (empty, or one
+  /// map per road), e.g. each run at its own speed, as in a log stitched from runs.
+  std::vector<std::map<std::string, double>> road_params;
   std::vector<RoadState> roads = {{"dry", 0.9}};
   /// Optional mu-split: friction under the right-hand wheels per road (same length as roads).
   std::vector<double> mu_right;
@@ -40,6 +56,8 @@ struct SimulationConfig {
   DriverOptions driver;
   SensorOptions sensors;
   bool noise = true;
+  std::string noise_profile = "default";  ///< name of `sensors` (default, realistic), for the provenance
+  VehicleMismatch vehicle_mismatch;
   double rate_hz = 426.0;               ///< output sample rate
   double min_internal_rate_hz = 1000.0; ///< integration runs at the smallest multiple of rate_hz above this
   std::uint64_t seed = 1;

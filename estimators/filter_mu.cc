@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "estimators/ekf.h"
-#include "estimators/ukf.h"
+#include "estimators/observers/ekf.h"
+#include "estimators/observers/ukf.h"
 
 namespace mubench {
 
@@ -24,34 +24,29 @@ bool FilterMuOptions::IsValid(std::string* error) const {
 }
 
 FilterMuEstimator::FilterMuEstimator(const FilterMuOptions& o, bool unscented) : o_(o) {
-  if (unscented) {
-    mu_filter_ = std::make_unique<UkfObserver>(o.kalman, true);
-    force_filter_ = std::make_unique<UkfObserver>(o.kalman, false);
-  } else {
-    mu_filter_ = std::make_unique<EkfObserver>(o.kalman, true);
-    force_filter_ = std::make_unique<EkfObserver>(o.kalman, false);
-  }
+  if (unscented) filter_ = std::make_unique<UkfObserver>(o.kalman);
+  else filter_ = std::make_unique<EkfObserver>(o.kalman);
   for (auto& e : excitation_) e = std::make_unique<OnlineExcitation>(o.excitation);
 }
 
 void FilterMuEstimator::Reset(const VehicleParams& vehicle) {
   v_ = vehicle;
-  mu_filter_->Reset(vehicle);
-  force_filter_->Reset(vehicle);
+  filter_->Reset(vehicle);
   for (auto& e : excitation_) e->Reset();
   skipped_ = 0;
 }
 
 std::array<MuEstimate, kNumWheels> FilterMuEstimator::Update(const SensorSample& s) {
-  const TireStates joint = mu_filter_->Update(s);
-  const TireStates forces = force_filter_->Update(s);
+  const TireStates forces = filter_->Update(s);
+  if (forces.reinitialised)
+    for (auto& e : excitation_) e->Reset();
   std::array<MuEstimate, kNumWheels> out;
   for (int w = 0; w < kNumWheels; ++w) {
     MuEstimate& e = out[w];
     e.fresh = true;
-    const int idx = IsFront(w) ? fx::kP1 : fx::kP2;
-    const double mu = mu_filter_->state()(idx);
-    const double sd = std::sqrt(std::max(mu_filter_->covariance()(idx, idx), 0.0));
+    const int idx = IsFront(w) ? fx::kMuf : fx::kMur;
+    const double mu = filter_->state()(idx);
+    const double sd = std::sqrt(std::max(filter_->covariance()(idx, idx), 0.0));
     const TireState& t = forces.tires[w];
     const TireSample ts{s.t, t.fy_n, t.fz_n, t.alpha_rad, v_.cornering_stiffness_n_per_rad(w)};
     OnlineExcitation& ex = *excitation_[w];
@@ -64,7 +59,7 @@ std::array<MuEstimate, kNumWheels> FilterMuEstimator::Update(const SensorSample&
     e.samples_skipped = skipped_;
     if (ex.Due() || !ex.has_verdict()) ex.Assess(mu);
     e.mu_lower = ex.verdict().mu_lower;
-    if (!joint.ok) {
+    if (!forces.ok) {
       e.status = MuStatus::kDiverged;
       continue;
     }
@@ -75,7 +70,7 @@ std::array<MuEstimate, kNumWheels> FilterMuEstimator::Update(const SensorSample&
     } else {
       e.status = MuStatus::kLowerBound;
     }
-    e.mean_force_error_n = std::abs(joint.tires[w].fy_n - t.fy_n);
+    e.mean_force_error_n = 0.5 * filter_->tire_residual_n(IsFront(w));
   }
   return out;
 }

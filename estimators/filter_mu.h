@@ -1,21 +1,23 @@
 #pragma once
 // `ekf_mu`, `ukf_mu`: the joint approach of the literature, where mu is a state
-// of the vehicle filter (one random walk per axle) and the tire forces come
-// from Dugoff at that mu, against the seed's two-stage approach (observer, then
-// a mu estimator). These estimators read the sensors, not tire samples.
-// Honesty: the filter's own mu variance says little on a real tire (its Dugoff
-// forces can fit a wrong mu confidently, DESIGN.md), so each wheel's estimate
-// also passes the shared excitation test, fed with the tire samples of a
-// forces-mode filter of the same kind run alongside, and evaluated at the
-// filter's mu. A wheel is `converged` when that test passes and the mu
-// standard deviation is at most max_mu_std; otherwise `lower_bound`.
+// of the vehicle filter, against the seed's two-stage approach (observer, then
+// a mu estimator). These estimators read the sensors, not tire samples. The
+// filter is the `ekf`/`ukf` observer itself: its nominal brush tire carries a
+// friction state per axle (estimators/observers/filter_model.h), which is the
+// estimate of both wheels of that axle.
+// Honesty: the filter's own mu variance says little on a real tire (its nominal
+// tire can fit a wrong mu confidently, DESIGN.md), so each wheel's estimate
+// also passes the shared excitation test, fed with the filter's own tire
+// samples and evaluated at the filter's mu. A wheel is `converged` when that
+// test passes and the mu standard deviation is at most max_mu_std; otherwise
+// `lower_bound`. A re-initialisation of the filter clears the test's memory.
 #include <array>
 #include <memory>
 
 #include "core/mu_estimator.h"
 #include "core/observer.h"
 #include "estimators/excitation.h"
-#include "estimators/filter_observer.h"
+#include "estimators/observers/filter_observer.h"
 
 namespace mubench {
 
@@ -37,7 +39,7 @@ class FilterMuEstimator {
 
  private:
   FilterMuOptions o_;
-  std::unique_ptr<FilterObserver> mu_filter_, force_filter_;
+  std::unique_ptr<FilterObserver> filter_;
   std::array<std::unique_ptr<OnlineExcitation>, kNumWheels> excitation_;
   VehicleParams v_;
   std::size_t skipped_ = 0;

@@ -58,6 +58,13 @@ void SlidingWindowEstimator::Reset() {
 }
 
 MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
+  if (s.discontinuity && count_ > 0) {
+    // The source restarted: the window begins again with this sample, and
+    // the estimate from before it is withdrawn (no_data until the window fills).
+    count_ = 0;
+    std::fill(usable_.begin(), usable_.end(), 0);
+    last_ = MuEstimate{};
+  }
   const std::size_t slot = static_cast<std::size_t>(count_ % wo_.window);
   const bool ok = IsUsable(s, wo_.alpha_min_rad);
   ring_[slot] = s;

@@ -9,7 +9,9 @@
 //     a fit no better than the linear tire's, or the excitation test fails
 //                                            -> lower_bound
 //   - otherwise                              -> converged
-// Between fits the last estimate is repeated with fresh = false.
+// Between fits the last estimate is repeated with fresh = false. A sample
+// marked `discontinuity` (its observer re-initialised) empties the window and
+// withdraws the last estimate: the window restarts with that sample.
 #include <memory>
 #include <vector>
 

@@ -12,10 +12,10 @@
 #include "core/error.h"
 #include "core/force_source.h"
 #include "datasets/simulator.h"
-#include "estimators/ekf.h"
-#include "estimators/filter_model.h"
-#include "estimators/observer_registry.h"
-#include "estimators/ukf.h"
+#include "estimators/observers/ekf.h"
+#include "estimators/observers/filter_model.h"
+#include "estimators/observers/observer_registry.h"
+#include "estimators/observers/ukf.h"
 
 namespace mubench {
 namespace {
@@ -95,9 +95,9 @@ TEST_P(Filters, ConsistencyAndCovarianceHealth) {
     obs->Update(samples[i]);
     if (i < 200) continue;  // after the start-up transient (0.5 s)
     Eigen::Vector4d e(f->state()(fx::kVx) - vx[i], f->state()(fx::kVy) - vy[i],
-                      f->state()(fx::kP1) - (samples[i].true_fy[kFL] + samples[i].true_fy[kFR]),
-                      f->state()(fx::kP2) - (samples[i].true_fy[kRL] + samples[i].true_fy[kRR]));
-    const std::array<int, 4> idx = {fx::kVx, fx::kVy, fx::kP1, fx::kP2};
+                      f->state()(fx::kFyf) - (samples[i].true_fy[kFL] + samples[i].true_fy[kFR]),
+                      f->state()(fx::kFyr) - (samples[i].true_fy[kRL] + samples[i].true_fy[kRR]));
+    const std::array<int, 4> idx = {fx::kVx, fx::kVy, fx::kFyf, fx::kFyr};
     Eigen::Matrix4d p;
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) p(r, c) = f->covariance()(idx[r], idx[c]);
@@ -149,14 +149,14 @@ INSTANTIATE_TEST_SUITE_P(Kalman, Filters, ::testing::Values("ekf", "ukf"), [](co
 TEST(FilterModel, JacobiansMatchFiniteDifferences) {
   const VehicleParams v;
   for (bool mu_mode : {false, true}) {
-    const FilterModel m(v, mu_mode);
+    const FilterModel m(v, TireModelOptions{});
     FilterInputs u;
     u.ax = 0.3;
     u.steer = 0.04;
     u.dt = 1 / 426.0;
     u.fz = {3900, 4600, 2900, 3300};
     FVec x;
-    x << 16.5, 0.2, 0.25, mu_mode ? 0.3 : 2500, mu_mode ? 0.35 : 1800;
+    x << 16.5, 0.2, 0.25, mu_mode ? 6000 : 2500, mu_mode ? 4000 : 1800, 0.9, 1.1, 0.8, 0.6;
     const FMat F = m.F(x, u);
     const HMat H = m.H(x, u);
     for (int j = 0; j < fx::kN; ++j) {

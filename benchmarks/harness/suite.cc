@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 #include "estimators/registry.h"
-#include "estimators/observer_registry.h"
+#include "estimators/observers/observer_registry.h"
 
 namespace mubench {
 

@@ -1,4 +1,4 @@
-#include "estimators/ukf.h"
+#include "estimators/observers/ukf.h"
 
 #include <cmath>
 
@@ -7,7 +7,7 @@
 
 namespace mubench {
 
-UkfObserver::UkfObserver(const KalmanOptions& o, bool mu_mode) : FilterObserver(o, mu_mode) {
+UkfObserver::UkfObserver(const KalmanOptions& o) : FilterObserver(o) {
   const double n = fx::kN;
   lambda_ = o.ukf_alpha * o.ukf_alpha * (n + o.ukf_kappa) - n;
   wm_[0] = lambda_ / (n + lambda_);
@@ -79,6 +79,8 @@ bool UkfObserver::Correct(const MVec& z, const std::array<bool, fx::kM>& mask, c
     return false;
   }
   const Eigen::MatrixXd K = llt.solve(C.transpose()).transpose();
+  nis_ = y.dot(llt.solve(y));
+  nis_dof_ = m;
   x_ += K * y;
   p_ -= K * S * K.transpose();
   p_ = 0.5 * (p_ + p_.transpose());

@@ -1,4 +1,4 @@
-#include "estimators/column_observer.h"
+#include "estimators/observers/column_observer.h"
 
 namespace mubench {
 

@@ -1,4 +1,4 @@
-#include "estimators/load_transfer.h"
+#include "estimators/observers/load_transfer.h"
 
 #include <algorithm>
 #include <cmath>

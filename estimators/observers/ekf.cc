@@ -1,4 +1,4 @@
-#include "estimators/ekf.h"
+#include "estimators/observers/ekf.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Dense>
@@ -26,7 +26,10 @@ bool EkfObserver::Correct(const MVec& z, const std::array<bool, fx::kM>& mask, c
       return false;
     }
     const Eigen::Matrix<double, fx::kN, fx::kM> K = ldlt.solve(Hf * p_).transpose();
-    x_ += K * (z - zh);
+    const MVec y = z - zh;
+    nis_ = y.dot(ldlt.solve(y));
+    nis_dof_ = fx::kM;
+    x_ += K * y;
     const FMat I_KH = FMat::Identity() - K * Hf;
     p_ = I_KH * p_ * I_KH.transpose() + K * R * K.transpose();  // Joseph form
     return true;
@@ -52,7 +55,10 @@ bool EkfObserver::Correct(const MVec& z, const std::array<bool, fx::kM>& mask, c
     return false;
   }
   const Eigen::MatrixXd K = ldlt.solve(Hm * p_).transpose();  // P H' S^-1 (S symmetric)
-  x_ += K * y.head(m);
+  const Eigen::VectorXd ym = y.head(m);
+  nis_ = ym.dot(ldlt.solve(ym));
+  nis_dof_ = m;
+  x_ += K * ym;
   const FMat I_KH = FMat::Identity() - K * Hm;
   p_ = I_KH * p_ * I_KH.transpose() + K * R * K.transpose();  // Joseph form
   return true;

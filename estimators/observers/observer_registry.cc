@@ -1,11 +1,12 @@
-#include "estimators/observer_registry.h"
+#include "estimators/observers/observer_registry.h"
 
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "estimators/column_observer.h"
-#include "estimators/ekf.h"
-#include "estimators/ukf.h"
+#include "estimators/observers/column_observer.h"
+#include "estimators/observers/ekf.h"
+#include "estimators/observers/linear_kf.h"
+#include "estimators/observers/ukf.h"
 
 namespace mubench {
 
@@ -19,9 +20,9 @@ nlohmann::ordered_json KalmanDescribe() {
 }
 
 template <class Filter>
-std::function<std::unique_ptr<Observer>(const OptionMap&)> KalmanFactory(const char* name, bool mu_mode) {
-  return [name, mu_mode](const OptionMap& options) -> std::unique_ptr<Observer> {
-    return std::make_unique<Filter>(ParseOptions<KalmanOptions>(options, name), mu_mode);
+std::function<std::unique_ptr<Observer>(const OptionMap&)> KalmanFactory(const char* name) {
+  return [name](const OptionMap& options) -> std::unique_ptr<Observer> {
+    return std::make_unique<Filter>(ParseOptions<KalmanOptions>(options, name));
   };
 }
 
@@ -41,10 +42,20 @@ const std::vector<ObserverInfo>& Observers() {
        ColumnFactory("truth", true)},
       {"measured", "the dataset's fy/fz/alpha_* columns (dynamometric hubs or another simulator)",
        [] { return nlohmann::ordered_json::array(); }, ColumnFactory("measured", false)},
-      {"ekf", "extended Kalman filter, four-wheel model, axle forces as random walks (Doumiati et al. 2009)", KalmanDescribe,
-       KalmanFactory<EkfObserver>("ekf", false)},
+      {"linear_kf", "linear single-track Kalman filter (vy, r; linear tires with the nominal stiffnesses): the classic baseline",
+       [] {
+         LinearKfOptions o;
+         OptionBinder b;
+         o.Bind(b);
+         return b.Describe();
+       },
+       [](const OptionMap& options) -> std::unique_ptr<Observer> {
+         return std::make_unique<LinearKfObserver>(ParseOptions<LinearKfOptions>(options, "linear_kf"));
+       }},
+      {"ekf", "extended Kalman filter: single-track body, axle forces relaxing to a brush tire with stiffness and friction states (Doumiati et al. 2009)", KalmanDescribe,
+       KalmanFactory<EkfObserver>("ekf")},
       {"ukf", "unscented Kalman filter on the same model (Doumiati et al. 2009)", KalmanDescribe,
-       KalmanFactory<UkfObserver>("ukf", false)},
+       KalmanFactory<UkfObserver>("ukf")},
   };
   return list;
 }

@@ -3,14 +3,13 @@
 // 2009, block 2): 2n+1 sigma points from a Cholesky factor of the covariance,
 // additive process and measurement noise. A failed Cholesky is a status of the
 // step (the filter restarts from the measurements), never an abort.
-// `ukf_mu` carries mu per axle as a random-walk state with Dugoff forces.
-#include "estimators/filter_observer.h"
+#include "estimators/observers/filter_observer.h"
 
 namespace mubench {
 
 class UkfObserver : public FilterObserver {
  public:
-  UkfObserver(const KalmanOptions& o, bool mu_mode);
+  explicit UkfObserver(const KalmanOptions& o);
 
  protected:
   bool Predict(const FilterInputs& u, std::string* message) override;

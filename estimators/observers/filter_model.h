@@ -1,0 +1,101 @@
+#pragma once
+// The vehicle model both Kalman filters share (process and measurement models
+// apart from the filters, as mherb/kalman does). A planar single-track model
+// for the body with four-wheel kinematics and loads, and a nominal tire that
+// ties the axle lateral forces to the slip angles, so that the sideslip is
+// observable (docs/observers.md, "Why beta is observable"):
+//
+//   x = [vx, vy, r, Fyf, Fyr, sf, sr, muf, mur]
+//     vx, vy   body velocity at the cg (m/s)        r    yaw rate (rad/s)
+//     Fyf, Fyr front and rear axle lateral force (N), tire frame
+//     sf, sr   cornering stiffness scale per axle (1 = the dataset's nominal)
+//     muf, mur friction coefficient per axle seen by the lateral force
+//
+// Process (exact relaxation step over dt, Euler for the body):
+//   vx' = ax_m + r vy
+//   vy' = (Fyf cos(delta) + Fyr)/m - r vx
+//   r'  = (a Fyf cos(delta) - b Fyr)/Iz
+//   Fy' = (vx / sigma) (F_axle(alpha, Fz; s, mu) - Fy)     (Doumiati et al. 2009)
+//   s' = 0, mu' = 0                                          (slow random walks)
+// F_axle is the sum over the axle's two tires of a brush (Fiala) tire with
+// C_i = s C_nominal (Fz_i / Fz_static)^e, peak mu Fz_i, at the slip angle of
+// each contact point. The nominal stiffness is the dataset's metadata; nothing
+// comes from the simulator's truth.
+// Measurement: [yaw rate, ay_cg = (Fyf cos(delta) + Fyr)/m, vx].
+// Per-tire force: the axle force shared as the nominal tire shares it (the
+// stiffness ratio in the linear range, the load ratio at the limit).
+// Jacobians are exact, by automatic differentiation (ceres::Jet).
+#include <array>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "core/options.h"
+#include "core/vehicle_params.h"
+#include "core/wheels.h"
+
+namespace mubench {
+
+namespace fx {
+inline constexpr int kVx = 0, kVy = 1, kR = 2, kFyf = 3, kFyr = 4, kSf = 5, kSr = 6, kMuf = 7, kMur = 8, kN = 9;
+inline constexpr int kMeasYaw = 0, kMeasAy = 1, kMeasVx = 2, kM = 3;
+}  // namespace fx
+
+using FVec = Eigen::Matrix<double, fx::kN, 1>;
+using FMat = Eigen::Matrix<double, fx::kN, fx::kN>;
+using MVec = Eigen::Matrix<double, fx::kM, 1>;
+using HMat = Eigen::Matrix<double, fx::kM, fx::kN>;
+
+struct FilterInputs {
+  double ax = 0;      ///< measured longitudinal acceleration (m/s^2)
+  double steer = 0;   ///< road-wheel angle (rad)
+  double dt = 0;      ///< step (s)
+  std::array<double, kNumWheels> fz{};  ///< block-1 loads (N)
+};
+
+struct TireModelOptions {
+  double relaxation_length_m = 0.2;  ///< sigma of the force relaxation (m)
+  double load_exponent = 0.7;        ///< e in C_i ~ Fz_i^e (load elasticity of the cornering stiffness)
+  double split_epsilon_rad = 0.01;   ///< the left/right share tends to the stiffness ratio below this slip (rad)
+  std::string nominal_tire = "brush";  ///< brush (bends from the start) or dugoff (linear below half the grip)
+
+  void Bind(OptionBinder& b);
+  bool IsValid(std::string* error) const;
+};
+
+class FilterModel {
+ public:
+  FilterModel(const VehicleParams& v, const TireModelOptions& o);
+
+  FVec f(const FVec& x, const FilterInputs& u) const;
+  MVec h(const FVec& x, const FilterInputs& u) const;
+  FMat F(const FVec& x, const FilterInputs& u) const;  ///< df/dx
+  HMat H(const FVec& x, const FilterInputs& u) const;  ///< dh/dx
+
+  /// Per-tire lateral force and slip angle, and their gradients in x.
+  void Tire(const FVec& x, const FilterInputs& u, int wheel, double* fy, double* alpha, FVec* dfy, FVec* dalpha) const;
+  /// The nominal tire's axle force at x (front or rear), for diagnostics and tests.
+  double NominalAxleForce(const FVec& x, const FilterInputs& u, bool front) const;
+
+  /// Bounds that keep the slow states physical.
+  static constexpr double kMinScale = 0.4, kMaxScale = 2.5, kMinMu = 0.03, kMaxMu = 1.6;
+
+ private:
+  template <typename T>
+  T SlipAngle(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int wheel) const;
+  template <typename T>
+  T NominalTire(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int wheel) const;
+  template <typename T>
+  T TireForce(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int wheel) const;
+  template <typename T>
+  Eigen::Matrix<T, fx::kN, 1> fT(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u) const;
+  template <typename T>
+  Eigen::Matrix<T, fx::kM, 1> hT(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u) const;
+
+  VehicleParams v_;
+  TireModelOptions o_;
+  bool brush_;
+  std::array<double, kNumWheels> c_nominal_{}, fz_static_{};
+};
+
+}  // namespace mubench
