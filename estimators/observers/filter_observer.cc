@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include <fmt/format.h>
 
@@ -208,9 +206,6 @@ TireStates FilterObserver::Update(const SensorSample& s) {
   out.var_beta = g.dot(p_.block<2, 2>(0, 0) * g);
   out.vy = vy;
   out.r = x_(fx::kR);
-  static const bool dbg = std::getenv("MUBENCH_DEBUG_STATE") != nullptr;  // TEMP
-  if (dbg && (++dbg_count_ % 2130 == 0))
-    fprintf(stderr, "DBG t %.1f vy %.3f sf %.3f sr %.3f muf %.3f mur %.3f Psf %.2g Pmuf %.2g nis %.2f\n", s.t, vy, x_(fx::kSf), x_(fx::kSr), x_(fx::kMuf), x_(fx::kMur), p_(fx::kSf, fx::kSf), p_(fx::kMuf, fx::kMuf), nis_);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) out.cov_body[3 * i + j] = p_(i, j);
   return out;

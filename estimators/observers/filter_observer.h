@@ -13,6 +13,7 @@
 // re-initialises from the measurements and says so (TireStates::reinitialised).
 // The clip keeps a single outlier from triggering it on its own. The monitor
 // knows nothing of a dataset's segments.
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <string>
@@ -64,6 +65,12 @@ class FilterObserver : public Observer {
   double last_nis() const { return nis_; }
   int last_nis_dof() const { return nis_dof_; }
   long long reinitialisations() const { return reinits_; }
+  /// Adds delta to state i and widens its variance to at least delta^2 (tests:
+  /// a wrong start).
+  void Perturb(int i, double delta) {
+    x_(i) += delta;
+    p_(i, i) = std::max(p_(i, i), delta * delta);
+  }
   /// |nominal tire - axle force state| of the last step (N), front or rear axle.
   double tire_residual_n(bool front) const { return residual_[front ? 0 : 1]; }
 
@@ -99,7 +106,6 @@ class FilterObserver : public Observer {
   long long step_ = 0;
   long long reinits_ = 0;
   std::array<double, 2> residual_{};
-  long long dbg_count_ = 0;
 };
 
 }  // namespace mubench
