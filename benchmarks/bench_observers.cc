@@ -28,6 +28,7 @@ void BM_ObserverStep(benchmark::State& state, const char* name) {
     if (++i == samples.size()) i = 0;
   }
 }
+BENCHMARK_CAPTURE(BM_ObserverStep, linear_kf, "linear_kf");
 BENCHMARK_CAPTURE(BM_ObserverStep, ekf, "ekf");
 BENCHMARK_CAPTURE(BM_ObserverStep, ukf, "ukf");
 

@@ -65,7 +65,7 @@ TEST(ScenarioFile, ErrorsNameFileLineAndColumn) {
       {"scenario: chicane\ntire: {model: pacejka}\n", ":2:15: key 'tire.model': unknown tire model 'pacejka'"},
       {"scenario: chicane\nroads: [dry, mud]\n", ":2:14: expected dry, wet, snow, ice or a friction coefficient"},
       {"scenario: chicane\nsensors: {gyro: {sigma: 1}}\n", ":2:11: unknown key 'sensors.gyro'"},
-      {"scenario: chicane\nnoise: loud\n", ":2:8: key 'noise': expected default or none"},
+      {"scenario: chicane\nnoise: loud\n", ":2:8: key 'noise': expected default, realistic or none"},
       {"scenario: [chicane\n", "invalid YAML"},
       {"params: {}\n", "key 'scenario': required key is missing"},
   };

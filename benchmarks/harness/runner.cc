@@ -30,8 +30,14 @@ Dataset Build(const SuiteDataset& d) {
   cfg.roads.clear();
   for (const auto& r : d.roads) cfg.roads.push_back(ParseRoadState(r, "suite dataset " + d.label));
   cfg.mode = d.mode == "continuous" ? RoadMode::kContinuous : d.mode == "concat" && d.roads.size() > 1 ? RoadMode::kConcat : RoadMode::kSingle;
+  cfg.road_params = d.road_params;
   cfg.seed = d.seed;
   cfg.noise = d.noise;
+  if (d.noise && d.noise_profile != "default") {
+    cfg.sensors = SensorOptions::Profile(d.noise_profile, "suite dataset " + d.label);
+    cfg.noise_profile = d.noise_profile;
+  }
+  for (const auto& [k, v] : d.vehicle_mismatch) cfg.vehicle_mismatch.Set(k, v, "suite dataset " + d.label);
   cfg.name = d.label;
   return Simulate(cfg);
 }

@@ -15,10 +15,10 @@ namespace mubench {
 namespace {
 
 const char* kPaper = R"(name: paper
-description: the seed's protocol (Ghandour et al. 2010) - the 60 km/h chicane on dry, wet, snow and ice, simulated apart and concatenated, front-left wheel, windows of 2000 samples at 426 Hz, LM from 0.01, every estimator, forces from truth, ekf and ukf
+description: the seed's protocol (Ghandour et al. 2010) - the 60 km/h chicane on dry, wet, snow and ice, simulated apart and concatenated, front-left wheel, windows of 2000 samples at 426 Hz, LM from 0.01, every estimator, forces from truth, the linear_kf baseline, ekf and ukf
 datasets:
   - {label: paper-chicane, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 1}
-forces: [truth, ekf, ukf]
+forces: [truth, linear_kf, ekf, ukf]
 wheels: [fl]
 estimators:
   - {name: lm}
@@ -34,11 +34,12 @@ estimators:
 )";
 
 const char* kQuick = R"(name: quick
-description: the CI subset - the seed's chicane on the four roads and a circle to the limit on a wet road, truth and ukf forces, four estimators
+description: the CI subset - the seed's chicane on the four roads (also stitched at 60/60/40/30 km/h with drifting sensor biases) and a circle to the limit on a wet road, truth, linear_kf and ukf forces, four estimators
 datasets:
   - {label: chicane-4roads, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 1}
+  - {label: chicane-stitched, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 3, noise: realistic, params: {speed_kmh: [60, 60, 40, 30]}}
   - {label: circle-wet, scenario: circle, roads: [wet], mode: single, seed: 2, params: {duration_s: 30}}
-forces: [truth, ukf]
+forces: [truth, linear_kf, ukf]
 wheels: [fl, rl]
 estimators:
   - {name: lm}
@@ -91,7 +92,17 @@ void GenerateFull(Suite& s) {
       d.mode = mode;
       s.datasets.push_back(d);
     }
-  s.forces = {"truth", "measured", "ekf", "ukf"};
+  {
+    SuiteDataset d;
+    d.label = "chicane-4roads-stitched-realistic";
+    d.scenario = "chicane";
+    d.roads = {"dry", "wet", "snow", "ice"};
+    d.mode = "concat";
+    d.noise_profile = "realistic";
+    d.road_params = {{{"speed_kmh", 60}}, {{"speed_kmh", 60}}, {{"speed_kmh", 40}}, {{"speed_kmh", 30}}};
+    s.datasets.push_back(d);
+  }
+  s.forces = {"truth", "measured", "linear_kf", "ekf", "ukf"};
   s.wheels = {"fl", "fr", "rl", "rr"};
   for (const auto& e : Estimators()) s.estimators.push_back({e.name, e.name, {}});
 }
@@ -140,16 +151,43 @@ Suite Parse(const std::string& text, const std::string& path) {
           else if (k == "scenario") ds.scenario = Scalar(f.second, path, k);
           else if (k == "mode") ds.mode = Scalar(f.second, path, k);
           else if (k == "seed") ds.seed = f.second.as<std::uint64_t>();
-          else if (k == "noise") ds.noise = Scalar(f.second, path, k) != "none";
+          else if (k == "noise") {
+            const std::string n = Scalar(f.second, path, k);
+            if (n != "default" && n != "realistic" && n != "none")
+              Fail(f.second, path, fmt::format("key 'noise': expected default, realistic or none, found '{}'", n));
+            ds.noise = n != "none";
+            if (ds.noise) ds.noise_profile = n;
+          } else if (k == "vehicle_mismatch") {
+            if (!f.second.IsMap()) Fail(f.second, path, "key 'vehicle_mismatch': expected a map of mass, cornering_stiffness, cg_position");
+            for (const auto& p : f.second) {
+              const std::string mk = p.first.Scalar();
+              if (mk != "mass" && mk != "cornering_stiffness" && mk != "cg_position")
+                Fail(p.first, path, fmt::format("unknown vehicle_mismatch key '{}'; valid: mass, cornering_stiffness, cg_position", mk));
+              ds.vehicle_mismatch[mk] = p.second.as<double>();
+            }
+          }
           else if (k == "roads") {
             ds.roads.clear();
             for (const auto& r : f.second) ds.roads.push_back(Scalar(r, path, k));
           } else if (k == "params") {
-            for (const auto& p : f.second) ds.params[p.first.Scalar()] = p.second.as<double>();
+            for (const auto& p : f.second) {
+              if (p.second.IsSequence()) {
+                std::size_t i = 0;
+                for (const auto& x : p.second) {
+                  if (ds.road_params.size() <= i) ds.road_params.resize(i + 1);
+                  ds.road_params[i++][p.first.Scalar()] = x.as<double>();
+                }
+              } else {
+                ds.params[p.first.Scalar()] = p.second.as<double>();
+              }
+            }
           } else {
-            Fail(f.first, path, fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, params", k));
+            Fail(f.first, path,
+                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, vehicle_mismatch, params", k));
           }
         }
+        if (!ds.road_params.empty() && (ds.road_params.size() != ds.roads.size() || ds.mode != "concat"))
+          Fail(d, path, fmt::format("dataset '{}': a list in params needs mode concat and one value per road", ds.label));
         if (ds.label.empty()) ds.label = ds.file.empty() ? ds.scenario : ds.file;
         s.datasets.push_back(ds);
       }

@@ -16,10 +16,13 @@ struct SuiteDataset {
   std::string file;                        ///< a dataset stem, or empty to simulate
   std::string scenario = "chicane";
   std::map<std::string, double> params;    ///< scenario parameters
+  std::vector<std::map<std::string, double>> road_params;  ///< per-road parameters (concat; from a list value)
   std::vector<std::string> roads = {"dry"};
   std::string mode = "concat";             ///< single, concat, continuous
   std::uint64_t seed = 1;
   bool noise = true;
+  std::string noise_profile = "default";   ///< default or realistic (when noise)
+  std::map<std::string, double> vehicle_mismatch;  ///< relative errors of the written vehicle
 };
 
 struct SuiteEstimator {
