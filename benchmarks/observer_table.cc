@@ -4,6 +4,7 @@
 // observers on the stitched chicane. Prints Markdown on stdout.
 //   observer_table            the whole table (about two minutes)
 //   observer_table --quick    two runs (the CTest smoke test)
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -99,7 +100,7 @@ void EndToEnd(const std::string& tire) {
   const auto& t = ds.Get("t");
   std::cout << fmt::format("\n{} truth, chicane dry/wet/snow/ice at 60/60/40/30 km/h, windows of 2000 samples:\n\n", tire)
             << "| estimator | forces | wheel | converged samples | > 0.15 off (outside the first window after a change) | "
-               "mean abs error where the window passed 80 % grip | windows there |\n|---|---|---|---|---|---|---|\n";
+               "mean abs error of the fits whose window passed 80 % grip (against the window's road) | such fits |\n|---|---|---|---|---|---|---|\n";
   for (const char* forces : {"truth", "linear_kf", "ekf", "ukf"}) {
     auto obs = CreateObserver(forces);
     const auto states = RunObserver(*obs, ds);
@@ -124,10 +125,15 @@ void EndToEnd(const std::string& tire) {
           const double err = std::abs(*m.mu - mu[i]);
           if (!near_change && err > 0.15) ++wrong;
           if (m.fresh) {
+            // A fit is judged against the road under most of its window (its
+            // last sample may already be on the next road).
+            const std::size_t from = i >= 1999 ? i - 1999 : 0;
+            std::vector<double> window_mu(mu.begin() + static_cast<long>(from), mu.begin() + static_cast<long>(i) + 1);
+            std::nth_element(window_mu.begin(), window_mu.begin() + static_cast<long>(window_mu.size() / 2), window_mu.end());
             double peak = 0;
-            for (std::size_t k = i >= 1999 ? i - 1999 : 0; k <= i; ++k) peak = std::max(peak, use[k]);
+            for (std::size_t k = from; k <= i; ++k) peak = std::max(peak, use[k]);
             if (peak > 0.8) {
-              err80 += err;
+              err80 += std::abs(*m.mu - window_mu[window_mu.size() / 2]);
               ++n80;
             }
           }

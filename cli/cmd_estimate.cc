@@ -19,7 +19,7 @@ namespace {
 
 struct EstimateArgs {
   std::string dataset, estimator = "lm", forces = "truth", wheel = "fl", out;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, observer_sets;
 };
 
 std::string Num(const std::optional<double>& v) {
@@ -41,6 +41,7 @@ Action AddEstimate(CLI::App& app) {
   app.add_option("--wheel", a->wheel, "fl, fr, rl, rr or all")->capture_default_str()->check(CLI::IsMember({"fl", "fr", "rl", "rr", "all"}));
   app.add_option("--out", a->out, "Output CSV (one row per sample and wheel)")->required();
   app.add_option("--set", a->sets, "Estimator option KEY=VALUE (repeatable; mubench list --json shows them)");
+  app.add_option("--observer-set", a->observer_sets, "Option KEY=VALUE of the --forces observer (repeatable; e.g. q_mu=0.01)");
   return [a] {
     OptionMap options;
     for (const auto& s : a->sets) {
@@ -56,7 +57,12 @@ Action AddEstimate(CLI::App& app) {
       (void)CreateEstimator(a->estimator, options);
     std::unique_ptr<Observer> observer;
     try {
-      observer = CreateObserver(a->forces);
+      OptionMap observer_options;
+      for (const auto& s : a->observer_sets) {
+        auto [k, v] = SplitKeyValue(s, "--observer-set");
+        observer_options[k] = v;
+      }
+      observer = CreateObserver(a->forces, observer_options);
     } catch (const InputError& e) {
       throw InputError(std::string("--forces: ") + e.what());
     }

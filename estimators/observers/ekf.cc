@@ -8,7 +8,10 @@ namespace mubench {
 bool EkfObserver::Predict(const FilterInputs& u, std::string*) {
   const FMat F = model_->F(x_, u);
   x_ = model_->f(x_, u);
-  p_ = F * p_ * F.transpose() + ProcessNoise(u.dt);
+  // lazyProduct: coefficient-based 9x9 products (Eigen's blocked GEMM costs
+  // more than it saves at this size).
+  const FMat FP = F.lazyProduct(p_);
+  p_ = FP.lazyProduct(F.transpose()) + ProcessNoise(u.dt);
   return true;
 }
 
@@ -25,13 +28,17 @@ bool EkfObserver::Correct(const MVec& z, const std::array<bool, fx::kM>& mask, c
       *message = "innovation covariance not positive definite";
       return false;
     }
-    const Eigen::Matrix<double, fx::kN, fx::kM> K = ldlt.solve(Hf * p_).transpose();
+    const Eigen::Matrix<double, fx::kM, fx::kN> HP = Hf.lazyProduct(p_);
+    const Eigen::Matrix<double, fx::kN, fx::kM> K = ldlt.solve(HP).transpose();
     const MVec y = z - zh;
     nis_ = y.dot(ldlt.solve(y));
     nis_dof_ = fx::kM;
     x_ += K * y;
-    const FMat I_KH = FMat::Identity() - K * Hf;
-    p_ = I_KH * p_ * I_KH.transpose() + K * R * K.transpose();  // Joseph form
+    // Joseph form (I - KH) P (I - KH)' + K R K', expanded as
+    // P - K HP - (K HP)' + K S K': the same for any gain, at a third of the cost.
+    const FMat KHP = K.lazyProduct(HP);
+    p_ += (K * S).lazyProduct(K.transpose()) - KHP - KHP.transpose();
+    p_ = 0.5 * (p_ + p_.transpose());
     return true;
   }
   // Keep only the measurements this sample has.

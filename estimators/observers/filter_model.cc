@@ -1,5 +1,6 @@
 #include "estimators/observers/filter_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <ceres/jet.h>
@@ -75,14 +76,34 @@ FilterModel::FilterModel(const VehicleParams& v, const TireModelOptions& o) : v_
 
 template <typename T>
 T FilterModel::SlipAngle(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int w) const {
+  return atan(TanSlip(x, u, w));
+}
+
+template <typename T>
+T FilterModel::TanSlip(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int w) const {
   const T vxw = x(fx::kVx) - x(fx::kR) * v_.wheel_y_m(w);
   const T vyw = x(fx::kVy) + x(fx::kR) * v_.wheel_x_m(w);
-  const double d = IsFront(w) ? u.steer : 0.0;
-  const T v_long = vxw * cos(d) + vyw * sin(d);
-  const T v_lat = -vxw * sin(d) + vyw * cos(d);
+  const bool front = IsFront(w);
+  const double cd = !front ? 1.0 : u.prepared ? u.cos_steer : std::cos(u.steer);
+  const double sd = !front ? 0.0 : u.prepared ? u.sin_steer : std::sin(u.steer);
+  const T v_long = vxw * cd + vyw * sd;
+  const T v_lat = -vxw * sd + vyw * cd;
   // Same speed floor as the simulator's slip definition.
   const T denom = v_long > T(3.0) ? v_long : T(3.0);
-  return atan(v_lat / denom);
+  return v_lat / denom;
+}
+
+double FilterModel::CLoad(const FilterInputs& u, int w) const {
+  if (u.c_load[w] > 0) return u.c_load[w];
+  return c_nominal_[w] * std::pow(std::max(u.fz[w], 1.0) / fz_static_[w], o_.load_exponent);
+}
+
+void FilterModel::Prepare(FilterInputs* u) const {
+  u->c_load = {};
+  for (int w = 0; w < kNumWheels; ++w) u->c_load[w] = CLoad(*u, w);
+  u->cos_steer = std::cos(u->steer);
+  u->sin_steer = std::sin(u->steer);
+  u->prepared = true;
 }
 
 template <typename T>
@@ -91,28 +112,15 @@ T FilterModel::NominalTire(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInp
   const T s = Clamp(x(front ? fx::kSf : fx::kSr), kMinScale, kMaxScale);
   const T mu = Clamp(x(front ? fx::kMuf : fx::kMur), kMinMu, kMaxMu);
   const double fz = std::max(u.fz[w], 1.0);
-  const double load = std::pow(fz / fz_static_[w], o_.load_exponent);
-  const T c = s * c_nominal_[w] * load;
-  return brush_ ? Brush(c, tan(SlipAngle(x, u, w)), fz, mu) : Dugoff(c, tan(SlipAngle(x, u, w)), fz, mu);
-}
-
-template <typename T>
-T FilterModel::TireForce(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int w) const {
-  const bool front = IsFront(w);
-  const int other = front ? (w == kFL ? kFR : kFL) : (w == kRL ? kRR : kRL);
-  const double eps = o_.split_epsilon_rad;
-  auto weight = [&](int i) {
-    const double c = c_nominal_[i] * std::pow(std::max(u.fz[i], 1.0) / fz_static_[i], o_.load_exponent);
-    return abs(NominalTire(x, u, i)) + T(eps * c);
-  };
-  const T mine = weight(w), theirs = weight(other);
-  return mine / (mine + theirs) * x(front ? fx::kFyf : fx::kFyr);
+  const T c = s * CLoad(u, w);
+  const T t = TanSlip(x, u, w);  // tan(alpha), without the atan and tan
+  return brush_ ? Brush(c, t, fz, mu) : Dugoff(c, t, fz, mu);
 }
 
 template <typename T>
 Eigen::Matrix<T, fx::kN, 1> FilterModel::fT(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u) const {
   const T fyf = x(fx::kFyf), fyr = x(fx::kFyr);
-  const double cd = std::cos(u.steer);
+  const double cd = u.prepared ? u.cos_steer : std::cos(u.steer);
   Eigen::Matrix<T, fx::kN, 1> n = x;
   n(fx::kVx) += u.dt * (u.ax + x(fx::kR) * x(fx::kVy));
   n(fx::kVy) += u.dt * ((fyf * cd + fyr) / v_.mass_kg - x(fx::kR) * x(fx::kVx));
@@ -166,14 +174,35 @@ HMat FilterModel::H(const FVec& x, const FilterInputs& u) const {
   return J;
 }
 
-void FilterModel::Tire(const FVec& x, const FilterInputs& u, int w, double* fy, double* alpha, FVec* dfy, FVec* dalpha) const {
+std::array<FilterModel::TireOutput, kNumWheels> FilterModel::Tires(const FVec& x, const FilterInputs& u) const {
+  // One pass: the four nominal tires once, then each axle force shared as the
+  // nominal tire shares it: (|F_i| + eps C_i) / (|F_l| + |F_r| + eps (C_l + C_r)).
   const auto xj = Seed(x);
-  const Jet f = TireForce(xj, u, w);
-  const Jet a = SlipAngle(xj, u, w);
-  *fy = f.a;
-  *alpha = a.a;
-  *dfy = f.v;
-  *dalpha = a.v;
+  std::array<Jet, kNumWheels> weight, alpha;
+  for (int w = 0; w < kNumWheels; ++w) {
+    alpha[w] = SlipAngle(xj, u, w);
+    weight[w] = abs(NominalTire(xj, u, w)) + Jet(o_.split_epsilon_rad * CLoad(u, w));
+  }
+  std::array<TireOutput, kNumWheels> out;
+  for (int w = 0; w < kNumWheels; ++w) {
+    const bool front = IsFront(w);
+    const int other = front ? (w == kFL ? kFR : kFL) : (w == kRL ? kRR : kRL);
+    const Jet f = weight[w] / (weight[w] + weight[other]) * xj(front ? fx::kFyf : fx::kFyr);
+    out[w] = {f.a, alpha[w].a, f.v, alpha[w].v};
+  }
+  return out;
+}
+
+double FilterModel::SecantRatio(const FVec& x, const FilterInputs& u, bool front) const {
+  const double s = std::clamp(x(front ? fx::kSf : fx::kSr), kMinScale, kMaxScale);
+  double linear = 0, slip = 0;
+  for (int w : front ? std::array<int, 2>{kFL, kFR} : std::array<int, 2>{kRL, kRR}) {
+    const double t = std::abs(TanSlip<double>(x, u, w));
+    linear += s * CLoad(u, w) * t;
+    slip = std::max(slip, t);
+  }
+  if (slip < 0.005 || !(linear > 0)) return 1.0;
+  return std::abs(x(front ? fx::kFyf : fx::kFyr)) / linear;
 }
 
 double FilterModel::NominalAxleForce(const FVec& x, const FilterInputs& u, bool front) const {

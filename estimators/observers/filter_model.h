@@ -51,6 +51,11 @@ struct FilterInputs {
   double steer = 0;   ///< road-wheel angle (rad)
   double dt = 0;      ///< step (s)
   std::array<double, kNumWheels> fz{};  ///< block-1 loads (N)
+  /// Nominal cornering stiffness of each tire at its load (N/rad), filled by
+  /// FilterModel::Prepare once per step; 0 = computed on each use.
+  std::array<double, kNumWheels> c_load{};
+  bool prepared = false;                 ///< Prepare filled the fields below
+  double cos_steer = 1, sin_steer = 0;   ///< of `steer`
 };
 
 struct TireModelOptions {
@@ -72,8 +77,19 @@ class FilterModel {
   FMat F(const FVec& x, const FilterInputs& u) const;  ///< df/dx
   HMat H(const FVec& x, const FilterInputs& u) const;  ///< dh/dx
 
+  /// Fills u->c_load from u->fz (the filters call it once per step: the
+  /// prediction evaluates the model many times at the same loads).
+  void Prepare(FilterInputs* u) const;
   /// Per-tire lateral force and slip angle, and their gradients in x.
-  void Tire(const FVec& x, const FilterInputs& u, int wheel, double* fy, double* alpha, FVec* dfy, FVec* dalpha) const;
+  struct TireOutput {
+    double fy, alpha;
+    FVec dfy, dalpha;
+  };
+  std::array<TireOutput, kNumWheels> Tires(const FVec& x, const FilterInputs& u) const;
+  /// |axle force state| / (linear force of its tires at their slip angles):
+  /// about 1 in the linear range, falling as the tire nears its limit. 1 when
+  /// the slip is too small to tell (below 0.005 rad on every tire).
+  double SecantRatio(const FVec& x, const FilterInputs& u, bool front) const;
   /// The nominal tire's axle force at x (front or rear), for diagnostics and tests.
   double NominalAxleForce(const FVec& x, const FilterInputs& u, bool front) const;
 
@@ -84,9 +100,10 @@ class FilterModel {
   template <typename T>
   T SlipAngle(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int wheel) const;
   template <typename T>
-  T NominalTire(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int wheel) const;
+  T TanSlip(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int wheel) const;
   template <typename T>
-  T TireForce(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int wheel) const;
+  T NominalTire(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int wheel) const;
+  double CLoad(const FilterInputs& u, int wheel) const;
   template <typename T>
   Eigen::Matrix<T, fx::kN, 1> fT(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u) const;
   template <typename T>

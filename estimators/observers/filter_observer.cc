@@ -13,7 +13,8 @@ void KalmanOptions::Bind(OptionBinder& b) {
   b.Add("q_r", &q_r, "process noise density of the yaw rate ((rad/s^2)^2 s)");
   b.Add("q_force", &q_force, "process noise density of each axle force about the nominal tire (N^2/s)");
   b.Add("q_scale", &q_scale, "process noise density of each cornering stiffness scale (1/s)");
-  b.Add("q_mu", &q_mu, "process noise density of each axle friction state (1/s)");
+  b.Add("q_mu", &q_mu, "process noise density of each axle friction state where its tire is beyond the linear range (1/s)");
+  b.Add("q_mu_idle", &q_mu_idle, "... and where it is in the linear range (1/s)");
   b.Add("r_yaw", &r_yaw, "yaw-rate measurement variance ((rad/s)^2)");
   b.Add("r_ay", &r_ay, "lateral-acceleration measurement variance ((m/s^2)^2)");
   b.Add("r_vx", &r_vx, "speed measurement variance ((m/s)^2)");
@@ -33,7 +34,7 @@ void KalmanOptions::Bind(OptionBinder& b) {
 }
 
 bool KalmanOptions::IsValid(std::string* error) const {
-  for (double v : {q_vx, q_vy, q_r, q_force, q_scale, q_mu, r_yaw, r_ay, r_vx, p0_vy, p0_force, p0_scale, p0_mu})
+  for (double v : {q_vx, q_vy, q_r, q_force, q_scale, q_mu, q_mu_idle, r_yaw, r_ay, r_vx, p0_vy, p0_force, p0_scale, p0_mu})
     if (!(v > 0)) {
       if (error) *error = "noise variances must be positive";
       return false;
@@ -56,7 +57,11 @@ FMat FilterObserver::ProcessNoise(double dt) const {
   q(fx::kR, fx::kR) = o_.q_r * dt;
   q(fx::kFyf, fx::kFyf) = q(fx::kFyr, fx::kFyr) = o_.q_force * dt;
   q(fx::kSf, fx::kSf) = q(fx::kSr, fx::kSr) = o_.q_scale * dt;
-  q(fx::kMuf, fx::kMuf) = q(fx::kMur, fx::kMur) = o_.q_mu * dt;
+  // Friction moves only where the data shows the tire beyond its linear range:
+  // elsewhere nothing observes it, and a free friction would soak up sensor
+  // biases and tire-shape errors (the stiffness trap in friction form).
+  q(fx::kMuf, fx::kMuf) = (o_.q_mu_idle + (o_.q_mu - o_.q_mu_idle) * mu_weight_[0]) * dt;
+  q(fx::kMur, fx::kMur) = (o_.q_mu_idle + (o_.q_mu - o_.q_mu_idle) * mu_weight_[1]) * dt;
   return q;
 }
 
@@ -156,11 +161,17 @@ TireStates FilterObserver::Update(const SensorSample& s) {
   u.steer = std::isfinite(s.steer) ? s.steer : 0.0;
   u.dt = dt;
   u.fz = le.fz;
+  model_->Prepare(&u);
   if (first) Initialise(s, le, false);
   std::string msg;
   bool ok = true;
   nis_ = 0;
   nis_dof_ = 0;
+  for (int a = 0; a < 2; ++a) {
+    // Secant stiffness below 90 % of the linear tire's: the tire bends; full weight at 60 %.
+    const double ratio = model_->SecantRatio(x_, u, a == 0);
+    mu_weight_[a] = std::clamp((0.9 - ratio) / 0.3, 0.0, 1.0);
+  }
   if (dt > 0) ok = Predict(u, &msg);
   const MVec z(s.yaw_rate, le.ay_cg, s.vx);
   const std::array<bool, fx::kM> mask = {std::isfinite(s.yaw_rate), std::isfinite(s.ay), std::isfinite(s.vx)};
@@ -185,15 +196,14 @@ TireStates FilterObserver::Update(const SensorSample& s) {
   Constrain(u);
   residual_[0] = std::abs(model_->NominalAxleForce(x_, u, true) - x_(fx::kFyf));
   residual_[1] = std::abs(model_->NominalAxleForce(x_, u, false) - x_(fx::kFyr));
+  const auto tires = model_->Tires(x_, u);
   for (int w = 0; w < kNumWheels; ++w) {
-    double fy, alpha;
-    FVec dfy, dalpha;
-    model_->Tire(x_, u, w, &fy, &alpha, &dfy, &dalpha);
+    const auto& o = tires[w];
     TireState& t = out.tires[w];
-    t.fy_n = fy;
-    t.alpha_rad = alpha;
-    t.var_fy = dfy.dot(p_ * dfy);
-    t.var_alpha = dalpha.dot(p_ * dalpha);
+    t.fy_n = o.fy;
+    t.alpha_rad = o.alpha;
+    t.var_fy = o.dfy.dot(p_ * o.dfy);
+    t.var_alpha = o.dalpha.dot(p_ * o.dalpha);
     t.fz_n = le.fz[w];
     t.var_fz = le.var_fz[w];
   }

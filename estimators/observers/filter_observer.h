@@ -31,7 +31,8 @@ struct KalmanOptions {
   double q_r = 1e-4;         ///< of the yaw rate ((rad/s^2)^2 s)
   double q_force = 2e7;      ///< of each axle force about the nominal tire (N^2/s)
   double q_scale = 1e-6;     ///< of each cornering stiffness scale (1/s): a car's stiffness changes slowly
-  double q_mu = 1e-3;        ///< of each axle friction (1/s)
+  double q_mu = 0.1;         ///< of each axle friction where its tire is beyond the linear range (1/s)
+  double q_mu_idle = 1e-5;   ///< ... and where it is in the linear range, where nothing observes friction (1/s)
   double r_yaw = 1.5e-5;     ///< yaw-rate measurement variance ((rad/s)^2)
   double r_ay = 0.0025;      ///< lateral-acceleration measurement variance ((m/s^2)^2)
   double r_vx = 0.0025;      ///< speed measurement variance ((m/s)^2)
@@ -105,6 +106,7 @@ class FilterObserver : public Observer {
   std::vector<int> dof_ring_;
   long long step_ = 0;
   long long reinits_ = 0;
+  std::array<double, 2> mu_weight_{};  ///< share of q_mu per axle this step (0: linear range)
   std::array<double, 2> residual_{};
 };
 

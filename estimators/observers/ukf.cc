@@ -54,6 +54,35 @@ bool UkfObserver::Correct(const MVec& z, const std::array<bool, fx::kM>& mask, c
     if (mask[i]) idx[m++] = i;
   if (m == 0) return true;
   const MVec rv = MeasurementVariance();
+  if (m == fx::kM) {
+    // Every measurement present (the usual case): fixed sizes, no allocation.
+    Eigen::Matrix<double, fx::kM, 2 * fx::kN + 1> Zf;
+    MVec zmean = MVec::Zero();
+    for (int k = 0; k <= 2 * fx::kN; ++k) {
+      Zf.col(k) = model_->h(pts[k], u);
+      zmean += wm_[k] * Zf.col(k);
+    }
+    Eigen::Matrix3d S = rv.asDiagonal();
+    Eigen::Matrix<double, fx::kN, fx::kM> C = Eigen::Matrix<double, fx::kN, fx::kM>::Zero();
+    for (int k = 0; k <= 2 * fx::kN; ++k) {
+      const MVec dz = Zf.col(k) - zmean;
+      S += wc_[k] * dz * dz.transpose();
+      C += wc_[k] * (pts[k] - x_) * dz.transpose();
+    }
+    Eigen::LLT<Eigen::Matrix3d> llt(S);
+    if (llt.info() != Eigen::Success) {
+      *message = "innovation covariance not positive definite";
+      return false;
+    }
+    const MVec y = z - zmean;
+    const Eigen::Matrix<double, fx::kN, fx::kM> K = llt.solve(C.transpose()).transpose();
+    nis_ = y.dot(llt.solve(y));
+    nis_dof_ = fx::kM;
+    x_ += K * y;
+    p_ -= (K * S).lazyProduct(K.transpose());
+    p_ = 0.5 * (p_ + p_.transpose());
+    return true;
+  }
   Eigen::MatrixXd Z(m, 2 * fx::kN + 1);
   for (int k = 0; k <= 2 * fx::kN; ++k) {
     const MVec zk = model_->h(pts[k], u);
