@@ -48,6 +48,21 @@ expect 0 "" -- "$MUBENCH" simulate --scenario chicane --road dry,ice --concat --
 expect 0 "" -- "$MUBENCH" simulate --scenario chicane --road dry,ice --concat --set duration_s=2 --out "$TMP/b"
 if cmp -s "$TMP/a.csv" "$TMP/b.csv"; then passes=$((passes + 1)); else echo "FAIL: same arguments, different bytes"; fails=$((fails + 1)); fi
 expect 0 "ice" -- "$MUBENCH" inspect --dataset "$TMP/a"
+
+# Observers, per-road parameters, noise profiles, vehicle mismatch.
+expect 2 "one road each" -- "$MUBENCH" simulate --scenario chicane --set speed_kmh=60,40 --out "$TMP/x"
+expect 2 "unknown vehicle_mismatch key 'wheels'" -- "$MUBENCH" simulate --vehicle-mismatch wheels=0.1 --out "$TMP/x"
+expect 2 "relative change" -- "$MUBENCH" simulate --vehicle-mismatch mass=-2 --out "$TMP/x"
+expect 0 "" -- "$MUBENCH" simulate --scenario chicane --road dry,snow --concat --set speed_kmh=60,40 --set duration_s=3 \
+  --noise realistic --vehicle-mismatch mass=0.1 --out "$TMP/s"
+expect 0 '"vehicle_mismatch"' -- cat "$TMP/s.json"
+expect 0 '"beta_rmse_deg"' -- "$MUBENCH" observe --dataset "$TMP/s" --observer linear_kf --score
+expect 0 "" -- "$MUBENCH" observe --dataset "$TMP/s" --observer ukf --out "$TMP/obs.csv"
+expect 0 ",ok,reinit" -- head -1 "$TMP/obs.csv"
+expect 2 "required (or --score)" -- "$MUBENCH" observe --dataset "$TMP/s" --observer ekf
+expect 2 "unknown" -- "$MUBENCH" observe --dataset "$TMP/s" --observer ekf --set q_nothing=1 --score
+expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator lm --forces linear_kf --out "$TMP/e.csv"
+expect 2 "--forces" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator lm --forces ukf --observer-set q_mu=-1 --out "$TMP/e.csv"
 expect 0 '"peak_utilisation"' -- "$MUBENCH" inspect --dataset "$TMP/a" --json
 expect 0 "unknown" -- "$MUBENCH" inspect --dataset "$DATA/valid/quirks"
 expect 0 "" -- "$MUBENCH" simulate --scenario circle --road 0.4 --continuous --set duration_s=3 --noise none --tire dugoff --out "$TMP/c"
