@@ -2,9 +2,12 @@
 #include <fstream>
 #include <iostream>
 
+#include <sstream>
+
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "core/output.h"
 #include "core/dataset_io.h"
 #include "core/error.h"
 #include "core/force_source.h"
@@ -74,14 +77,20 @@ Action AddEstimate(CLI::App& app) {
       wheels = {kFL, kFR, kRL, kRR};
     else
       wheels = {*WheelFromName(a->wheel)};
-    const std::string tmp = a->out + ".tmp";
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(fmt::format("{}: cannot write file", tmp));
+    OutputFile file(a->out);  // core/output.h: "-", devices, links, atomic replacement
+    std::ostringstream out;
+    auto spill = [&] {
+      if (out.tellp() > (1 << 20)) {
+        file.Write(out.str());
+        out.str("");
+      }
+    };
     out << "t,wheel,mu,status,mu_lower,true_mu,iterations,final_cost,mean_force_error_n,samples_used,samples_skipped,fresh\n";
     auto write = [&](double t, int w, const MuEstimate& e, double tm) {
       out << Num(t) << ',' << kWheelNames[w] << ',' << Num(e.mu) << ',' << ToString(e.status) << ',' << Num(e.mu_lower) << ','
           << (std::isnan(tm) ? "" : Num(tm)) << ',' << e.iterations << ',' << Num(e.final_cost) << ','
           << Num(e.mean_force_error_n) << ',' << e.samples_used << ',' << e.samples_skipped << ',' << (e.fresh ? 1 : 0) << '\n';
+      spill();
     };
     if (vehicle) {
       // Joint state-and-friction filters read the sensors; --forces does not apply.
@@ -113,9 +122,8 @@ Action AddEstimate(CLI::App& app) {
       }
     }
     }
-    out.close();
-    if (!out) throw InputError(fmt::format("{}: write failed", tmp));
-    if (std::rename(tmp.c_str(), a->out.c_str()) != 0) throw InputError(fmt::format("{}: cannot rename to {}", tmp, a->out));
+    file.Write(out.str());
+    file.Commit();
     return 0;
   };
 }

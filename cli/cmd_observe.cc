@@ -2,9 +2,13 @@
 #include <fstream>
 #include <iostream>
 
+#include <optional>
+#include <sstream>
+
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "core/output.h"
 #include "core/dataset_io.h"
 #include "core/error.h"
 #include "core/sensor_sample.h"
@@ -45,6 +49,9 @@ Action AddObserve(CLI::App& app) {
     for (const auto& key : ds.meta.vehicle.defaulted_keys)
       Warn(fmt::format("{}: vehicle.{} not given; using the default {}", a->dataset, key, "of core/vehicle_params.h"));
     if (a->out.empty() && !a->score) throw InputError("--out: required (or --score)");
+    if (a->out == "-" && a->score) throw InputError("--out -: standard output already carries --score's JSON; give a file");
+    std::optional<OutputFile> file;  // checked before the work, not after it
+    if (!a->out.empty()) file.emplace(a->out);
     const std::vector<TireStates> states = RunObserver(*obs, ds, a->production);
     std::size_t failures = 0, reinits = 0;
     for (const auto& st : states) {
@@ -62,9 +69,13 @@ Action AddObserve(CLI::App& app) {
     if (reinits) Warn(fmt::format("the observer re-initialised {} times (column reinit = 1)", reinits));
     if (a->out.empty()) return 0;
     const auto& t = ds.Get("t");
-    const std::string tmp = a->out + ".tmp";
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(fmt::format("{}: cannot write file", tmp));
+    std::ostringstream out;
+    auto spill = [&] {
+      if (out.tellp() > (1 << 20)) {
+        file->Write(out.str());
+        out.str("");
+      }
+    };
     out << "t,vx,beta";
     for (const char* p : {"fy_", "fz_", "alpha_", "var_fy_", "var_fz_", "var_alpha_"})
       for (auto w : kWheelNames) out << ',' << p << w;
@@ -81,10 +92,10 @@ Action AddObserve(CLI::App& app) {
           out << ',' << num(v[k]);
         }
       out << ',' << num(st.var_beta) << ',' << (st.ok ? 1 : 0) << ',' << (st.reinitialised ? 1 : 0) << '\n';
+      spill();
     }
-    out.close();
-    if (!out) throw InputError(fmt::format("{}: write failed", tmp));
-    if (std::rename(tmp.c_str(), a->out.c_str()) != 0) throw InputError(fmt::format("{}: cannot rename to {}", tmp, a->out));
+    file->Write(out.str());
+    file->Commit();
     return 0;
   };
 }

@@ -11,6 +11,7 @@
 #include "benchmarks/harness/runner.h"
 #include "benchmarks/harness/suite.h"
 #include "cli/commands.h"
+#include "core/output.h"
 #include "core/error.h"
 
 namespace mubench::cli {
@@ -33,11 +34,13 @@ Action AddRun(CLI::App& app) {
   struct Args {
     std::string suite, out, shard;
     int jobs = 2;
+    bool force = false;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--suite", a->suite, "paper, quick, full or a suite FILE.yaml")->required();
   app.add_option("--jobs", a->jobs, "Worker threads")->capture_default_str();
-  app.add_option("--out", a->out, "Results folder (default results/SUITE)");
+  app.add_option("--out", a->out, "Results folder (default results/SUITE); replaced only if mubench wrote it");
+  app.add_flag("--force", a->force, "Replace --out even if it is a file or a non-empty folder mubench did not write");
   app.add_option("--shard", a->shard, "I/N: run every N-th job starting at I (merge the shards with mubench merge)");
   return [a] {
     const Suite suite = LoadSuite(a->suite);
@@ -50,10 +53,13 @@ Action AddRun(CLI::App& app) {
       ro.shard_index = static_cast<int>(ParseNumber(a->shard.substr(0, slash), "--shard"));
       ro.shard_count = static_cast<int>(ParseNumber(a->shard.substr(slash + 1), "--shard"));
     }
+    if (a->out.empty() && SafeFileName(suite.name) != suite.name)
+      throw InputError(fmt::format("suite name '{}' is not a plain folder name; give --out", suite.name));
+    const std::string out = a->out.empty() ? "results/" + suite.name : a->out;
+    OutputFolder folder(out, a->force);  // checked before the run, not after it
     const auto jobs = RunSuite(suite, ro);
     const auto results = BuildResults(suite, jobs, ro.shard_index, ro.shard_count);
-    const std::string out = a->out.empty() ? "results/" + suite.name : a->out;
-    WriteRunFolder(results, out);
+    WriteRunFolder(results, folder);
     std::cout << LeaderboardMarkdown(results);
     std::cerr << fmt::format("wrote {}/results.json, leaderboard.md, leaderboard.csv and plots/ ({} jobs)\n", out, jobs.size());
     return 0;
@@ -64,18 +70,21 @@ Action AddMerge(CLI::App& app) {
   struct Args {
     std::vector<std::string> inputs;
     std::string out;
+    bool force = false;
   };
   auto a = std::make_shared<Args>();
   app.add_option("inputs", a->inputs, "Shard results folders or results.json files")->required();
-  app.add_option("--out", a->out, "Merged results folder")->required();
+  app.add_option("--out", a->out, "Merged results folder; replaced only if mubench wrote it")->required();
+  app.add_flag("--force", a->force, "Replace --out even if it is a file or a non-empty folder mubench did not write");
   return [a] {
+    OutputFolder folder(a->out, a->force);
     std::vector<nlohmann::ordered_json> shards;
     for (const auto& in : a->inputs) {
       const bool file = in.size() > 5 && in.ends_with(".json");
       shards.push_back(ReadJson(file ? in : in + "/results.json"));
     }
     const auto merged = MergeResults(shards);
-    WriteRunFolder(merged, a->out);
+    WriteRunFolder(merged, folder);
     std::cout << LeaderboardMarkdown(merged);
     return 0;
   };
@@ -93,11 +102,7 @@ Action AddGate(CLI::App& app) {
   return [a] {
     const auto current = ReadJson(a->current);
     if (a->update) {
-      std::ofstream out(a->baseline + ".tmp");
-      out << current.dump(1) << "\n";
-      out.close();
-      if (!out || std::rename((a->baseline + ".tmp").c_str(), a->baseline.c_str()) != 0)
-        throw InputError(fmt::format("{}: cannot write", a->baseline));
+      WriteOutputFile(a->baseline, current.dump(1) + "\n");
       std::cerr << fmt::format("baseline {} updated from {}\n", a->baseline, a->current);
       return 0;
     }

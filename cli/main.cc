@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "core/output.h"
 #include "core/error.h"
 
 namespace mubench::cli {
@@ -81,6 +82,8 @@ int main(int argc, char** argv) {
     std::cerr << "mubench: error: " << e.what() << " (see mubench --help)\n";
     return 2;
   }
+  // Ctrl-C or a TERM during a write removes the output's temporaries.
+  InstallSignalCleanup();
   try {
     for (auto& [sub, action] : actions)
       if (sub->parsed()) return action();

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/output.h"
 #include "core/wheels.h"
 
 namespace mubench {
@@ -173,19 +174,6 @@ std::string ReadWholeFile(const std::string& path) {
   return text;
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(fmt::format("{}: cannot write file", tmp));
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) throw InputError(fmt::format("{}: write failed", tmp));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(fmt::format("{}: cannot rename to {}: {}", tmp, path, ec.message()));
-}
 
 }  // namespace
 
@@ -344,46 +332,37 @@ Dataset ReadDataset(const std::string& stem_in, std::vector<std::string>* warnin
 std::string MetadataToText(const DatasetMeta& meta, std::size_t rows) { return MetaToJson(meta, rows).dump(2) + "\n"; }
 
 void WriteDataset(const Dataset& ds, const std::string& stem_in) {
+  if (stem_in == "-") throw InputError("--out -: a dataset is two files (NAME.csv and NAME.json); give a stem DIR/NAME");
   const std::string stem = StemOf(stem_in);
-  const std::filesystem::path parent = std::filesystem::path(stem).parent_path();
-  if (!parent.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(parent, ec);
-    if (ec) throw InputError(fmt::format("{}: cannot create folder: {}", parent.string(), ec.message()));
+  // Both files through the output helper (core/output.h): atomic replacement,
+  // the system's reason on failure, no temporary left behind.
+  OutputFile csv(stem + ".csv");
+  OutputFile json(stem + ".json");
+  std::string buf;
+  buf.reserve(1 << 20);
+  for (const auto& c : ds.comments) buf += "#" + c + "\n";
+  for (std::size_t c = 0; c < ds.num_columns(); ++c) {
+    if (c) buf += ',';
+    buf += ds.names()[c];
   }
-  const std::string csv_path = stem + ".csv";
-  const std::string tmp = csv_path + ".tmp";
-  {
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(tmp.c_str(), "wb"), &std::fclose);
-    if (!f) throw InputError(fmt::format("{}: cannot write file", tmp));
-    std::string buf;
-    buf.reserve(1 << 20);
-    for (const auto& c : ds.comments) buf += "#" + c + "\n";
+  buf += '\n';
+  char num[64];
+  const std::size_t n = ds.rows();
+  for (std::size_t r = 0; r < n; ++r) {
     for (std::size_t c = 0; c < ds.num_columns(); ++c) {
       if (c) buf += ',';
-      buf += ds.names()[c];
+      buf.append(num, static_cast<std::size_t>(FormatNumber(ds.column(c)[r], num, sizeof num)));
     }
     buf += '\n';
-    char num[64];
-    const std::size_t n = ds.rows();
-    for (std::size_t r = 0; r < n; ++r) {
-      for (std::size_t c = 0; c < ds.num_columns(); ++c) {
-        if (c) buf += ',';
-        buf.append(num, static_cast<std::size_t>(FormatNumber(ds.column(c)[r], num, sizeof num)));
-      }
-      buf += '\n';
-      if (buf.size() > (1 << 20) - 4096) {
-        if (std::fwrite(buf.data(), 1, buf.size(), f.get()) != buf.size()) throw InputError(fmt::format("{}: write failed", tmp));
-        buf.clear();
-      }
+    if (buf.size() > (1 << 20) - 4096) {
+      csv.Write(buf);
+      buf.clear();
     }
-    if (std::fwrite(buf.data(), 1, buf.size(), f.get()) != buf.size()) throw InputError(fmt::format("{}: write failed", tmp));
-    if (std::fflush(f.get()) != 0) throw InputError(fmt::format("{}: write failed", tmp));
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, csv_path, ec);
-  if (ec) throw InputError(fmt::format("{}: cannot rename to {}: {}", tmp, csv_path, ec.message()));
-  WriteFileAtomically(stem + ".json", MetadataToText(ds.meta, ds.rows()));
+  csv.Write(buf);
+  json.Write(MetadataToText(ds.meta, ds.rows()));
+  csv.Commit();
+  json.Commit();
 }
 
 }  // namespace mubench

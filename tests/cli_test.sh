@@ -3,7 +3,7 @@
 # bad usage or input with one line on stderr, byte-identical output for the same
 # arguments.
 set -u
-MUBENCH=$1
+MUBENCH=$(realpath "$1")
 DATA=$2
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
@@ -63,6 +63,59 @@ expect 2 "required (or --score)" -- "$MUBENCH" observe --dataset "$TMP/s" --obse
 expect 2 "unknown" -- "$MUBENCH" observe --dataset "$TMP/s" --observer ekf --set q_nothing=1 --score
 expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator lm --forces linear_kf --out "$TMP/e.csv"
 expect 2 "--forces" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator lm --forces ukf --observer-set q_mu=-1 --out "$TMP/e.csv"
+
+# Outputs replace only what mubench wrote (../shared/spec/cli.md, Outputs).
+SUITE="$TMP/tiny.yaml"
+cat >"$SUITE" <<'YAML'
+name: tiny
+datasets:
+  - {label: c, scenario: chicane, roads: [ice], mode: single, params: {duration_s: 1}}
+forces: [truth]
+estimators:
+  - {name: rls}
+YAML
+mkdir -p "$TMP/thesis" && echo "my thesis" >"$TMP/thesis/thesis.tex"
+expect 2 "not a mubench results folder" -- "$MUBENCH" run --suite "$SUITE" --out "$TMP/thesis"
+expect 2 "not a mubench results folder" -- "$MUBENCH" run --suite "$SUITE" --out "$TMP/thesis/"
+expect 0 "my thesis" -- cat "$TMP/thesis/thesis.tex"
+echo "notes" >"$TMP/notes.txt"
+expect 2 "is a file mubench did not write" -- "$MUBENCH" run --suite "$SUITE" --out "$TMP/notes.txt"
+expect 0 "notes" -- cat "$TMP/notes.txt"
+expect 2 "working folder" -- bash -c "cd '$TMP/thesis' && '$MUBENCH' run --suite '$SUITE' --out ."
+expect 2 "working folder" -- bash -c "cd '$TMP/thesis' && '$MUBENCH' run --suite '$SUITE' --out .. --force"
+expect 0 "my thesis" -- cat "$TMP/thesis/thesis.tex"
+expect 2 "special file" -- "$MUBENCH" run --suite "$SUITE" --out /dev/null
+expect 0 "" -- "$MUBENCH" run --suite "$SUITE" --out "$TMP/res"
+expect 0 "written_by" -- cat "$TMP/res/.mubench-results"
+echo "stale" >"$TMP/res/extra.txt"
+expect 0 "" -- "$MUBENCH" run --suite "$SUITE" --out "$TMP/res/"     # a results folder is replaced whole
+if [ ! -e "$TMP/res/extra.txt" ] && [ -e "$TMP/res/results.json" ]; then passes=$((passes + 1)); else echo "FAIL: results folder not replaced"; fails=$((fails + 1)); fi
+expect 0 "" -- "$MUBENCH" run --suite "$SUITE" --out "$TMP/thesis" --force
+if ls -a "$TMP" | grep -q "mubench-tmp"; then echo "FAIL: temporaries left behind"; ls -a "$TMP"; fails=$((fails + 1)); else passes=$((passes + 1)); fi
+sed 's/name: tiny/name: ..\/..\/x/' "$SUITE" >"$TMP/evil.yaml"
+expect 2 "not a plain folder name" -- "$MUBENCH" run --suite "$TMP/evil.yaml"
+# A stale temporary of a dead process on this host is removed by the next run.
+mkdir -p "$TMP/.res.mubench-tmp~$(hostname | tr '~/' '__')~999999999~1"
+expect 0 "" -- "$MUBENCH" run --suite "$SUITE" --out "$TMP/res"
+if ls -a "$TMP" | grep -q "res.mubench-tmp"; then echo "FAIL: stale temporary kept"; fails=$((fails + 1)); else passes=$((passes + 1)); fi
+# SIGTERM during a run leaves the old results and no temporary.
+( "$MUBENCH" run --suite quick --jobs 1 --out "$TMP/res" >/dev/null 2>&1 & pid=$!; sleep 1; kill -TERM $pid; wait $pid; exit 0 )
+if [ -e "$TMP/res/results.json" ] && ! ls -a "$TMP" | grep -q "res.mubench-tmp"; then passes=$((passes + 1)); else echo "FAIL: interrupted run lost the old results or left a temporary"; ls -a "$TMP"; fails=$((fails + 1)); fi
+# File outputs: "-" is standard output; devices and FIFOs are written through; links followed.
+expect 0 "t,wheel,mu" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator rls --out -
+expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator rls --out /dev/null
+if [ -c /dev/null ]; then passes=$((passes + 1)); else echo "FAIL: /dev/null replaced"; fails=$((fails + 1)); fi
+if [ -e /dev/full ]; then expect 2 "No space left on device" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator rls --out /dev/full; fi
+mkfifo "$TMP/fifo" && (cat "$TMP/fifo" >"$TMP/fifo.out" &) && \
+  expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator rls --out "$TMP/fifo"
+sleep 0.2
+if [ -p "$TMP/fifo" ] && grep -q "t,wheel,mu" "$TMP/fifo.out"; then passes=$((passes + 1)); else echo "FAIL: FIFO not written through"; fails=$((fails + 1)); fi
+mkdir -p "$TMP/real" && ln -s real/est.csv "$TMP/link.csv" && echo old >"$TMP/real/est.csv"
+expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator rls --out "$TMP/link.csv"
+if [ -L "$TMP/link.csv" ] && grep -q "t,wheel,mu" "$TMP/real/est.csv"; then passes=$((passes + 1)); else echo "FAIL: link not followed"; fails=$((fails + 1)); fi
+expect 2 "is a folder" -- "$MUBENCH" observe --dataset "$TMP/s" --observer ekf --out "$TMP/real"
+expect 2 "two files" -- "$MUBENCH" simulate --out -
+if ls -a "$TMP" "$TMP/real" | grep -q "mubench-tmp"; then echo "FAIL: file temporaries left behind"; fails=$((fails + 1)); else passes=$((passes + 1)); fi
 expect 0 '"peak_utilisation"' -- "$MUBENCH" inspect --dataset "$TMP/a" --json
 expect 0 "unknown" -- "$MUBENCH" inspect --dataset "$DATA/valid/quirks"
 expect 0 "" -- "$MUBENCH" simulate --scenario circle --road 0.4 --continuous --set duration_s=3 --noise none --tire dugoff --out "$TMP/c"

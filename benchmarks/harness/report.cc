@@ -52,16 +52,34 @@ J Series(const JobResult& r) {
   return s;
 }
 
+// Untrusted text (labels) where it lands: XML text and attributes, CSV fields.
+std::string Xml(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '\'': out += "&apos;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 std::string Key(const J& j) {
   return fmt::format("{}|{}|{}|{}", j["dataset"].get<std::string>(), j["force"].get<std::string>(),
                      j["estimator"].get<std::string>(), j["wheel"].get<std::string>());
 }
 
-void WriteText(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-  if (!out) throw InputError(fmt::format("{}: write failed", p.string()));
-}
 
 std::string Svg(const J& results, const std::string& dataset, const std::string& force, const std::string& wheel) {
   // mu estimate vs time for every estimator of this dataset x force x wheel, with the truth.
@@ -75,7 +93,7 @@ std::string Svg(const J& results, const std::string& dataset, const std::string&
   auto X = [&](double t) { return L + (W - L - R) * t / tmax; };
   auto Y = [&](double mu) { return T + (H - T - B) * (1 - std::min(mu, mumax) / mumax); };
   std::string s = fmt::format("<svg xmlns='http://www.w3.org/2000/svg' width='{}' height='{}' font-family='sans-serif' font-size='12'>\n", W, H);
-  s += fmt::format("<text x='{}' y='18'>{} - forces {} - wheel {}: mu estimate vs time</text>\n", L, dataset, force, wheel);
+  s += fmt::format("<text x='{}' y='18'>{} - forces {} - wheel {}: mu estimate vs time</text>\n", L, Xml(dataset), Xml(force), Xml(wheel));
   s += fmt::format("<rect x='{}' y='{}' width='{}' height='{}' fill='none' stroke='#888'/>\n", L, T, W - L - R, H - T - B);
   for (double mu = 0; mu <= mumax + 1e-9; mu += 0.2)
     s += fmt::format("<text x='{}' y='{}' text-anchor='end'>{:.1f}</text><line x1='{}' x2='{}' y1='{}' y2='{}' stroke='#eee'/>\n", L - 5,
@@ -104,7 +122,7 @@ std::string Svg(const J& results, const std::string& dataset, const std::string&
       pen = true;
     }
     s += fmt::format("<path d='{}' fill='none' stroke='{}' stroke-width='1.3'/>\n", d, c);
-    s += fmt::format("<text x='{}' y='{}' fill='{}'>{}</text>\n", W - R + 10, T + 26 + 15 * k, c, (*jobs[k])["estimator"].get<std::string>());
+    s += fmt::format("<text x='{}' y='{}' fill='{}'>{}</text>\n", W - R + 10, T + 26 + 15 * k, c, Xml((*jobs[k])["estimator"].get<std::string>()));
   }
   s += "</svg>\n";
   return s;
@@ -141,16 +159,16 @@ std::string ErrorBars(const J& results) {
         const double e = it->second.first / it->second.second;
         const double x = L + r * group + k * bar;
         s += fmt::format("<rect x='{:.1f}' y='{:.1f}' width='{:.1f}' height='{:.1f}' fill='{}'><title>{} {}: {:.3f}</title></rect>\n", x,
-                         Y(e), bar * 0.9, Y(0) - Y(e), colors[k % 11], est, road, e);
+                         Y(e), bar * 0.9, Y(0) - Y(e), colors[k % 11], Xml(est), Xml(road), e);
       }
       ++k;
     }
-    s += fmt::format("<text x='{:.1f}' y='{}' text-anchor='middle'>{}</text>\n", L + r * group + group / 2, H - B + 18, road);
+    s += fmt::format("<text x='{:.1f}' y='{}' text-anchor='middle'>{}</text>\n", L + r * group + group / 2, H - B + 18, Xml(road));
     ++r;
   }
   int k = 0;
   for (const auto& [est, m] : acc)
-    s += fmt::format("<text x='{:.1f}' y='{}' fill='{}'>{}</text>\n", L + 120.0 * (k % 7), H - 24 + 14 * (k / 7), colors[k % 11], est), ++k;
+    s += fmt::format("<text x='{:.1f}' y='{}' fill='{}'>{}</text>\n", L + 120.0 * (k % 7), H - 24 + 14 * (k / 7), colors[k % 11], Xml(est)), ++k;
   s += "</svg>\n";
   return s;
 }
@@ -330,34 +348,35 @@ std::string LeaderboardMarkdown(const J& results) {
   return md;
 }
 
-void WriteRunFolder(const J& results, const std::string& dir) {
-  namespace fs = std::filesystem;
-  const fs::path target(dir);
-  const fs::path tmp = target.string() + ".tmp-" + std::to_string(getpid());
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
-  fs::create_directories(tmp / "plots", ec);
-  if (ec) throw InputError(fmt::format("{}: cannot create folder: {}", tmp.string(), ec.message()));
-  WriteText(tmp / "results.json", results.dump(1) + "\n");
-  WriteText(tmp / "leaderboard.md", LeaderboardMarkdown(results));
+void WriteRunFolder(const J& results, OutputFolder& out) {
+  out.Write("results.json", results.dump(1) + "\n");
+  out.Write("leaderboard.md", LeaderboardMarkdown(results));
   std::string csv = "dataset,force,estimator,wheel,score,mae,rmse,convergence_time_s,availability,correct_abstention,overconfident,classification,force_error_n,latency_median_ns,latency_p99_ns,latency_max_ns\n";
   auto c = [](const J& v) { return v.is_null() ? std::string() : fmt::format("{}", v.get<double>()); };
   for (const auto& j : results["jobs"])
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", j["dataset"].get<std::string>(), j["force"].get<std::string>(),
-                       j["estimator"].get<std::string>(), j["wheel"].get<std::string>(), c(j["score"]), c(j["mae"]), c(j["rmse"]),
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", CsvField(j["dataset"].get<std::string>()),
+                       CsvField(j["force"].get<std::string>()), CsvField(j["estimator"].get<std::string>()),
+                       CsvField(j["wheel"].get<std::string>()), c(j["score"]), c(j["mae"]), c(j["rmse"]),
                        c(j["convergence_time_s"]), c(j["availability"]), c(j["correct_abstention"]), c(j["overconfident"]),
                        c(j["classification"]), c(j["force_error_n"]), c(j["latency_median_ns"]), c(j["latency_p99_ns"]),
                        c(j["latency_max_ns"]));
-  WriteText(tmp / "leaderboard.csv", csv);
+  out.Write("leaderboard.csv", csv);
   std::set<std::tuple<std::string, std::string, std::string>> plots;
   for (const auto& j : results["jobs"])
     if (j["force"] != "sensors") plots.insert({j["dataset"].get<std::string>(), j["force"].get<std::string>(), j["wheel"].get<std::string>()});
-  for (const auto& [d, f, w] : plots) WriteText(tmp / "plots" / fmt::format("mu-{}-{}-{}.svg", d, f, w), Svg(results, d, f, w));
-  WriteText(tmp / "plots" / "error-per-road.svg", ErrorBars(results));
-  fs::remove_all(target, ec);
-  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  fs::rename(tmp, target, ec);
-  if (ec) throw InputError(fmt::format("{}: cannot rename to {}: {}", tmp.string(), target.string(), ec.message()));
+  // Labels are untrusted text: each becomes one safe file-name component.
+  for (const auto& [d, f, w] : plots)
+    out.Write("plots/" + SafeFileName(fmt::format("mu-{}-{}-{}.svg", d, f, w)), Svg(results, d, f, w));
+  out.Write("plots/error-per-road.svg", ErrorBars(results));
+  nlohmann::ordered_json marker;
+  marker["written_by"] = "mubench";
+  marker["schema"] = results.contains("schema") ? results["schema"] : J();
+  out.Commit(marker.dump() + "\n");
+}
+
+void WriteRunFolder(const J& results, const std::string& dir, bool force) {
+  OutputFolder out(dir, force);
+  WriteRunFolder(results, out);
 }
 
 }  // namespace mubench

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/output.h"
+
 #include "benchmarks/harness/metrics.h"
 #include "benchmarks/harness/runner.h"
 #include "benchmarks/harness/suite.h"
@@ -22,9 +24,12 @@ nlohmann::ordered_json BuildResults(const Suite& suite, const std::vector<JobRes
 nlohmann::ordered_json MergeResults(const std::vector<nlohmann::ordered_json>& shards);
 /// The leaderboard as markdown (what `mubench run` prints).
 std::string LeaderboardMarkdown(const nlohmann::ordered_json& results);
-/// Writes results.json, leaderboard.md, leaderboard.csv and plots/ into `dir`
-/// (through a temporary folder renamed at the end: no half-written results).
-void WriteRunFolder(const nlohmann::ordered_json& results, const std::string& dir);
+/// Writes results.json, leaderboard.md, leaderboard.csv and plots/ into the
+/// output folder and swaps it into place (core/output.h: the folder is checked
+/// when `out` is made, before any work, and replaced only if mubench wrote it).
+void WriteRunFolder(const nlohmann::ordered_json& results, OutputFolder& out);
+/// The same into `dir` (refused unless empty, absent or a results folder, or `force`).
+void WriteRunFolder(const nlohmann::ordered_json& results, const std::string& dir, bool force = false);
 
 /// Time of the reference workload (ns), measured in the same run as the
 /// estimators so the gate can compare latencies as ratios across machines.

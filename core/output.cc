@@ -1,0 +1,350 @@
+#include "core/output.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <iostream>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace fs = std::filesystem;
+
+namespace mubench {
+
+namespace {
+
+// Temporaries of live outputs, removed by the signal thread.
+std::mutex& RegistryMutex() {
+  static std::mutex m;
+  return m;
+}
+std::set<std::string>& Registry() {
+  static std::set<std::string> r;
+  return r;
+}
+void Register(const fs::path& p) {
+  std::lock_guard<std::mutex> lock(RegistryMutex());
+  Registry().insert(p.string());
+}
+void Unregister(const fs::path& p) {
+  std::lock_guard<std::mutex> lock(RegistryMutex());
+  Registry().erase(p.string());
+}
+
+std::string Host() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "host";
+  std::string h(buf);
+  for (auto& c : h)
+    if (c == '~' || c == '/') c = '_';
+  return h.empty() ? "host" : h;
+}
+
+// .NAME.mubench-KIND~HOST~PID~UNIQUE: the host and pid tell a later run
+// whether the writer is gone.
+fs::path Temporary(const fs::path& parent, const std::string& name, const char* kind) {
+  static std::atomic<unsigned long long> counter{0};
+  const auto ns = std::chrono::steady_clock::now().time_since_epoch().count();
+  return parent / fmt::format(".{}.mubench-{}~{}~{}~{}{}", name, kind, Host(), getpid(), counter++, ns % 1000000007);
+}
+
+// Removes temporaries of `name` in `parent` left by a mubench on this host
+// whose process is gone (SIGKILL, power loss).
+void RemoveStale(const fs::path& parent, const std::string& name) {
+  std::error_code ec;
+  const std::string host = Host();
+  for (const char* kind : {"tmp", "old"}) {
+    const std::string prefix = fmt::format(".{}.mubench-{}~", name, kind);
+    for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string leaf = it->path().filename().string();
+      if (leaf.rfind(prefix, 0) != 0) continue;
+      const std::string rest = leaf.substr(prefix.size());
+      const auto a = rest.find('~');
+      const auto b = a == std::string::npos ? a : rest.find('~', a + 1);
+      if (b == std::string::npos || rest.substr(0, a) != host) continue;
+      const long pid = std::strtol(rest.substr(a + 1, b - a - 1).c_str(), nullptr, 10);
+      if (pid <= 0 || (kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH)) continue;
+      std::error_code rm;
+      if (std::string(kind) == "old" && !fs::exists(fs::symlink_status(parent / name, rm)))
+        fs::rename(it->path(), parent / name, rm);  // interrupted between moving the old results aside and the new in
+      else
+        fs::remove_all(it->path(), rm);
+    }
+  }
+}
+
+[[noreturn]] void Throw(const std::string& path, const std::string& what, int err) {
+  throw InputError(err ? fmt::format("{}: {}: {}", path, what, std::strerror(err)) : fmt::format("{}: {}", path, what));
+}
+
+bool IsSpecial(const fs::file_status& s) {
+  return fs::is_character_file(s) || fs::is_block_file(s) || fs::is_fifo(s) || fs::is_socket(s);
+}
+
+}  // namespace
+
+std::string SafeFileName(std::string_view label) {
+  std::string out;
+  for (char c : label) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '-' || c == '_';
+    out += ok ? c : '_';
+  }
+  if (out.empty() || out == "." || out == "..") out = "_" + out;
+  return out;
+}
+
+// ---- OutputFile ----
+
+OutputFile::OutputFile(const std::string& path) : path_(path) {
+  if (path.empty()) throw InputError("--out: expected a file name");
+  if (path == "-") {
+    f_ = stdout;
+    through_ = true;
+    return;
+  }
+  std::error_code ec;
+  fs::path target(path);
+  if (fs::is_symlink(fs::symlink_status(target, ec))) {
+    target = fs::weakly_canonical(target, ec);  // the link stays; its target is replaced
+    if (ec) Throw(path, "cannot resolve the link", ec.value());
+  }
+  ec.clear();
+  const auto st = fs::status(target, ec);
+  if (fs::is_directory(st)) Throw(path, "is a folder; expected a file name", 0);
+  if (IsSpecial(st)) {
+    // A device or FIFO is written through, never replaced by a regular file.
+    f_ = std::fopen(target.c_str(), "wb");
+    if (!f_) Throw(path, "cannot open for writing", errno);
+    through_ = true;
+    target_ = target.string();
+    return;
+  }
+  fs::path parent = target.parent_path();
+  if (parent.empty()) parent = ".";
+  fs::create_directories(parent, ec);
+  if (ec) Throw(parent.string(), "cannot create folder", ec.value());
+  RemoveStale(parent, target.filename().string());
+  target_ = target.string();
+  const fs::path tmp = Temporary(parent, target.filename().string(), "tmp");
+  tmp_ = tmp.string();
+  Register(tmp);
+  f_ = std::fopen(tmp_.c_str(), "wbx");
+  if (!f_) {
+    const int err = errno;
+    Unregister(tmp);
+    Throw(path, "cannot write file", err);
+  }
+}
+
+OutputFile::~OutputFile() {
+  if (committed_) return;
+  if (f_ && f_ != stdout && !through_) std::fclose(f_);
+  if (f_ && through_ && f_ != stdout) std::fclose(f_);
+  if (!tmp_.empty()) {
+    std::error_code ec;
+    fs::remove(tmp_, ec);
+    Unregister(tmp_);
+  }
+}
+
+void OutputFile::Fail(const std::string& what, int err) {
+  if (f_ && f_ != stdout) std::fclose(f_);
+  f_ = nullptr;
+  if (!tmp_.empty()) {
+    std::error_code ec;
+    fs::remove(tmp_, ec);
+    Unregister(tmp_);
+    tmp_.clear();
+  }
+  committed_ = true;  // nothing left to clean
+  Throw(path_, what, err);
+}
+
+void OutputFile::Write(std::string_view bytes) {
+  if (!f_) Throw(path_, "write after close", 0);
+  if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), f_) != bytes.size()) Fail("write failed", errno);
+}
+
+void OutputFile::Commit() {
+  if (committed_) return;
+  if (std::fflush(f_) != 0 || std::ferror(f_)) Fail("write failed", errno ? errno : EIO);
+  if (f_ == stdout) {
+    committed_ = true;
+    return;
+  }
+  if (!through_ && fsync(fileno(f_)) != 0 && errno != EINVAL) Fail("write failed", errno);
+  if (std::fclose(f_) != 0) {
+    f_ = nullptr;
+    Fail("write failed", errno);
+  }
+  f_ = nullptr;
+  if (!through_) {
+    if (std::rename(tmp_.c_str(), target_.c_str()) != 0) Fail("cannot replace the file", errno);
+    Unregister(tmp_);
+    tmp_.clear();
+  }
+  committed_ = true;
+}
+
+void WriteOutputFile(const std::string& path, std::string_view bytes) {
+  OutputFile f(path);
+  f.Write(bytes);
+  f.Commit();
+}
+
+// ---- OutputFolder ----
+
+OutputFolder::OutputFolder(const std::string& path, bool force) {
+  if (path.empty()) throw InputError("--out: expected a folder name");
+  if (path == "-") throw InputError("--out -: a results folder cannot go to standard output");
+  std::error_code ec;
+  fs::path p = fs::absolute(fs::path(path), ec);
+  if (ec) Throw(path, "cannot resolve", ec.value());
+  p = fs::weakly_canonical(p, ec);  // symlinks followed, '.', '..' and trailing slashes gone
+  if (ec) Throw(path, "cannot resolve", ec.value());
+  while (p.filename().empty() && p.has_parent_path() && p != p.parent_path()) p = p.parent_path();
+  if (p == p.root_path() || p.filename().empty()) Throw(path, "refusing to replace the root folder", 0);
+  const fs::path cwd = fs::weakly_canonical(fs::current_path(ec), ec);
+  if (!ec) {
+    auto rel = cwd.lexically_relative(p);
+    if (!rel.empty() && *rel.begin() != "..") Throw(path, "is the working folder or one of its parents; refusing to replace it", 0);
+  }
+  target_ = p;
+  const auto st = fs::symlink_status(p, ec);
+  if (fs::exists(st)) {
+    if (fs::is_directory(st)) {
+      const bool empty = fs::is_empty(p, ec);
+      const bool marked = fs::exists(p / kResultsMarker, ec);
+      if (!empty && !marked && !force)
+        Throw(path, fmt::format("folder is not empty and not a mubench results folder (no {}); refusing to replace it (--force to override)",
+                                kResultsMarker),
+              0);
+    } else if (fs::is_regular_file(st)) {
+      if (!force) Throw(path, "is a file mubench did not write; refusing to replace it (--force to override)", 0);
+    } else {
+      Throw(path, "is a special file (device, FIFO or socket); refusing to replace it", 0);
+    }
+  }
+  const fs::path parent = p.parent_path();
+  fs::create_directories(parent, ec);
+  if (ec) Throw(parent.string(), "cannot create folder", ec.value());
+  const std::string name = p.filename().string();
+  // Two runs into one folder would race: an exclusive lock beside it.
+  const fs::path lock = parent / fmt::format(".{}.mubench-lock", name);
+  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) Throw(lock.string(), "cannot create the lock file", errno);
+  if (flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    if (err == EWOULDBLOCK) {
+      ::close(lock_fd_);
+      lock_fd_ = -1;
+      Throw(path, "another mubench is writing this folder now", 0);
+    }
+    std::cerr << fmt::format("mubench: warning: {}: cannot lock ({}); going on without a lock\n", lock.string(), std::strerror(err));
+  }
+  RemoveStale(parent, name);
+  tmp_ = Temporary(parent, name, "tmp");
+  Register(tmp_);
+  if (!fs::create_directory(tmp_, ec) || ec) {
+    const int err = ec.value();
+    Unregister(tmp_);
+    Throw(tmp_.string(), "cannot create folder", err);
+  }
+}
+
+OutputFolder::~OutputFolder() {
+  if (!committed_ && !tmp_.empty()) {
+    std::error_code ec;
+    fs::remove_all(tmp_, ec);
+    Unregister(tmp_);
+  }
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
+
+void OutputFolder::Write(const std::string& relative, std::string_view bytes) {
+  const fs::path rel(relative);
+  for (const auto& part : rel)
+    if (part.empty() || part == "." || part == ".." || rel.is_absolute() || SafeFileName(part.string()) != part.string())
+      throw InputError(fmt::format("{}: '{}' is not a safe file name inside the results folder", target_.string(), relative));
+  const fs::path file = tmp_ / rel;
+  std::error_code ec;
+  if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
+  if (ec) Throw((target_ / rel).string(), "cannot create folder", ec.value());
+  std::FILE* f = std::fopen(file.c_str(), "wbx");
+  if (!f) Throw((target_ / rel).string(), "cannot write file", errno);
+  const bool ok = bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  const int err = errno;
+  const bool flushed = std::fflush(f) == 0;
+  const int err2 = errno;
+  std::fclose(f);
+  if (!ok || !flushed) Throw((target_ / rel).string(), "write failed", ok ? err2 : err);
+}
+
+void OutputFolder::Commit(const std::string& marker_text) {
+  Write(kResultsMarker, marker_text);
+  std::error_code ec;
+  const bool exists = fs::exists(fs::symlink_status(target_, ec));
+  if (!exists) {
+    if (std::rename(tmp_.c_str(), target_.c_str()) != 0) Throw(target_.string(), "cannot move the results into place", errno);
+  } else if (renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
+    // Swapped atomically: the temporary's name now holds the old results.
+    fs::remove_all(tmp_, ec);
+  } else {
+    // No RENAME_EXCHANGE on this file system: the old results aside, the new
+    // ones in, and only then the old ones removed.
+    const fs::path old = Temporary(target_.parent_path(), target_.filename().string(), "old");
+    Register(old);
+    if (std::rename(target_.c_str(), old.c_str()) != 0) {
+      const int err = errno;
+      Unregister(old);
+      Throw(target_.string(), "cannot move the old results aside", err);
+    }
+    if (std::rename(tmp_.c_str(), target_.c_str()) != 0) {
+      const int err = errno;
+      std::rename(old.c_str(), target_.c_str());
+      Unregister(old);
+      Throw(target_.string(), "cannot move the results into place", err);
+    }
+    fs::remove_all(old, ec);
+    Unregister(old);
+  }
+  Unregister(tmp_);
+  committed_ = true;
+}
+
+void InstallSignalCleanup() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set, nullptr);
+    std::thread([set] {
+      int sig = 0;
+      if (sigwait(&set, &sig) != 0) return;
+      {
+        std::lock_guard<std::mutex> lock(RegistryMutex());
+        for (const auto& p : Registry()) {
+          std::error_code ec;
+          fs::remove_all(p, ec);
+        }
+      }
+      std::_Exit(128 + sig);
+    }).detach();
+  });
+}
+
+}  // namespace mubench
