@@ -4,6 +4,8 @@
 #include <fstream>
 #include <iostream>
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "benchmarks/harness/gate.h"
@@ -11,6 +13,7 @@
 #include "benchmarks/harness/runner.h"
 #include "benchmarks/harness/suite.h"
 #include "cli/commands.h"
+#include "core/dataset_io.h"
 #include "core/output.h"
 #include "core/error.h"
 
@@ -19,13 +22,10 @@ namespace mubench::cli {
 namespace {
 
 nlohmann::ordered_json ReadJson(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open file", path));
-  try {
-    return nlohmann::ordered_json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: invalid JSON: {}", path, e.what()));
-  }
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return ParseJson(text, path);
 }
 
 }  // namespace
@@ -45,19 +45,26 @@ Action AddRun(CLI::App& app) {
   return [a] {
     const Suite suite = LoadSuite(a->suite);
     RunOptions ro;
+    if (a->jobs < 1 || a->jobs > 1024) throw InputError(fmt::format("--jobs: expected 1 to 1024 threads, found {}", a->jobs));
     ro.jobs = a->jobs;
     ro.progress = isatty(2);
     if (!a->shard.empty()) {
       const auto slash = a->shard.find('/');
       if (slash == std::string::npos) throw InputError(fmt::format("--shard: expected I/N, found '{}'", a->shard));
-      ro.shard_index = static_cast<int>(ParseNumber(a->shard.substr(0, slash), "--shard"));
-      ro.shard_count = static_cast<int>(ParseNumber(a->shard.substr(slash + 1), "--shard"));
+      auto integer = [&](const std::string& t) {
+        const double v = ParseNumber(t, "--shard");
+        if (v != std::floor(v) || v < 0 || v > 100000) throw InputError(fmt::format("--shard: expected whole numbers I/N, found '{}'", a->shard));
+        return static_cast<int>(v);
+      };
+      ro.shard_index = integer(a->shard.substr(0, slash));
+      ro.shard_count = integer(a->shard.substr(slash + 1));
     }
     if (a->out.empty() && SafeFileName(suite.name) != suite.name)
       throw InputError(fmt::format("suite name '{}' is not a plain folder name; give --out", suite.name));
     const std::string out = a->out.empty() ? "results/" + suite.name : a->out;
     OutputFolder folder(out, a->force);  // checked before the run, not after it
     const auto jobs = RunSuite(suite, ro);
+    if (jobs.empty()) throw InputError(fmt::format("--shard {}: this shard of suite '{}' has no jobs", a->shard, suite.name));
     const auto results = BuildResults(suite, jobs, ro.shard_index, ro.shard_count);
     WriteRunFolder(results, folder);
     std::cout << LeaderboardMarkdown(results);
@@ -81,7 +88,9 @@ Action AddMerge(CLI::App& app) {
     std::vector<nlohmann::ordered_json> shards;
     for (const auto& in : a->inputs) {
       const bool file = in.size() > 5 && in.ends_with(".json");
-      shards.push_back(ReadJson(file ? in : in + "/results.json"));
+      const std::string path = file ? in : in + "/results.json";
+      shards.push_back(ReadJson(path));
+      ValidateResults(shards.back(), path, true);
     }
     const auto merged = MergeResults(shards);
     WriteRunFolder(merged, folder);
@@ -101,12 +110,14 @@ Action AddGate(CLI::App& app) {
   app.add_flag("--update-baseline", a->update, "Write the current results as the new baseline (deliberately) and exit 0");
   return [a] {
     const auto current = ReadJson(a->current);
+    ValidateResults(current, a->current);  // fail closed: empty, partial or foreign results are not compared
     if (a->update) {
       WriteOutputFile(a->baseline, current.dump(1) + "\n");
       std::cerr << fmt::format("baseline {} updated from {}\n", a->baseline, a->current);
       return 0;
     }
     const auto baseline = ReadJson(a->baseline);
+    ValidateResults(baseline, a->baseline);
     const GateResult g = Gate(baseline, current);
     if (g.exit_code == 2) {
       std::cerr << "mubench: error: gate: " << g.table;

@@ -185,18 +185,33 @@ int FormatNumber(double v, char* buf, int size) {
   return ec == std::errc() ? static_cast<int>(ptr - buf) : 0;
 }
 
-DatasetMeta ReadMetadata(const std::string& json_path) {
-  const std::string text = ReadWholeFile(json_path);
-  Json j;
+nlohmann::ordered_json ParseJson(const std::string& text, const std::string& where) {
+  // Nesting is limited while parsing (a deep document would overflow the
+  // stack in the parser and later in every copy and dump of it).
+  auto depth_limit = [&](int depth, Json::parse_event_t, Json&) {
+    if (depth > kMaxJsonDepth) throw InputError(fmt::format("{}: JSON nested deeper than {} levels", where, kMaxJsonDepth));
+    return true;
+  };
   try {
-    j = Json::parse(text);
+    return Json::parse(text, depth_limit);
   } catch (const nlohmann::json::parse_error& e) {
     auto [line, col] = LineCol(text, e.byte > 0 ? e.byte - 1 : 0);
     std::string msg = e.what();
     if (auto p = msg.find("error while parsing"); p != std::string::npos) msg = msg.substr(p);
-    throw InputError(fmt::format("{}:{}:{}: invalid JSON: {}", json_path, line, col, msg));
+    throw InputError(fmt::format("{}:{}:{}: invalid JSON: {}", where, line, col, msg));
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. a number out of range (1e999)
+    throw InputError(fmt::format("{}: invalid JSON: {}", where, e.what()));
   }
-  return MetaFromJson(j, json_path);
+}
+
+DatasetMeta ReadMetadata(const std::string& json_path) {
+  const Json j = ParseJson(ReadWholeFile(json_path), json_path);
+  try {
+    return MetaFromJson(j, json_path);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: {}", json_path, e.what()));
+  }
 }
 
 Dataset ReadDataset(const std::string& stem_in, std::vector<std::string>* warnings) {

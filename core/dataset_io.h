@@ -10,9 +10,17 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/dataset.h"
 
 namespace mubench {
+
+/// Deepest JSON nesting any reader accepts (dataset metadata, results files).
+inline constexpr int kMaxJsonDepth = 64;
+/// Parses JSON with that limit; every error is an InputError naming `where`
+/// (with line and column for syntax errors).
+nlohmann::ordered_json ParseJson(const std::string& text, const std::string& where);
 
 /// Reads DIR/NAME.csv and DIR/NAME.json. Throws InputError on any error above.
 /// Warnings (unknown columns, unknown keys) are appended to `warnings` when given.

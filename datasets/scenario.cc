@@ -107,6 +107,8 @@ Scenario BuildScenario(const std::string& name, const std::map<std::string, doub
   Scenario sc;
   sc.name = name;
   const double run_s = positive("duration_s");
+  if (run_s * repeats > 86400.0)
+    throw InputError(fmt::format("scenario '{}': duration_s x runs must be at most 86400 s (24 h), found {}", name, run_s * repeats));
   sc.duration_s = run_s * repeats;
   auto periodic_t = [run_s](double t) { return std::fmod(std::max(t, 0.0), run_s); };
 

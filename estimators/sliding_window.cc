@@ -34,7 +34,7 @@ bool SlidingWindowOptions::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (window < 1) return fail(fmt::format("window must be at least 1, found {}", window));
+  if (window < 1 || window > 1000000) return fail(fmt::format("window must be 1 to 1000000 samples, found {}", window));
   if (step < 1) return fail(fmt::format("step must be at least 1, found {}", step));
   if (!(alpha_min_rad >= 0 && alpha_min_rad < 0.5)) return fail(fmt::format("alpha_min_rad must be in [0, 0.5), found {}", alpha_min_rad));
   if (min_samples < 1) return fail("min_samples must be at least 1");

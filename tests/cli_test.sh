@@ -116,6 +116,62 @@ if [ -L "$TMP/link.csv" ] && grep -q "t,wheel,mu" "$TMP/real/est.csv"; then pass
 expect 2 "is a folder" -- "$MUBENCH" observe --dataset "$TMP/s" --observer ekf --out "$TMP/real"
 expect 2 "two files" -- "$MUBENCH" simulate --out -
 if ls -a "$TMP" "$TMP/real" | grep -q "mubench-tmp"; then echo "FAIL: file temporaries left behind"; fails=$((fails + 1)); else passes=$((passes + 1)); fi
+
+# Limits and hostile input: one-line errors, never a crash or a hang.
+sed 's/"mass_kg": [0-9.]*/"mass_kg": 1e999/' "$TMP/s.json" >"$TMP/big.json" && cp "$TMP/s.csv" "$TMP/big.csv"
+expect 2 "big.json: invalid JSON" -- "$MUBENCH" inspect --dataset "$TMP/big"
+python3 -c "print('{\"name\": ' + '['*100 + ']'*100 + '}')" >"$TMP/deep.json" 2>/dev/null || \
+  { printf '{"name": '; for i in $(seq 100); do printf '['; done; for i in $(seq 100); do printf ']'; done; printf '}\n'; } >"$TMP/deep.json"
+cp "$TMP/s.csv" "$TMP/deep.csv"
+expect 2 "nested deeper than 64" -- "$MUBENCH" inspect --dataset "$TMP/deep"
+expect 2 "window must be 1 to 1000000" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator lm --set window=1000000000 --out "$TMP/e.csv"
+expect 2 "at most 86400" -- "$MUBENCH" simulate --set duration_s=1e300 --out "$TMP/x"
+# Suites run what they say or nothing (exit 2 before anything runs).
+suite_case() {  # suite_case PATTERN YAML-DATASETS-AND-MORE
+  printf 'name: t\nforces: [truth]\nestimators:\n  - {name: rls}\n%s\n' "$2" >"$TMP/case.yaml"
+  expect 2 "$1" -- "$MUBENCH" run --suite "$TMP/case.yaml" --out "$TMP/case-out"
+}
+suite_case "expected true or false" "generate_full: nope"
+suite_case "expected default, realistic, none" "datasets:
+  - {scenario: chicane, noise: off}"
+suite_case "each entry is a map" "datasets: [circle]"
+suite_case "expected single, concat or continuous" "datasets:
+  - {scenario: chicane, mode: singel}"
+suite_case "expected a list" "datasets:
+  - {scenario: chicane, roads: dry}"
+suite_case "exclude each other" "datasets:
+  - {scenario: circle, file: runs/x}"
+suite_case "used twice" "datasets:
+  - {label: a, scenario: chicane}
+  - {label: a, scenario: circle}"
+suite_case "expected a non-negative integer" "datasets:
+  - {scenario: chicane, seed: abc}"
+suite_case "expected a finite number" "datasets:
+  - {scenario: chicane, params: {duration_s: abc}}"
+suite_case "unknown scenario" "datasets:
+  - {scenario: hairpin}"
+suite_case "need mode concat" "datasets:
+  - {scenario: chicane, roads: [dry, ice], mode: single}"
+printf 'name: t\nforces: [truth]\nestimators:\n  - {name: rls}\n  - {name: rls}\ndatasets:\n  - {scenario: chicane}\n' >"$TMP/case.yaml"
+expect 2 "estimator label 'rls' is used twice" -- "$MUBENCH" run --suite "$TMP/case.yaml" --out "$TMP/case-out"
+expect 2 "whole numbers" -- "$MUBENCH" run --suite "$SUITE" --shard 1.5/2 --out "$TMP/case-out"
+expect 2 "--jobs" -- "$MUBENCH" run --suite "$SUITE" --jobs 100000 --out "$TMP/case-out"
+expect 2 "has no jobs" -- "$MUBENCH" run --suite "$SUITE" --shard 1/2 --out "$TMP/case-out"
+mkdir -p "$TMP/suitedir/logs" && cp "$TMP/s.csv" "$TMP/suitedir/logs/s.csv" && cp "$TMP/s.json" "$TMP/suitedir/logs/s.json"
+printf 'name: t\nforces: [truth]\nestimators:\n  - {name: rls}\ndatasets:\n  - {label: log, file: logs/s}\n' >"$TMP/suitedir/rel.yaml"
+expect 0 "" -- "$MUBENCH" run --suite "$TMP/suitedir/rel.yaml" --out "$TMP/rel-out"   # file: relative to the suite file
+# The gate and merge fail closed.
+echo '{"schema": "mubench.results/1", "suite": "tiny", "reference_workload_ns": 1, "jobs": []}' >"$TMP/empty.json"
+expect 2 "no jobs" -- "$MUBENCH" gate --baseline "$TMP/res/results.json" --current "$TMP/empty.json"
+expect 2 "no jobs" -- "$MUBENCH" gate --baseline "$TMP/empty.json" --current "$TMP/res/results.json"
+echo '[1, 2]' >"$TMP/list.json"
+expect 2 "expected a results object" -- "$MUBENCH" gate --baseline "$TMP/res/results.json" --current "$TMP/list.json"
+expect 2 "expected a results object" -- "$MUBENCH" gate --update-baseline --baseline "$TMP/base.json" --current "$TMP/list.json"
+expect 0 "" -- "$MUBENCH" run --suite quick --shard 0/2 --out "$TMP/sh0"
+expect 2 "merge the shards first" -- "$MUBENCH" gate --baseline "$TMP/sh0/results.json" --current "$TMP/sh0/results.json"
+expect 2 "shard 1/2 is missing" -- "$MUBENCH" merge "$TMP/sh0" --out "$TMP/merged"
+expect 2 "given twice" -- "$MUBENCH" merge "$TMP/sh0" "$TMP/sh0" --out "$TMP/merged"
+expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/res/results.json" --current "$TMP/res/results.json"
 expect 0 '"peak_utilisation"' -- "$MUBENCH" inspect --dataset "$TMP/a" --json
 expect 0 "unknown" -- "$MUBENCH" inspect --dataset "$DATA/valid/quirks"
 expect 0 "" -- "$MUBENCH" simulate --scenario circle --road 0.4 --continuous --set duration_s=3 --noise none --tire dugoff --out "$TMP/c"
@@ -159,7 +215,7 @@ expect 0 "" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 0/2 --out "$TMP/
 expect 0 "" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 1/2 --out "$TMP/s1"
 expect 0 "| rank | estimator" -- "$MUBENCH" merge "$TMP/s0" "$TMP/s1" --out "$TMP/merged"
 expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/merged/results.json"
-expect 2 "do not have the same jobs" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/s0/results.json"
+expect 2 "merge the shards first" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/s0/results.json"
 expect 2 "cannot open file" -- "$MUBENCH" gate --baseline "$TMP/none.json" --current "$TMP/run/results.json"
 printf 'name: bad\ndatasets: [{scenario: chicane}]\nestimators: [{name: magic}]\n' >"$TMP/bad.yaml"
 expect 2 "unknown estimator 'magic'" -- "$MUBENCH" run --suite "$TMP/bad.yaml" --out "$TMP/x"

@@ -220,8 +220,52 @@ J BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard
   return r;
 }
 
+void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
+  auto fail = [&](const std::string& what) { throw InputError(fmt::format("{}: {}", where, what)); };
+  if (!r.is_object()) fail("expected a results object (mubench results.json)");
+  if (!r.contains("schema") || !r["schema"].is_string() || r["schema"] != kResultsSchema)
+    fail(fmt::format("key 'schema': expected \"{}\"", kResultsSchema));
+  if (!r.contains("suite") || !r["suite"].is_string()) fail("key 'suite': expected the suite's name");
+  if (!r.contains("reference_workload_ns") || !r["reference_workload_ns"].is_number() || !(r["reference_workload_ns"].get<double>() > 0))
+    fail("key 'reference_workload_ns': expected a positive number");
+  if (!r.contains("jobs") || !r["jobs"].is_array()) fail("key 'jobs': expected a list of jobs");
+  if (r["jobs"].empty()) fail("key 'jobs': no jobs (an empty run proves nothing)");
+  for (std::size_t i = 0; i < r["jobs"].size(); ++i) {
+    const J& j = r["jobs"][i];
+    if (!j.is_object()) fail(fmt::format("jobs[{}]: expected an object", i));
+    for (const char* k : {"dataset", "force", "estimator", "wheel"})
+      if (!j.contains(k) || !j[k].is_string()) fail(fmt::format("jobs[{}].{}: expected a string", i, k));
+    for (const char* k : {"score", "availability", "overconfident", "latency_median_ns"})
+      if (!j.contains(k) || !j[k].is_number()) fail(fmt::format("jobs[{}].{}: expected a number", i, k));
+    for (const char* k : {"mae", "correct_abstention", "classification"})
+      if (j.contains(k) && !j[k].is_number() && !j[k].is_null()) fail(fmt::format("jobs[{}].{}: expected a number or null", i, k));
+  }
+  const std::string shard = r.contains("provenance") && r["provenance"].is_object() && r["provenance"].contains("shard") &&
+                                    r["provenance"]["shard"].is_string()
+                                ? r["provenance"]["shard"].get<std::string>()
+                                : "";
+  if (!shard_ok && !shard.empty() && shard != "merged" && shard.find('/') != std::string::npos && shard.substr(shard.find('/')) != "/1")
+    fail(fmt::format("provenance.shard: '{}' is one shard of a run; merge the shards first", shard));
+}
+
 J MergeResults(const std::vector<J>& shards) {
   if (shards.empty()) throw InputError("merge: no results given");
+  // Every shard I/N of one suite and one commit, each once.
+  std::set<int> seen;
+  int count = -1;
+  for (const auto& s : shards) {
+    const std::string sh = s["provenance"].value("shard", "");
+    const auto slash = sh.find('/');
+    if (slash == std::string::npos) throw InputError(fmt::format("merge: results '{}' are not a shard (provenance.shard '{}')", s.value("suite", "?"), sh));
+    const int i = std::atoi(sh.substr(0, slash).c_str()), n = std::atoi(sh.substr(slash + 1).c_str());
+    if (count < 0) count = n;
+    if (n != count) throw InputError(fmt::format("merge: shards of different splits ({} and /{})", sh, count));
+    if (!seen.insert(i).second) throw InputError(fmt::format("merge: shard {} given twice", sh));
+    if (s["provenance"].value("git_commit", "") != shards.front()["provenance"].value("git_commit", ""))
+      throw InputError("merge: shards of different commits");
+  }
+  for (int i = 0; i < count; ++i)
+    if (!seen.count(i)) throw InputError(fmt::format("merge: shard {}/{} is missing", i, count));
   J out = shards.front();
   J jobs = J::array();
   std::set<std::string> keys;

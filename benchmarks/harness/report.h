@@ -20,6 +20,11 @@ inline constexpr const char* kResultsSchema = "mubench.results/1";
 
 /// results.json content for a run (or one shard of it).
 nlohmann::ordered_json BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard_index, int shard_count);
+/// Checks that `r` is a complete results file a gate or a merge can trust:
+/// the schema, a suite, a positive reference workload, at least one job, each
+/// with its keys and numeric (or null) metrics; and, unless `shard_ok`, not a
+/// single shard of several. InputError naming `where` and the key otherwise.
+void ValidateResults(const nlohmann::ordered_json& r, const std::string& where, bool shard_ok = false);
 /// Combines shard results into one (jobs in suite order); InputError when they do not fit.
 nlohmann::ordered_json MergeResults(const std::vector<nlohmann::ordered_json>& shards);
 /// The leaderboard as markdown (what `mubench run` prints).

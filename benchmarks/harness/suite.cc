@@ -1,12 +1,18 @@
 #include "benchmarks/harness/suite.h"
 
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
+#include "datasets/road.h"
+#include "datasets/scenario.h"
 #include "estimators/registry.h"
 #include "estimators/observers/observer_registry.h"
 
@@ -64,6 +70,14 @@ std::string Scalar(const YAML::Node& n, const std::string& path, const std::stri
 [[noreturn]] void Fail(const YAML::Node& n, const std::string& path, const std::string& what) {
   const auto m = n.Mark();
   throw InputError(fmt::format("{}:{}:{}: {}", path, m.line + 1, m.column + 1, what));
+}
+
+double Number(const YAML::Node& n, const std::string& path, const std::string& key) {
+  const std::string t = Scalar(n, path, key);
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (t.empty() || end != t.c_str() + t.size() || !std::isfinite(v)) Fail(n, path, fmt::format("key '{}': expected a finite number, found '{}'", key, t));
+  return v;
 }
 
 void GenerateFull(Suite& s) {
@@ -125,7 +139,9 @@ Suite Parse(const std::string& text, const std::string& path) {
     } else if (key == "description") {
       s.description = Scalar(v, path, key);
     } else if (key == "generate_full") {
-      GenerateFull(s);
+      const std::string g = Scalar(v, path, key);
+      if (g != "true" && g != "false") Fail(v, path, fmt::format("key 'generate_full': expected true or false, found '{}'", g));
+      if (g == "true") GenerateFull(s);
     } else if (key == "forces" || key == "wheels") {
       if (!v.IsSequence()) Fail(v, path, fmt::format("key '{}': expected a list", key));
       std::vector<std::string> items;
@@ -139,46 +155,78 @@ Suite Parse(const std::string& text, const std::string& path) {
           Fail(v, path, fmt::format("key 'wheels': expected fl, fr, rl or rr, found '{}'", x));
         }
       }
+      if (items.empty()) Fail(v, path, fmt::format("key '{}': expected at least one entry", key));
       (key == "forces" ? s.forces : s.wheels) = items;
     } else if (key == "datasets") {
       if (!v.IsSequence()) Fail(v, path, "key 'datasets': expected a list");
+      std::set<std::string> labels;
       for (const auto& d : v) {
+        if (!d.IsMap()) Fail(d, path, "key 'datasets': each entry is a map ({label: ..., scenario: ...} or {file: ...})");
         SuiteDataset ds;
+        std::set<std::string> given;
         for (const auto& f : d) {
           const std::string k = f.first.Scalar();
-          if (k == "label") ds.label = Scalar(f.second, path, k);
-          else if (k == "file") ds.file = Scalar(f.second, path, k);
-          else if (k == "scenario") ds.scenario = Scalar(f.second, path, k);
-          else if (k == "mode") ds.mode = Scalar(f.second, path, k);
-          else if (k == "seed") ds.seed = f.second.as<std::uint64_t>();
-          else if (k == "noise") {
-            const std::string n = Scalar(f.second, path, k);
+          const YAML::Node& x = f.second;
+          if (!given.insert(k).second) Fail(f.first, path, fmt::format("dataset key '{}' given twice", k));
+          if (k == "label") ds.label = Scalar(x, path, k);
+          else if (k == "file") ds.file = Scalar(x, path, k);
+          else if (k == "scenario") {
+            ds.scenario = Scalar(x, path, k);
+            if (!FindScenario(ds.scenario)) Fail(x, path, fmt::format("key 'scenario': unknown scenario '{}'", ds.scenario));
+          } else if (k == "mode") {
+            ds.mode = Scalar(x, path, k);
+            if (ds.mode != "single" && ds.mode != "concat" && ds.mode != "continuous")
+              Fail(x, path, fmt::format("key 'mode': expected single, concat or continuous, found '{}'", ds.mode));
+          } else if (k == "seed") {
+            const std::string t = Scalar(x, path, k);
+            try {
+              std::size_t used = 0;
+              ds.seed = std::stoull(t, &used);
+              if (used != t.size() || t.front() == '-') throw std::invalid_argument(t);
+            } catch (const std::exception&) {
+              Fail(x, path, fmt::format("key 'seed': expected a non-negative integer, found '{}'", t));
+            }
+          } else if (k == "noise") {
+            // YAML booleans mean the default profile (true) or none (false).
+            std::string n = Scalar(x, path, k);
+            if (n == "true") n = "default";
+            if (n == "false") n = "none";
             if (n != "default" && n != "realistic" && n != "none")
-              Fail(f.second, path, fmt::format("key 'noise': expected default, realistic or none, found '{}'", n));
+              Fail(x, path, fmt::format("key 'noise': expected default, realistic, none, true or false, found '{}'", n));
             ds.noise = n != "none";
-            if (ds.noise) ds.noise_profile = n;
+            ds.noise_profile = ds.noise ? n : "default";
           } else if (k == "vehicle_mismatch") {
-            if (!f.second.IsMap()) Fail(f.second, path, "key 'vehicle_mismatch': expected a map of mass, cornering_stiffness, cg_position");
-            for (const auto& p : f.second) {
+            if (!x.IsMap()) Fail(x, path, "key 'vehicle_mismatch': expected a map of mass, cornering_stiffness, cg_position");
+            for (const auto& p : x) {
               const std::string mk = p.first.Scalar();
               if (mk != "mass" && mk != "cornering_stiffness" && mk != "cg_position")
                 Fail(p.first, path, fmt::format("unknown vehicle_mismatch key '{}'; valid: mass, cornering_stiffness, cg_position", mk));
-              ds.vehicle_mismatch[mk] = p.second.as<double>();
+              ds.vehicle_mismatch[mk] = Number(p.second, path, "vehicle_mismatch." + mk);
             }
-          }
-          else if (k == "roads") {
+          } else if (k == "roads") {
+            if (!x.IsSequence()) Fail(x, path, "key 'roads': expected a list, e.g. [dry] or [dry, wet, snow, ice]");
             ds.roads.clear();
-            for (const auto& r : f.second) ds.roads.push_back(Scalar(r, path, k));
+            for (const auto& r : x) {
+              ds.roads.push_back(Scalar(r, path, k));
+              try {
+                (void)ParseRoadState(ds.roads.back(), "road");
+              } catch (const InputError& e) {
+                Fail(r, path, fmt::format("key 'roads': {}", e.what()));
+              }
+            }
+            if (ds.roads.empty()) Fail(x, path, "key 'roads': expected at least one road");
           } else if (k == "params") {
-            for (const auto& p : f.second) {
+            if (!x.IsMap()) Fail(x, path, "key 'params': expected a map");
+            for (const auto& p : x) {
+              const std::string pk = p.first.Scalar();
               if (p.second.IsSequence()) {
                 std::size_t i = 0;
-                for (const auto& x : p.second) {
+                for (const auto& y : p.second) {
                   if (ds.road_params.size() <= i) ds.road_params.resize(i + 1);
-                  ds.road_params[i++][p.first.Scalar()] = x.as<double>();
+                  ds.road_params[i++][pk] = Number(y, path, "params." + pk);
                 }
               } else {
-                ds.params[p.first.Scalar()] = p.second.as<double>();
+                ds.params[pk] = Number(p.second, path, "params." + pk);
               }
             }
           } else {
@@ -186,9 +234,34 @@ Suite Parse(const std::string& text, const std::string& path) {
                  fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, vehicle_mismatch, params", k));
           }
         }
+        if (!ds.file.empty()) {
+          for (const char* sim : {"scenario", "roads", "mode", "seed", "noise", "vehicle_mismatch", "params"})
+            if (given.count(sim))
+              Fail(d, path, fmt::format("dataset '{}': 'file' and '{}' exclude each other (a file is read, not simulated)", ds.file, sim));
+          // Relative to the suite file, not to the working folder.
+          const auto dir = std::filesystem::path(path).parent_path();
+          if (std::filesystem::path(ds.file).is_relative() && !dir.empty() && path.find("built-in") == std::string::npos)
+            ds.file = (dir / ds.file).string();
+        }
         if (!ds.road_params.empty() && (ds.road_params.size() != ds.roads.size() || ds.mode != "concat"))
           Fail(d, path, fmt::format("dataset '{}': a list in params needs mode concat and one value per road", ds.label));
+        if (ds.mode == "single" && ds.roads.size() > 1)
+          Fail(d, path, fmt::format("dataset '{}': {} roads need mode concat or continuous", ds.label, ds.roads.size()));
+        if (ds.file.empty()) {
+          // Parameters are checked against the scenario now, not in the middle of a run.
+          try {
+            for (std::size_t i = 0; i < std::max<std::size_t>(1, ds.road_params.size()); ++i) {
+              auto merged = ds.params;
+              if (!ds.road_params.empty())
+                for (const auto& [pk, pv] : ds.road_params[i]) merged[pk] = pv;
+              (void)BuildScenario(ds.scenario, merged, 1);
+            }
+          } catch (const InputError& e) {
+            Fail(d, path, e.what());
+          }
+        }
         if (ds.label.empty()) ds.label = ds.file.empty() ? ds.scenario : ds.file;
+        if (!labels.insert(ds.label).second) Fail(d, path, fmt::format("dataset label '{}' is used twice; labels must be unique", ds.label));
         s.datasets.push_back(ds);
       }
     } else if (key == "estimators") {
@@ -212,6 +285,8 @@ Suite Parse(const std::string& text, const std::string& path) {
           Fail(e, path, err.what());
         }
         if (se.label.empty()) se.label = se.name;
+        for (const auto& other : s.estimators)
+          if (other.label == se.label) Fail(e, path, fmt::format("estimator label '{}' is used twice; give each a unique label", se.label));
         s.estimators.push_back(se);
       }
     } else {
