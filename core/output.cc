@@ -241,19 +241,32 @@ OutputFolder::OutputFolder(const std::string& path, bool force) {
   fs::create_directories(parent, ec);
   if (ec) Throw(parent.string(), "cannot create folder", ec.value());
   const std::string name = p.filename().string();
-  // Two runs into one folder would race: an exclusive lock beside it.
-  const fs::path lock = parent / fmt::format(".{}.mubench-lock", name);
-  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd_ < 0) Throw(lock.string(), "cannot create the lock file", errno);
-  if (flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int err = errno;
-    if (err == EWOULDBLOCK) {
-      ::close(lock_fd_);
-      lock_fd_ = -1;
-      Throw(path, "another mubench is writing this folder now", 0);
+  // Two runs into one folder would race: an exclusive lock on a file beside
+  // it, removed when the output is done. After taking the lock, the file must
+  // still be the one at that name (another run may have removed it meanwhile).
+  lock_path_ = parent / fmt::format(".{}.mubench-lock", name);
+  for (int attempt = 0; attempt < 5 && lock_fd_ < 0; ++attempt) {
+    const int fd = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) Throw(lock_path_.string(), "cannot create the lock file", errno);
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      if (err == EWOULDBLOCK) {
+        ::close(fd);
+        Throw(path, "another mubench is writing this folder now", 0);
+      }
+      std::cerr << fmt::format("mubench: warning: {}: cannot lock ({}); going on without a lock\n", lock_path_.string(),
+                               std::strerror(err));
+      lock_fd_ = fd;
+      break;
     }
-    std::cerr << fmt::format("mubench: warning: {}: cannot lock ({}); going on without a lock\n", lock.string(), std::strerror(err));
+    struct stat a {}, b {};
+    if (fstat(fd, &a) == 0 && ::stat(lock_path_.c_str(), &b) == 0 && a.st_ino == b.st_ino && a.st_dev == b.st_dev) {
+      lock_fd_ = fd;
+    } else {
+      ::close(fd);  // removed by the run that held it: take the new one
+    }
   }
+  if (lock_fd_ < 0) Throw(path, "cannot take the lock (it keeps changing)", 0);
   RemoveStale(parent, name);
   tmp_ = Temporary(parent, name, "tmp");
   Register(tmp_);
@@ -270,7 +283,10 @@ OutputFolder::~OutputFolder() {
     fs::remove_all(tmp_, ec);
     Unregister(tmp_);
   }
-  if (lock_fd_ >= 0) ::close(lock_fd_);
+  if (lock_fd_ >= 0) {
+    ::unlink(lock_path_.c_str());  // while still holding it; a waiter re-checks the inode
+    ::close(lock_fd_);
+  }
 }
 
 void OutputFolder::Write(const std::string& relative, std::string_view bytes) {

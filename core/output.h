@@ -15,8 +15,8 @@
 //   a special file, the working folder or one of its parents: always refused
 //   Replacement swaps the folders atomically (renameat2 RENAME_EXCHANGE where
 //   the file system has it, else the old one is renamed aside and removed only
-//   after the new one is in place). A lock file beside the output keeps two
-//   runs from racing; temporaries are named host + pid + random, removed on
+//   after the new one is in place). A lock file beside the output (removed
+//   when done) keeps two runs from racing; temporaries are named host + pid + random, removed on
 //   every failure path and on SIGINT/SIGTERM (InstallSignalCleanup), and stale
 //   ones (same host, pid gone) are removed by the next run.
 // Errors are InputErrors naming the path and the system's reason.
@@ -64,7 +64,7 @@ class OutputFolder {
   const std::filesystem::path& target() const { return target_; }
 
  private:
-  std::filesystem::path target_, tmp_;
+  std::filesystem::path target_, tmp_, lock_path_;
   int lock_fd_ = -1;
   bool committed_ = false;
 };

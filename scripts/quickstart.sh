@@ -6,4 +6,10 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release
-build/release/mubench run --suite paper --jobs "$(nproc)" --out "${MUBENCH_OUT:-out/paper}"
+# The default folder is mubench's own (--force also replaces one written before
+# results folders carried their marker); a folder of your choosing is protected.
+if [ -z "${MUBENCH_OUT:-}" ]; then
+  build/release/mubench run --suite paper --jobs "$(nproc)" --out out/paper --force
+else
+  build/release/mubench run --suite paper --jobs "$(nproc)" --out "$MUBENCH_OUT"
+fi

@@ -10,5 +10,6 @@ for preset in release asan; do
   cmake --build --preset "$preset"
   ctest --preset "$preset"
 done
-build/release/mubench run --suite quick --jobs "$(nproc)" --out build/release/quick >/dev/null
+# --force: a build folder of a mubench older than the results marker is replaced too.
+build/release/mubench run --suite quick --jobs "$(nproc)" --out build/release/quick --force >/dev/null
 build/release/mubench gate --baseline results/baseline.json --current build/release/quick/results.json

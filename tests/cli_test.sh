@@ -101,6 +101,13 @@ if ls -a "$TMP" | grep -q "res.mubench-tmp"; then echo "FAIL: stale temporary ke
 # SIGTERM during a run leaves the old results and no temporary.
 ( "$MUBENCH" run --suite quick --jobs 1 --out "$TMP/res" >/dev/null 2>&1 & pid=$!; sleep 1; kill -TERM $pid; wait $pid; exit 0 )
 if [ -e "$TMP/res/results.json" ] && ! ls -a "$TMP" | grep -q "res.mubench-tmp"; then passes=$((passes + 1)); else echo "FAIL: interrupted run lost the old results or left a temporary"; ls -a "$TMP"; fails=$((fails + 1)); fi
+# Two runs into one folder: the second is refused while the first holds the lock.
+"$MUBENCH" run --suite quick --jobs 1 --out "$TMP/busy" >/dev/null 2>&1 &
+busy=$!
+sleep 0.3
+expect 2 "another mubench is writing" -- "$MUBENCH" run --suite "$SUITE" --out "$TMP/busy"
+wait $busy
+if [ -e "$TMP/busy/results.json" ] && ! ls -a "$TMP" | grep -q "busy.mubench"; then passes=$((passes + 1)); else echo "FAIL: lock run"; ls -a "$TMP"; fails=$((fails + 1)); fi
 # File outputs: "-" is standard output; devices and FIFOs are written through; links followed.
 expect 0 "t,wheel,mu" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator rls --out -
 expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator rls --out /dev/null
