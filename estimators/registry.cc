@@ -48,9 +48,9 @@ const std::vector<EstimatorInfo>& Estimators() {
        Describe<GradientDescentOptions>(), CreateGradientDescent, nullptr},
       {"rls", "online recursive least squares on Dugoff's linear-in-parameters form (after Liu, Peng 1996)", "online",
        Describe<RlsOptions>(), CreateRls, nullptr},
-      {"ekf_mu", "extended Kalman filter with mu per axle as a state and Dugoff forces (joint estimation, sensors only)",
+      {"ekf_mu", "the ekf observer's friction state per axle, claimed where the excitation test passes (joint estimation, sensors only)",
        "vehicle", Describe<FilterMuOptions>(), nullptr, CreateFilterMu<false>},
-      {"ukf_mu", "unscented Kalman filter with mu per axle as a state and Dugoff forces (joint estimation, sensors only)",
+      {"ukf_mu", "the ukf observer's friction state per axle, claimed where the excitation test passes (joint estimation, sensors only)",
        "vehicle", Describe<FilterMuOptions>(), nullptr, CreateFilterMu<true>},
   };
   return list;
