@@ -56,7 +56,10 @@ bool ParseCell(std::string_view raw, double* out) {
     *out = kNaN;
     return true;
   }
-  if (s.front() == '+') s.remove_prefix(1);
+  if (s.front() == '+') {
+    s.remove_prefix(1);
+    if (s.empty() || s.front() == '-' || s.front() == '+') return false;  // "+-1" is not a number
+  }
   const char* end = s.data() + s.size();
   auto [ptr, ec] = std::from_chars(s.data(), end, *out);
   if (ec != std::errc() || ptr != end) return false;
@@ -247,9 +250,12 @@ Dataset ReadDataset(const std::string& stem_in, std::vector<std::string>* warnin
     ++line_no;
     bytes_read += line.size() + 1;
     if (in.eof()) {
+      if (line.find('\r') != std::string::npos)
+        throw InputError(fmt::format("{}:{}: rows end with CR only (old Mac line ends); expected LF or CRLF", csv_path, line_no));
       throw InputError(fmt::format("{}:{}: file ends without a newline: truncated? expected every row to end with '\\n'",
                                    csv_path, line_no));
     }
+    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark is not part of the header
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (!header_seen) {
       if (!line.empty() && line.front() == '#') {

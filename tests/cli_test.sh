@@ -133,6 +133,12 @@ cp "$TMP/s.csv" "$TMP/deep.csv"
 expect 2 "nested deeper than 64" -- "$MUBENCH" inspect --dataset "$TMP/deep"
 expect 2 "window must be 1 to 1000000" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator lm --set window=1000000000 --out "$TMP/e.csv"
 expect 2 "at most 86400" -- "$MUBENCH" simulate --set duration_s=1e300 --out "$TMP/x"
+printf '\xef\xbb\xbf' >"$TMP/bom.csv" && cat "$TMP/s.csv" >>"$TMP/bom.csv" && cp "$TMP/s.json" "$TMP/bom.json"
+expect 0 "dataset" -- "$MUBENCH" inspect --dataset "$TMP/bom"
+sed '3s/^[^,]*,/+-0.5,/' "$TMP/s.csv" >"$TMP/pm.csv" && cp "$TMP/s.json" "$TMP/pm.json"
+expect 2 "pm.csv:3: column 't'" -- "$MUBENCH" inspect --dataset "$TMP/pm"
+tr '\n' '\r' <"$TMP/s.csv" >"$TMP/cr.csv" && cp "$TMP/s.json" "$TMP/cr.json"
+expect 2 "CR only" -- "$MUBENCH" inspect --dataset "$TMP/cr"
 # Suites run what they say or nothing (exit 2 before anything runs).
 suite_case() {  # suite_case PATTERN YAML-DATASETS-AND-MORE
   printf 'name: t\nforces: [truth]\nestimators:\n  - {name: rls}\n%s\n' "$2" >"$TMP/case.yaml"
