@@ -23,7 +23,9 @@ std::vector<std::string> OptionBinder::Keys() const {
 }
 
 void OptionBinder::Apply(const std::map<std::string, std::string>& values, const std::string& owner) const {
-  for (const auto& [key, text] : values) {
+  for (const auto& kv : values) {
+    const std::string& key = kv.first;
+    const std::string& text = kv.second;
     const Entry* entry = nullptr;
     for (const auto& e : entries_)
       if (e.key == key) entry = &e;

@@ -3,7 +3,8 @@
 set -euo pipefail
 PKGS=(build-essential cmake ninja-build pkg-config git
       libeigen3-dev libceres-dev libnlopt-cxx-dev libbenchmark-dev libgtest-dev libgmock-dev
-      libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libfmt-dev)
+      libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libfmt-dev
+      clang)  # clang: the libFuzzer targets (tests/fuzz, scripts/fuzz.sh)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Quick start, part 2: build and run every test, in the Release build and in the
-# AddressSanitizer + UndefinedBehaviorSanitizer build; then the `quick` suite
-# and the regression gate against the committed baseline.
+# AddressSanitizer + UndefinedBehaviorSanitizer build; replay the fuzz corpora
+# and a fixed fuzz run per target (clang, libFuzzer); then the `quick` suite and
+# the regression gate against the committed baseline.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -10,6 +11,7 @@ for preset in release asan; do
   cmake --build --preset "$preset"
   ctest --preset "$preset"
 done
+scripts/fuzz.sh --ci
 # --force: a build folder of a mubench older than the results marker is replaced too.
 build/release/mubench run --suite quick --jobs "$(nproc)" --out build/release/quick --force >/dev/null
 build/release/mubench gate --baseline results/baseline.json --current build/release/quick/results.json

@@ -230,6 +230,12 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
     fail("key 'reference_workload_ns': expected a positive number");
   if (!r.contains("jobs") || !r["jobs"].is_array()) fail("key 'jobs': expected a list of jobs");
   if (r["jobs"].empty()) fail("key 'jobs': no jobs (an empty run proves nothing)");
+  if (!r.contains("provenance") || !r["provenance"].is_object()) fail("key 'provenance': expected an object");
+  for (const char* k : {"suite_hash", "git_commit"})
+    if (r["provenance"].contains(k) && !r["provenance"][k].is_string()) fail(fmt::format("provenance.{}: expected a string", k));
+  if (r["provenance"].contains("shard") && !r["provenance"]["shard"].is_string()) fail("provenance.shard: expected a string");
+  if (!r.contains("suite_description") || !r["suite_description"].is_string()) fail("key 'suite_description': expected a string");
+  auto number_or_null = [](const J& v) { return v.is_number() || v.is_null(); };
   for (std::size_t i = 0; i < r["jobs"].size(); ++i) {
     const J& j = r["jobs"][i];
     if (!j.is_object()) fail(fmt::format("jobs[{}]: expected an object", i));
@@ -237,8 +243,23 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
       if (!j.contains(k) || !j[k].is_string()) fail(fmt::format("jobs[{}].{}: expected a string", i, k));
     for (const char* k : {"score", "availability", "overconfident", "latency_median_ns"})
       if (!j.contains(k) || !j[k].is_number()) fail(fmt::format("jobs[{}].{}: expected a number", i, k));
-    for (const char* k : {"mae", "correct_abstention", "classification"})
-      if (j.contains(k) && !j[k].is_number() && !j[k].is_null()) fail(fmt::format("jobs[{}].{}: expected a number or null", i, k));
+    for (const char* k : {"mae", "rmse", "correct_abstention", "classification", "convergence_time_s", "force_error_n", "latency_p99_ns",
+                          "latency_max_ns"})
+      if (!j.contains(k) || !number_or_null(j[k])) fail(fmt::format("jobs[{}].{}: expected a number or null", i, k));
+    if (!j.contains("segments") || !j["segments"].is_array()) fail(fmt::format("jobs[{}].segments: expected a list", i));
+    for (std::size_t k = 0; k < j["segments"].size(); ++k) {
+      const J& g = j["segments"][k];
+      if (!g.is_object() || !g.contains("road") || !g["road"].is_string())
+        fail(fmt::format("jobs[{}].segments[{}]: expected an object with a road", i, k));
+      for (const char* f : {"true_mu", "mean_second_half", "abs_error", "force_error_n"})
+        if (!g.contains(f) || !number_or_null(g[f])) fail(fmt::format("jobs[{}].segments[{}].{}: expected a number or null", i, k, f));
+    }
+    if (!j.contains("series") || !j["series"].is_array()) fail(fmt::format("jobs[{}].series: expected a list", i));
+    for (std::size_t k = 0; k < j["series"].size(); ++k) {
+      const J& p = j["series"][k];
+      if (!p.is_array() || p.size() < 4 || !p[0].is_number() || !number_or_null(p[1]) || !number_or_null(p[2]) || !number_or_null(p[3]))
+        fail(fmt::format("jobs[{}].series[{}]: expected [t, mu, mu_lower, true_mu, ...]", i, k));
+    }
   }
   const std::string shard = r.contains("provenance") && r["provenance"].is_object() && r["provenance"].contains("shard") &&
                                     r["provenance"]["shard"].is_string()
@@ -272,7 +293,7 @@ J MergeResults(const std::vector<J>& shards) {
   double ref = 0;
   for (const auto& s : shards) {
     if (s.value("schema", "") != kResultsSchema) throw InputError("merge: a results file of another schema");
-    if (s["suite"] != out["suite"] || s["provenance"]["suite_hash"] != out["provenance"]["suite_hash"])
+    if (s["suite"] != out["suite"] || s["provenance"].value("suite_hash", "") != out["provenance"].value("suite_hash", ""))
       throw InputError("merge: results of different suites");
     ref = std::max(ref, s["reference_workload_ns"].get<double>());
     for (const auto& j : s["jobs"]) {

@@ -301,6 +301,8 @@ Suite Parse(const std::string& text, const std::string& path) {
 
 }  // namespace
 
+Suite ParseSuite(const std::string& text, const std::string& where) { return Parse(text, where); }
+
 std::vector<std::pair<std::string, std::string>> BuiltinSuites() {
   std::vector<std::pair<std::string, std::string>> out;
   for (const char* t : {kPaper, kQuick, kFull}) {

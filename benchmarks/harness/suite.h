@@ -42,6 +42,9 @@ struct Suite {
 
 /// A built-in suite by name, or a YAML file. Errors name the file, line and column.
 Suite LoadSuite(const std::string& name_or_file);
+/// A suite from YAML text; `where` names it in errors (a file path makes
+/// relative `file:` entries relative to that file's folder).
+Suite ParseSuite(const std::string& text, const std::string& where);
 /// Names and descriptions of the built-in suites.
 std::vector<std::pair<std::string, std::string>> BuiltinSuites();
 

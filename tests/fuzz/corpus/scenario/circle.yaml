@@ -1,0 +1,2 @@
+scenario: circle
+road: 0.4

@@ -1,0 +1,2 @@
+name: full
+generate_full: true
