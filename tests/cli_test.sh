@@ -165,6 +165,10 @@ suite_case "unknown scenario" "datasets:
   - {scenario: hairpin}"
 suite_case "need mode concat" "datasets:
   - {scenario: chicane, roads: [dry, ice], mode: single}"
+printf 'name: t\nforces: [truth]\nestimators:\n  - {name: lm, options: [window, 5]}\ndatasets:\n  - {scenario: chicane}\n' >"$TMP/case.yaml"
+expect 2 "expected a map of KEY: VALUE" -- "$MUBENCH" run --suite "$TMP/case.yaml" --out "$TMP/case-out"
+printf 'name: t\nforces: [truth]\nestimators: [lm]\ndatasets:\n  - {scenario: chicane}\n' >"$TMP/case.yaml"
+expect 2 "each entry is a map" -- "$MUBENCH" run --suite "$TMP/case.yaml" --out "$TMP/case-out"
 printf 'name: t\nforces: [truth]\nestimators:\n  - {name: rls}\n  - {name: rls}\ndatasets:\n  - {scenario: chicane}\n' >"$TMP/case.yaml"
 expect 2 "estimator label 'rls' is used twice" -- "$MUBENCH" run --suite "$TMP/case.yaml" --out "$TMP/case-out"
 expect 2 "whole numbers" -- "$MUBENCH" run --suite "$SUITE" --shard 1.5/2 --out "$TMP/case-out"

@@ -267,13 +267,16 @@ Suite Parse(const std::string& text, const std::string& path) {
     } else if (key == "estimators") {
       if (!v.IsSequence()) Fail(v, path, "key 'estimators': expected a list");
       for (const auto& e : v) {
+        if (!e.IsMap()) Fail(e, path, "key 'estimators': each entry is a map ({name: ..., label: ..., options: {...}})");
         SuiteEstimator se;
         for (const auto& f : e) {
           const std::string k = f.first.Scalar();
           if (k == "name") se.name = Scalar(f.second, path, k);
           else if (k == "label") se.label = Scalar(f.second, path, k);
-          else if (k == "options")
+          else if (k == "options") {
+            if (!f.second.IsMap()) Fail(f.second, path, "key 'options': expected a map of KEY: VALUE");
             for (const auto& o : f.second) se.options[o.first.Scalar()] = Scalar(o.second, path, "options");
+          }
           else Fail(f.first, path, fmt::format("unknown estimator key '{}'; valid: name, label, options", k));
         }
         if (!FindEstimator(se.name)) Fail(e, path, fmt::format("unknown estimator '{}'", se.name));

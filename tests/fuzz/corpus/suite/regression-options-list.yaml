@@ -1,0 +1,6 @@
+name: t
+forces: [truth]
+estimators:
+  - {name: lm, options: [window, 5]}
+datasets:
+  - {scenario: chicane}
