@@ -106,13 +106,16 @@ TEST_P(Filters, SideslipIsObservableFromAWrongStart) {
   const std::size_t start = 1000;  // in the first bend
   for (std::size_t i = 0; i < start; ++i) obs->Update(samples[i]);
   f->Perturb(fx::kVy, std::tan(5.0 * M_PI / 180) * f->state()(fx::kVx));
+  // The perturbation is there: beta is about 5 deg off before the next step.
+  const double off_deg = std::abs(std::atan2(f->state()(fx::kVy), f->state()(fx::kVx)) - beta[start - 1]) * 180 / M_PI;
+  EXPECT_GT(off_deg, 4.5);
   double last_bad = t[start];
   for (std::size_t i = start; i < start + 2000; ++i) {
     const TireStates st = obs->Update(samples[i]);
     EXPECT_FALSE(st.reinitialised);
     if (std::abs(st.beta - beta[i]) * 180 / M_PI >= 0.5) last_bad = t[i];
   }
-  std::cout << fmt::format("[ {} ] beta back within 0.5 deg {:.2f} s after a 5 deg error\n", GetParam(), last_bad - t[start]);
+  std::cout << fmt::format("[ {} ] beta {:.1f} deg off, back within 0.5 deg {:.3f} s later\n", GetParam(), off_deg, last_bad - t[start]);
   EXPECT_LE(last_bad - t[start], 2.0);
 }
 
