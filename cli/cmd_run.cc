@@ -103,11 +103,16 @@ Action AddGate(CLI::App& app) {
   struct Args {
     std::string baseline, current;
     bool update = false;
+    double latency_ratio = GateTolerances{}.latency_ratio;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--baseline", a->baseline, "Baseline results.json")->required();
   app.add_option("--current", a->current, "Current results.json")->required();
   app.add_flag("--update-baseline", a->update, "Write the current results as the new baseline (deliberately) and exit 0");
+  app.add_option("--latency-ratio", a->latency_ratio,
+                 "Allowed factor on a job's median latency relative to the reference workload before it is a regression")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   return [a] {
     const auto current = ReadJson(a->current);
     ValidateResults(current, a->current);  // fail closed: empty, partial or foreign results are not compared
@@ -118,7 +123,9 @@ Action AddGate(CLI::App& app) {
     }
     const auto baseline = ReadJson(a->baseline);
     ValidateResults(baseline, a->baseline);
-    const GateResult g = Gate(baseline, current);
+    GateTolerances tol;
+    tol.latency_ratio = a->latency_ratio;
+    const GateResult g = Gate(baseline, current, tol);
     if (g.exit_code == 2) {
       std::cerr << "mubench: error: gate: " << g.table;
       return 2;

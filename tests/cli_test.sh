@@ -231,7 +231,9 @@ expect 0 "| rank | estimator" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --jobs
 expect 0 "" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 0/2 --out "$TMP/s0"
 expect 0 "" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 1/2 --out "$TMP/s1"
 expect 0 "| rank | estimator" -- "$MUBENCH" merge "$TMP/s0" "$TMP/s1" --out "$TMP/merged"
-expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/merged/results.json"
+# Separately timed runs (sanitizers, a busy machine): accuracy is compared, timing only loosely
+# (timing regressions are tested in test_harness.cc with controlled inputs).
+expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/merged/results.json" --latency-ratio 1000
 expect 2 "merge the shards first" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/s0/results.json"
 expect 2 "cannot open file" -- "$MUBENCH" gate --baseline "$TMP/none.json" --current "$TMP/run/results.json"
 printf 'name: bad\ndatasets: [{scenario: chicane}]\nestimators: [{name: magic}]\n' >"$TMP/bad.yaml"
