@@ -66,7 +66,7 @@ TEST_P(Filters, AccuracyAgainstTheSimulatorTruth) {
         EXPECT_EQ(a.reinitialisations, 0u) << "no re-initialisation on an unstitched run";
         // Measured 0.03-0.04 deg on dry, 0.10-0.17 on snow (mostly at the limit).
         EXPECT_LE(a.beta_rmse_deg, 0.3);
-        // Measured 2-3 % on dry, 6-7 % on snow (sign changes of the front force
+        // Measured 2-3 % on dry, 6-8 % on snow (sign changes of the front force
         // at the limit, where the yaw-rate noise sets the front/rear split).
         EXPECT_LE(a.axle_fy_rmse_pct, std::string(road) == "dry" ? 5.0 : 9.0);
         EXPECT_GE(a.nees_inside_pct, 90.0);
