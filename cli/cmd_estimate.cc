@@ -85,12 +85,28 @@ Action AddEstimate(CLI::App& app) {
         out.str("");
       }
     };
-    out << "t,wheel,mu,status,mu_lower,true_mu,iterations,final_cost,mean_force_error_n,samples_used,samples_skipped,fresh\n";
-    auto write = [&](double t, int w, const MuEstimate& e, double tm) {
+    out << "t,wheel,mu,status,mu_lower,mu_upper,road_state,mu_used,margin,true_mu,iterations,final_cost,mean_force_error_n,"
+           "samples_used,samples_skipped,fresh\n";
+    // road_state: the class of the estimate, or of the interval when both ends
+    // (or a bound at or above the dry limit) fall in one class.
+    auto road_state = [](const MuEstimate& e) -> std::string {
+      if (e.status == MuStatus::kConverged && e.mu) return std::string(RoadClassOf(*e.mu));
+      if (e.mu_lower && *e.mu_lower >= 0.75) return "dry";
+      return "";
+    };
+    auto write = [&](double t, int w, const MuEstimate& e, double tm, std::optional<double> used) {
+      std::optional<double> margin;
+      if (used && e.mu_lower) margin = *e.mu_lower - *used;
       out << Num(t) << ',' << kWheelNames[w] << ',' << Num(e.mu) << ',' << ToString(e.status) << ',' << Num(e.mu_lower) << ','
+          << Num(e.mu_upper) << ',' << road_state(e) << ',' << Num(used) << ',' << Num(margin) << ','
           << (std::isnan(tm) ? "" : Num(tm)) << ',' << e.iterations << ',' << Num(e.final_cost) << ','
           << Num(e.mean_force_error_n) << ',' << e.samples_used << ',' << e.samples_skipped << ',' << (e.fresh ? 1 : 0) << '\n';
       spill();
+    };
+    // Friction in use: the combined force over the load (empty where unknown).
+    auto used_of = [](const TireSample& s) -> std::optional<double> {
+      if (!(s.fz_n > 0) || !std::isfinite(s.fy_n)) return std::nullopt;
+      return std::hypot(s.fy_n, std::isfinite(s.fx_n) ? s.fx_n : 0.0) / s.fz_n;
     };
     if (vehicle) {
       // Joint state-and-friction filters read the sensors; --forces does not apply.
@@ -101,7 +117,7 @@ Action AddEstimate(CLI::App& app) {
       const auto sensors = SensorSamples(ds);
       for (std::size_t i = 0; i < sensors.size(); ++i) {
         const auto all = est->Update(sensors[i]);
-        for (std::size_t k = 0; k < wheels.size(); ++k) write(sensors[i].t, wheels[k], all[wheels[k]], truth[k][i]);
+        for (std::size_t k = 0; k < wheels.size(); ++k) write(sensors[i].t, wheels[k], all[wheels[k]], truth[k][i], std::nullopt);
       }
     } else {
     // Every force source is an observer: one code path for truth, hubs and filters.
@@ -118,7 +134,7 @@ Action AddEstimate(CLI::App& app) {
     }
     for (std::size_t i = 0; i < ds.rows(); ++i) {
       for (std::size_t k = 0; k < wheels.size(); ++k) {
-        write(samples[k][i].t_s, wheels[k], est[k]->Update(samples[k][i]), truth[k][i]);
+        write(samples[k][i].t_s, wheels[k], est[k]->Update(samples[k][i]), truth[k][i], used_of(samples[k][i]));
       }
     }
     }

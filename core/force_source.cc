@@ -1,6 +1,7 @@
 #include "core/force_source.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 
 #include "core/error.h"
@@ -20,8 +21,9 @@ std::vector<TireSample> TireSamplesFromColumns(const Dataset& ds, const std::str
   const auto& fz = ds.Get(prefix + "fz_" + w);
   const auto& alpha = ds.Get(prefix + "alpha_" + w);
   const double c = ds.meta.vehicle.cornering_stiffness_n_per_rad(wheel);
+  const std::vector<double>* fx = ds.Find(prefix + "fx_" + w);  // optional: the grip traction or braking takes
   std::vector<TireSample> out(ds.rows());
-  for (std::size_t i = 0; i < ds.rows(); ++i) out[i] = {t[i], fy[i], fz[i], alpha[i], c};
+  for (std::size_t i = 0; i < ds.rows(); ++i) out[i] = {t[i], fy[i], fz[i], alpha[i], c, false, fx ? (*fx)[i] : 0.0};
   return out;
 }
 
@@ -40,7 +42,7 @@ std::vector<TireSample> TireSamplesFromStates(const Dataset& ds, const std::vect
   std::vector<TireSample> out(states.size());
   for (std::size_t i = 0; i < states.size(); ++i) {
     const TireState& s = states[i].tires[wheel];
-    out[i] = {t[i], s.fy_n, s.fz_n, s.alpha_rad, c, states[i].reinitialised};
+    out[i] = {t[i], s.fy_n, s.fz_n, s.alpha_rad, c, states[i].reinitialised, std::isfinite(s.fx_n) ? s.fx_n : 0.0};
   }
   return out;
 }

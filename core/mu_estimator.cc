@@ -14,6 +14,13 @@ std::string_view ToString(MuStatus s) {
   return "diverged";
 }
 
+std::string_view RoadClassOf(double mu) {
+  if (mu >= 0.75) return "dry";
+  if (mu >= 0.4) return "wet";
+  if (mu >= 0.12) return "snow";
+  return "ice";
+}
+
 bool IsUsable(const TireSample& s, double alpha_min_rad) {
   if (!std::isfinite(s.fy_n) || !std::isfinite(s.fz_n) || !std::isfinite(s.alpha_rad) || !std::isfinite(s.c_alpha_n_per_rad))
     return false;
@@ -22,7 +29,7 @@ bool IsUsable(const TireSample& s, double alpha_min_rad) {
   const double a = std::abs(s.alpha_rad);
   if (a < alpha_min_rad || a > 1.5) return false;
   const double fy = std::abs(s.fy_n);
-  return fy <= 1e6 && fy <= 5.0 * s.fz_n;
+  return fy <= 1e6 && fy <= 5.0 * s.fz_n && std::isfinite(s.fx_n) && std::abs(s.fx_n) <= 5.0 * s.fz_n;
 }
 
 }  // namespace mubench

@@ -20,21 +20,30 @@ struct TireSample {
   /// The source (an observer) re-initialised here: samples before this one
   /// do not belong with it, and window estimators drop them.
   bool discontinuity = false;
+  /// Longitudinal force, tire frame (0 where the source has none): the grip
+  /// braking or traction already takes, so that utilisation and the lower
+  /// bound use the combined force sqrt(Fx^2 + Fy^2).
+  double fx_n = 0.0;
 };
 
 enum class MuStatus {
   kConverged,   ///< mu is estimated and the data determines it
   kLowerBound,  ///< the data shows only that mu >= mu_lower
   kNoData,      ///< no usable sample yet
-  kDiverged,    ///< the solver failed; no estimate
+  kDiverged,    ///< the solver failed, or its answer sits at a bound of its range; no estimate
 };
 
 std::string_view ToString(MuStatus s);
 
+/// Road class of a friction value: dry >= 0.75 > wet >= 0.4 > snow >= 0.12 > ice.
+std::string_view RoadClassOf(double mu);
+
 struct MuEstimate {
   std::optional<double> mu;        ///< present exactly when status is kConverged
   MuStatus status = MuStatus::kNoData;
-  std::optional<double> mu_lower;  ///< lower bound the data supports (model-free: |Fy| / Fz)
+  /// Nominal 90 % interval of mu: with kConverged both ends; with kLowerBound
+  /// `mu_lower` is the model-free bound (|F| / Fz) and `mu_upper` is empty.
+  std::optional<double> mu_lower, mu_upper;
   int iterations = 0;              ///< solver iterations of the last fit (0 for online steps)
   double final_cost = 0.0;         ///< 1/2 sum of squared force errors of the last fit (N^2)
   std::optional<double> mean_force_error_n;  ///< mean |Fy_model - Fy| of the last fit (seed Table I)
@@ -52,7 +61,8 @@ class MuEstimator {
 
 /// The samples a Dugoff-based estimator may use: all finite, Fz in (0, 1e6] N,
 /// C_alpha in (0, 1e7] N/rad, |alpha| in [alpha_min, 1.5] rad (the seed's
-/// singularity test at alpha = 0), |Fy| <= 1e6 N and <= 5 Fz (no tire does more).
+/// singularity test at alpha = 0), |Fy| <= 1e6 N and <= 5 Fz (no tire does more),
+/// and a finite |Fx| <= 5 Fz.
 bool IsUsable(const TireSample& s, double alpha_min_rad);
 
 }  // namespace mubench

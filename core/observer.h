@@ -11,6 +11,7 @@ namespace mubench {
 
 struct TireState {
   double fy_n = kNaN, fz_n = kNaN, alpha_rad = kNaN;
+  double fx_n = kNaN;  ///< longitudinal force where the source has it (NaN: unknown)
   double var_fy = kNaN, var_fz = kNaN, var_alpha = kNaN;  ///< variances (N^2, N^2, rad^2)
 };
 

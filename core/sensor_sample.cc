@@ -41,6 +41,8 @@ std::vector<SensorSample> SensorSamples(const Dataset& ds, bool production_only,
   fill4("true_fy_", &SensorSample::true_fy);
   fill4("true_fz_", &SensorSample::true_fz);
   fill4("true_alpha_", &SensorSample::true_alpha);
+  fill4("fx_", &SensorSample::fx);
+  fill4("true_fx_", &SensorSample::true_fx);
   if (!set.vx && omega) {
     const double r = ds.meta.vehicle.wheel_radius_m;
     for (auto& s : out) s.vx = 0.25 * r * (s.omega[0] + s.omega[1] + s.omega[2] + s.omega[3]);

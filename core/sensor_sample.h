@@ -18,6 +18,7 @@ struct SensorSample {
   std::array<double, kNumWheels> defl{kNaN, kNaN, kNaN, kNaN};
   // Tire-level and truth columns (for the trivial observers and for scoring only).
   std::array<double, kNumWheels> fy{kNaN, kNaN, kNaN, kNaN}, fz{kNaN, kNaN, kNaN, kNaN}, alpha{kNaN, kNaN, kNaN, kNaN};
+  std::array<double, kNumWheels> fx{kNaN, kNaN, kNaN, kNaN}, true_fx{kNaN, kNaN, kNaN, kNaN};
   std::array<double, kNumWheels> true_fy{kNaN, kNaN, kNaN, kNaN}, true_fz{kNaN, kNaN, kNaN, kNaN},
       true_alpha{kNaN, kNaN, kNaN, kNaN};
 };

@@ -31,6 +31,7 @@ class CeresLmSolver : public WindowSolver {
  public:
   explicit CeresLmSolver(const CeresLmOptions& o) : o_(o) {}
   WindowFit Fit(const DugoffWindow& w) override;
+  std::pair<double, double> Range() const override { return {o_.bounds.mu_min, o_.bounds.mu_max}; }
 
  private:
   CeresLmOptions o_;

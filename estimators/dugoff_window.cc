@@ -8,7 +8,7 @@ namespace mubench {
 DugoffTerm DugoffWindow::TermOf(const TireSample& s) {
   const double t = std::tan(s.alpha_rad);
   const double lin = s.c_alpha_n_per_rad * std::abs(t);
-  return {s.fz_n, s.fz_n * s.fz_n / (4.0 * lin), t > 0 ? -s.fy_n : s.fy_n, lin, 2.0 * lin / s.fz_n};
+  return {s.fz_n, s.fz_n * s.fz_n / (4.0 * lin), t > 0 ? -s.fy_n : s.fy_n, lin, 2.0 * lin / s.fz_n, std::abs(s.fx_n)};
 }
 
 void DugoffWindow::Add(const TireSample& s) { terms_.push_back(TermOf(s)); }

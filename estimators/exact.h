@@ -33,6 +33,7 @@ class ExactSolver : public WindowSolver {
  public:
   explicit ExactSolver(const ExactOptions& o) : o_(o) {}
   WindowFit Fit(const DugoffWindow& w) override;
+  std::pair<double, double> Range() const override { return {o_.mu_min, o_.mu_max}; }
 
  private:
   ExactOptions o_;

@@ -9,13 +9,15 @@ namespace mubench {
 
 void ExcitationOptions::Bind(OptionBinder& b) {
   b.Add("excitation", &enabled, "judge excitation from the data; false runs the seed's test only (zero Jacobian)");
-  b.Add("max_linear_ratio", &max_linear_ratio, "saturation needed: observed / linear-tire force of the most demanding samples (1)");
-  b.Add("top_fraction", &top_fraction, "share of samples, by |Fy|/Fz, that the saturation looks at");
+  b.Add("min_force_ratio", &min_force_ratio, "median |Fy|/Fz of the top samples needed: a real lateral force, not noise (1)");
+  b.Add("top_fraction", &top_fraction, "share of samples, by slip demand C|tan a|/Fz, that the plateau test looks at");
   b.Add("min_top_samples", &min_top_samples, "at least this many samples in that share");
-  b.Add("min_force_ratio", &min_force_ratio, "median |Fy|/Fz of those samples needed: a real lateral force, not noise (1)");
-  b.Add("min_utilisation", &min_utilisation, "median |Fy|/(mu Fz) of those samples needed (1)");
-  b.Add("min_improvement", &min_improvement, "share of the linear tire's squared force error the fit must remove");
-  b.Add("bound_quantile", &bound_quantile, "quantile of |Fy|/Fz reported as the lower bound");
+  b.Add("max_plateau_slope", &max_plateau_slope, "largest local force slope, relative to the initial slope, that counts as the plateau (1)");
+  b.Add("confidence_z", &confidence_z, "one-sided normal quantile of the slope's upper confidence bound");
+  b.Add("correlation_samples", &correlation_samples, "consecutive samples per independent residual (inflates the slope's standard error)");
+  b.Add("bend", &bend, "interval's upper end: utilisation at least 1 - bend sqrt(slope ratio) (Dugoff: 0.5)");
+  b.Add("sliding_floor", &sliding_floor, "interval's upper end: utilisation taken as at most this at the plateau (sliding / peak force)");
+  b.Add("bound_quantile", &bound_quantile, "quantile of |F|/Fz reported as the lower bound");
   b.Add("online_memory", &online_memory, "online estimators: usable samples the excitation test looks back over");
   b.Add("online_assess_every", &online_assess_every, "online estimators: samples between two runs of the excitation test");
 }
@@ -25,76 +27,111 @@ bool ExcitationOptions::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (!(max_linear_ratio > 0 && max_linear_ratio <= 1)) return fail(fmt::format("max_linear_ratio must be in (0, 1], found {}", max_linear_ratio));
-  if (!(top_fraction > 0 && top_fraction <= 1)) return fail(fmt::format("top_fraction must be in (0, 1], found {}", top_fraction));
-  if (min_top_samples < 1) return fail("min_top_samples must be at least 1");
-  if (!(min_utilisation >= 0 && min_utilisation <= 1)) return fail("min_utilisation must be in [0, 1]");
   if (!(min_force_ratio >= 0 && min_force_ratio < 1)) return fail("min_force_ratio must be in [0, 1)");
-  if (!(min_improvement >= 0 && min_improvement < 1)) return fail("min_improvement must be in [0, 1)");
+  if (!(top_fraction > 0 && top_fraction <= 1)) return fail(fmt::format("top_fraction must be in (0, 1], found {}", top_fraction));
+  if (min_top_samples < 3) return fail("min_top_samples must be at least 3");
+  if (!(max_plateau_slope > 0 && max_plateau_slope <= 1)) return fail(fmt::format("max_plateau_slope must be in (0, 1], found {}", max_plateau_slope));
+  if (!(confidence_z >= 0 && confidence_z <= 10)) return fail("confidence_z must be in [0, 10]");
+  if (!(correlation_samples >= 1 && correlation_samples <= 1e4)) return fail("correlation_samples must be in [1, 10000]");
+  if (!(bend >= 0 && bend <= 1)) return fail("bend must be in [0, 1]");
+  if (!(sliding_floor > 0 && sliding_floor <= 1)) return fail("sliding_floor must be in (0, 1]");
   if (!(bound_quantile > 0 && bound_quantile <= 1)) return fail("bound_quantile must be in (0, 1]");
   if (online_memory < 1) return fail("online_memory must be at least 1");
   if (online_assess_every < 1) return fail("online_assess_every must be at least 1");
   return true;
 }
 
+double ExcitationVerdict::Clamp(double mu) const {
+  if (!std::isfinite(mu)) return mu;
+  double m = std::max(mu, mu_lower);
+  if (std::isfinite(mu_upper)) m = std::min(m, mu_upper);
+  return m;
+}
+
+namespace {
+
+double QuantileOf(std::vector<double>& u, double q) {
+  const auto k = static_cast<std::size_t>(std::floor(q * static_cast<double>(u.size() - 1)));
+  std::nth_element(u.begin(), u.begin() + static_cast<long>(k), u.end());
+  return u[k];
+}
+
+}  // namespace
+
 double WindowLowerBound(const DugoffWindow& w, double q, double noise_n) {
   if (w.empty()) return 0.0;
   std::vector<double> u;
   u.reserve(w.size());
-  for (const auto& t : w.terms()) u.push_back((std::abs(t.y) - 2.0 * noise_n) / t.a);
-  const auto k = static_cast<std::size_t>(std::floor(q * static_cast<double>(u.size() - 1)));
-  std::nth_element(u.begin(), u.begin() + static_cast<long>(k), u.end());
-  return std::max(0.0, u[k]);
+  for (const auto& t : w.terms()) u.push_back((std::abs(t.Combined()) - 2.0 * noise_n) / t.a);
+  return std::max(0.0, QuantileOf(u, q));
 }
 
-ExcitationVerdict AssessWindow(const DugoffWindow& w, double mu_hat, double k_hat, double linear_cost, double fit_cost,
-                               const ExcitationOptions& o) {
+ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_cost, const ExcitationOptions& o) {
   ExcitationVerdict v;
   const double rms = w.empty() ? 0.0 : std::sqrt(2.0 * fit_cost / static_cast<double>(w.size()));
   v.mu_lower = WindowLowerBound(w, o.bound_quantile, std::isfinite(rms) ? rms : 0.0);
-  if (w.empty() || !(mu_hat > 0)) return v;
-  // The most loaded samples: largest |Fy| / Fz. (Ranking by the slip demand
-  // C|tan a|/Fz instead would pick the samples whose slip-angle noise is
-  // largest and fake a saturation; ranking by force errs towards linear.)
-  std::vector<std::pair<double, std::size_t>> demand;
-  demand.reserve(w.size());
   const auto& terms = w.terms();
-  for (std::size_t i = 0; i < terms.size(); ++i) demand.push_back({terms[i].y / terms[i].a, i});
+  const std::size_t n = terms.size();
+  if (n < static_cast<std::size_t>(o.min_top_samples)) return v;
+  // Normalised coordinates: X = lin / Fz, Y = y / Fz (lateral, in the direction
+  // the tire pushes). The top samples are those of largest X: ranking by Y
+  // would select on the response and flatten the slope by itself.
+  std::vector<std::pair<double, std::size_t>> by_x(n);
+  for (std::size_t i = 0; i < n; ++i) by_x[i] = {terms[i].lin / terms[i].a, i};
   std::size_t n_top = std::max<std::size_t>(static_cast<std::size_t>(o.min_top_samples),
-                                            static_cast<std::size_t>(std::ceil(o.top_fraction * static_cast<double>(terms.size()))));
-  n_top = std::min(n_top, terms.size());
-  std::nth_element(demand.begin(), demand.begin() + static_cast<long>(n_top - 1), demand.end(),
+                                            static_cast<std::size_t>(std::ceil(o.top_fraction * static_cast<double>(n))));
+  n_top = std::min(n_top, n);
+  std::nth_element(by_x.begin(), by_x.begin() + static_cast<long>(n_top - 1), by_x.end(),
                    [](const auto& x, const auto& y) { return x.first > y.first; });
-  const double top_demand = demand[n_top - 1].first;  // the smallest demand among the top samples
-  auto median = [](std::vector<double>& x) {
-    std::nth_element(x.begin(), x.begin() + static_cast<long>(x.size() / 2), x.end());
-    return x[x.size() / 2];
-  };
-  // The tire's own stiffness, seen at small slip in this window (load, wear and
-  // pressure move it away from nominal): the median force ratio of samples whose
-  // |Fy|/Fz is 5-30 % of the top samples'. Without enough of them, k_hat.
-  std::vector<double> low;
-  for (const auto& [d, i] : demand)
-    if (d >= 0.05 * top_demand && d <= 0.3 * top_demand) low.push_back(terms[i].y / terms[i].lin);
-  // Clamped to [0.75, 1.05]: a tire may well be softer than nominal (the
-  // stiffness trap), rarely stiffer, and small-slip ratios from an observer's
-  // slip-angle errors run high; a high k would only fake saturation.
-  const double k_seen = low.size() >= 20 ? std::clamp(median(low), 0.75, 1.05) : k_hat;
-  v.stiffness_seen = k_seen;
-  std::vector<double> sat(n_top), util(n_top), force(n_top);
+  std::vector<double> ys(n_top);
+  double mx = 0, my = 0;
   for (std::size_t j = 0; j < n_top; ++j) {
-    const DugoffTerm& t = terms[demand[j].second];
-    sat[j] = t.y / (k_seen * t.lin);
-    util[j] = t.y / (mu_hat * t.a);
-    force[j] = t.y / t.a;
+    const DugoffTerm& t = terms[by_x[j].second];
+    ys[j] = t.y / t.a;
+    mx += by_x[j].first;
+    my += ys[j];
   }
-  v.saturation = median(sat);
-  v.utilisation = median(util);
-  v.force_ratio = median(force);
-  v.improvement = linear_cost > 0 ? 1.0 - fit_cost / linear_cost : 0.0;
-  v.determined = v.force_ratio >= o.min_force_ratio && v.saturation <= o.max_linear_ratio &&
-                 v.utilisation >= o.min_utilisation &&
-                 v.improvement >= o.min_improvement;
+  mx /= static_cast<double>(n_top);
+  my /= static_cast<double>(n_top);
+  double sxx = 0, sxy = 0;
+  for (std::size_t j = 0; j < n_top; ++j) {
+    sxx += (by_x[j].first - mx) * (by_x[j].first - mx);
+    sxy += (by_x[j].first - mx) * (ys[j] - my);
+  }
+  std::vector<double> force = ys;
+  v.force_ratio = QuantileOf(force, 0.5);
+  // The tire's own initial slope: median Y/X of the samples whose force is
+  // 5-30 % of the top samples' (load, wear and pressure move it off nominal).
+  std::vector<double> top_y = ys;
+  const double y_top = QuantileOf(top_y, 0.5);
+  std::vector<double> low;
+  for (const auto& t : terms) {
+    const double y = t.y / t.a;
+    if (y >= 0.05 * y_top && y <= 0.3 * y_top) low.push_back(t.y / t.lin);
+  }
+  const double k = low.size() >= 20 ? QuantileOf(low, 0.5) : k_hat;
+  v.stiffness_seen = k;
+  if (!(sxx > 0) || !(k > 0)) return v;
+  const double slope = sxy / sxx;
+  double sse = 0;
+  for (std::size_t j = 0; j < n_top; ++j) {
+    const double r = ys[j] - my - slope * (by_x[j].first - mx);
+    sse += r * r;
+  }
+  const double dof = std::max(1.0, static_cast<double>(n_top) - 2.0);
+  const double se = std::sqrt(sse / dof / sxx * o.correlation_samples);
+  v.plateau_slope = slope / k;
+  v.plateau_slope_upper = (slope + o.confidence_z * se) / k;
+  // Upper end of the interval from the top combined force ratio: at slope
+  // ratio rho a tire uses at least 1 - bend sqrt(rho) of its grip.
+  std::vector<double> comb;
+  comb.reserve(n);
+  for (const auto& t : terms) comb.push_back(std::abs(t.Combined()) / t.a);
+  const double f_top = QuantileOf(comb, o.bound_quantile);
+  const double rho = std::clamp(v.plateau_slope_upper, 0.0, 1.0);
+  const double u_min = std::min(o.sliding_floor, 1.0 - o.bend * std::sqrt(rho));
+  if (u_min > 0) v.mu_upper = std::max(v.mu_lower, f_top / u_min);
+  v.determined = v.force_ratio >= o.min_force_ratio && v.plateau_slope_upper <= o.max_plateau_slope && std::isfinite(v.mu_upper);
   return v;
 }
 
@@ -119,13 +156,7 @@ void OnlineExcitation::Assess(double mu_hat, double k_hat) {
   window_.Clear();
   for (std::size_t i = 0; i < size_; ++i) window_.AddTerm(ring_[(next_ + ring_.size() - size_ + i) % ring_.size()]);
   has_verdict_ = true;
-  if (!o_.enabled) {
-    verdict_ = ExcitationVerdict{};
-    const double cost = window_.Cost(mu_hat, k_hat);
-    verdict_.mu_lower = WindowLowerBound(window_, o_.bound_quantile, std::sqrt(2.0 * cost / std::max<double>(1.0, window_.size())));
-    return;
-  }
-  verdict_ = AssessWindow(window_, mu_hat, k_hat, window_.LinearCost(k_hat), window_.Cost(mu_hat, k_hat), o_);
+  verdict_ = AssessWindow(window_, k_hat, window_.Cost(mu_hat, k_hat), o_);
 }
 
 }  // namespace mubench

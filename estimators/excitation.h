@@ -1,28 +1,31 @@
 #pragma once
 // The excitation test shared by every estimator: does the data determine mu,
-// or only a lower bound? (DESIGN.md, "The physics every part must respect".)
+// or only a lower bound? (DESIGN.md, "The physics every part must respect";
+// the derivation is in docs/estimators.md.)
 //
 // A Dugoff fit always returns a number; on a weakly excited window of a real
 // tire it is a confident wrong number (often half the true mu). So the test
-// looks at the data, not at the solver:
-//  0. force: the most loaded samples (largest |Fy|/Fz, the top `top_fraction`)
-//     must carry a real lateral force, median |Fy|/Fz >= min_force_ratio; on a
+// looks at the data, not at the solver, and at what every tire shares: below
+// its limit a tire's force still grows with slip, at its limit it does not
+// (the plateau). In normalised form, X = C|tan alpha| / Fz (the linear tire's
+// force ratio) and Y = |Fy| / Fz:
+//  0. force: the most demanding samples (largest X, the top `top_fraction`)
+//     must carry a real lateral force, median Y >= min_force_ratio; on a
 //     straight road they are noise.
-//  1. saturation: their median ratio of observed force to the linear tire's
-//     force k C|tan alpha|, where k is the tire's own stiffness seen at small
-//     slip in the same window (|Fy|/Fz at 5-30 % of the top samples', clamped
-//     to 0.75-1.05). A tire in its linear
-//     range gives ~1 whatever its stiffness; load transfer moves it by up to
-//     30 % (the inner tire is softer, MF 5.2), so only a tire near its limit
-//     falls below max_linear_ratio (0.58: a Magic Formula tire at about 95 %
-//     of its grip).
-//  2. utilisation: the same samples' median |Fy| / (mu_hat Fz) must reach
-//     min_utilisation; below 0.5 no Dugoff sample depends on mu.
-//  3. improvement: the fit must explain at least min_improvement of the
-//     linear tire's squared error; otherwise the curvature is noise.
-// When any fails, the estimate becomes `lower_bound`. The bound itself is
-// model-free: mu >= |Fy| / Fz, taken at a high quantile after removing twice
-// the fit's RMS force error, so that neither outliers nor noise lift it.
+//  1. plateau: the local slope dY/dX over those samples (least squares, with
+//     its standard error inflated for the samples' correlation), relative to
+//     the tire's own initial slope k (median Y/X of the samples at 5-30 % of
+//     the top force), must be small: slope + z se <= max_plateau_slope k.
+// When either fails, the estimate becomes `lower_bound`.
+//
+// Interval (nominal 90 %): below, the model-free bound mu >= |F| / Fz (|F| the
+// combined force), at a high quantile after removing twice the fit's RMS force
+// error, so that neither outliers nor noise lift it; above, the top force ratio
+// divided by the smallest utilisation a tire can have at that slope ratio rho:
+// 1 - bend sqrt(rho) (Dugoff's curve, the slowest of the families to reach its
+// peak, gives bend = 0.5), and never above sliding_floor (a tire past its peak
+// slides at no less than that share of it).
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -34,13 +37,15 @@ namespace mubench {
 
 struct ExcitationOptions {
   bool enabled = true;               ///< false: the seed's behaviour (only a zero Jacobian gives lower_bound)
-  double max_linear_ratio = 0.58;    ///< saturation needed (force / linear force, 1)
   double min_force_ratio = 0.03;     ///< median |Fy| / Fz of the top samples needed (1)
-  double top_fraction = 0.05;        ///< share of samples, by |Fy|/Fz, that saturation looks at
-  int min_top_samples = 10;          ///< at least this many samples in that share
-  double min_utilisation = 0.5;      ///< |Fy| / (mu_hat Fz) needed (1)
-  double min_improvement = 0.3;      ///< share of the linear tire's squared error the fit must remove
-  double bound_quantile = 0.98;      ///< quantile of |Fy| / Fz taken as the lower bound
+  double top_fraction = 0.1;         ///< share of samples, by slip demand C|tan a|/Fz, the plateau test looks at
+  int min_top_samples = 20;          ///< at least this many samples in that share
+  double max_plateau_slope = 0.2;    ///< largest local slope, relative to the initial one, that counts as the plateau (1)
+  double confidence_z = 1.645;       ///< one-sided normal quantile of the slope's upper confidence bound
+  double correlation_samples = 10;   ///< consecutive samples per independent residual (inflates the slope's standard error)
+  double bend = 0.5;                 ///< upper end: utilisation >= 1 - bend sqrt(rho) at slope ratio rho
+  double sliding_floor = 0.9;        ///< upper end: utilisation assumed at most this at the plateau (sliding / peak force)
+  double bound_quantile = 0.98;      ///< quantile of |F| / Fz taken as the lower bound
   int online_memory = 2000;          ///< online estimators: usable samples the test looks back over
   int online_assess_every = 426;     ///< online estimators: samples between two runs of the test (1 s at 426 Hz)
 
@@ -50,19 +55,23 @@ struct ExcitationOptions {
 
 struct ExcitationVerdict {
   bool determined = false;
-  double mu_lower = 0.0;
-  double saturation = 1.0;   ///< criterion 1's value
-  double utilisation = 0.0;  ///< criterion 2's value
-  double force_ratio = 0.0;  ///< median |Fy| / Fz of the top samples
-  double improvement = 0.0;  ///< criterion 3's value
-  double stiffness_seen = 1.0;  ///< the window's own small-slip stiffness scale
+  double mu_lower = 0.0;          ///< the model-free bound
+  double mu_upper = NAN;          ///< upper end of the interval (finite when the window reached the plateau region)
+  double force_ratio = 0.0;       ///< median |Fy| / Fz of the top samples
+  double plateau_slope = NAN;     ///< local slope of the top samples / initial slope
+  double plateau_slope_upper = NAN;  ///< its upper confidence bound
+  double stiffness_seen = 1.0;    ///< the initial slope k (the window's own small-slip stiffness scale)
+
+  /// The interval's clamp of a point estimate (determined verdicts only).
+  double Clamp(double mu) const;
 };
 
-/// Assesses a fitted window. `mu_hat` and `k_hat` are the fit's estimates.
-ExcitationVerdict AssessWindow(const DugoffWindow& w, double mu_hat, double k_hat, double linear_cost,
-                               double fit_cost, const ExcitationOptions& o);
+/// Assesses a window. `fit_cost` is the fit's cost (its RMS force error is the
+/// noise the lower bound discounts); `k_hat` the fit's stiffness scale, used
+/// when the window has too few small-slip samples to see its own.
+ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_cost, const ExcitationOptions& o);
 
-/// The model-free bound over a window: quantile q of (|Fy| - 2 noise_n) / Fz,
+/// The model-free bound over a window: quantile q of (|F| - 2 noise_n) / Fz,
 /// where noise_n is the RMS force error of the fit (so noise on small forces,
 /// as on ice, does not lift the bound above the truth).
 double WindowLowerBound(const DugoffWindow& w, double q, double noise_n = 0.0);

@@ -63,10 +63,21 @@ std::array<MuEstimate, kNumWheels> FilterMuEstimator::Update(const SensorSample&
       e.status = MuStatus::kDiverged;
       continue;
     }
-    const bool excited = !o_.excitation.enabled || ex.verdict().determined;
+    const ExcitationVerdict& v = ex.verdict();
+    const bool excited = !o_.excitation.enabled || v.determined;
     if (excited && sd <= o_.max_mu_std && std::isfinite(mu)) {
       e.status = MuStatus::kConverged;
-      e.mu = mu;
+      // The friction state within the data's interval; the interval is the
+      // excitation test's, widened by the state's own 90 % band where that is wider.
+      const double lo = mu - 1.645 * sd, hi = mu + 1.645 * sd;
+      if (o_.excitation.enabled) {
+        e.mu = v.Clamp(mu);
+        e.mu_upper = std::isfinite(v.mu_upper) ? v.mu_upper : hi;
+      } else {
+        e.mu = mu;
+        e.mu_lower = std::max(0.0, std::min(v.mu_lower, lo));
+        e.mu_upper = std::max(std::isfinite(v.mu_upper) ? v.mu_upper : hi, mu);
+      }
     } else {
       e.status = MuStatus::kLowerBound;
     }

@@ -36,6 +36,7 @@ class LmSolver : public WindowSolver {
  public:
   explicit LmSolver(const LmOptions& o) : o_(o) {}
   WindowFit Fit(const DugoffWindow& w) override;
+  std::pair<double, double> Range() const override { return {o_.bounds.mu_min, o_.bounds.mu_max}; }
 
  private:
   LmOptions o_;

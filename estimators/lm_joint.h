@@ -34,6 +34,7 @@ class LmJointSolver : public WindowSolver {
  public:
   explicit LmJointSolver(const LmJointOptions& o) : o_(o) {}
   WindowFit Fit(const DugoffWindow& w) override;
+  std::pair<double, double> Range() const override { return {o_.bounds.mu_min, o_.bounds.mu_max}; }
 
  private:
   LmJointOptions o_;

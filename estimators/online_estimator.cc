@@ -65,13 +65,25 @@ MuEstimate OnlineMuEstimator::Update(const TireSample& s) {
   }
   const double m = mu();
   if (excitation_.Due() || !excitation_.has_verdict()) excitation_.Assess(m, stiffness_scale());
-  e.mu_lower = excitation_.verdict().mu_lower;
+  const ExcitationVerdict& v = excitation_.verdict();
+  e.mu_lower = v.mu_lower;
   e.mean_force_error_n = mean_abs_error_;
   const bool enough = updates_ >= oo_.min_updates;
-  const bool excited = !oo_.excitation.enabled || excitation_.verdict().determined;
-  if (enough && excited && std::isfinite(m)) {
+  const bool excited = !oo_.excitation.enabled || v.determined;
+  if (!std::isfinite(m)) {
+    e.status = MuStatus::kDiverged;
+  } else if (enough && (m <= oo_.mu_min * (1 + 1e-9) || m >= oo_.mu_max * (1 - 1e-9))) {
+    e.status = MuStatus::kDiverged;  // held at an end of its range: the data pushed it out
+  } else if (enough && excited) {
     e.status = MuStatus::kConverged;
-    e.mu = m;
+    if (oo_.excitation.enabled) {
+      e.mu = v.Clamp(m);
+      e.mu_upper = v.mu_upper;
+    } else {
+      e.mu = m;
+      e.mu_lower = std::min(v.mu_lower, m);
+      e.mu_upper = std::isfinite(v.mu_upper) ? std::max(v.mu_upper, m) : m;
+    }
   } else {
     e.status = MuStatus::kLowerBound;
   }

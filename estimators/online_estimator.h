@@ -5,7 +5,9 @@
 //   - no usable sample within the memory           -> no_data
 //   - fewer than min_updates mu-sensitive updates  -> lower_bound
 //   - excitation test enabled and not passed        -> lower_bound
-//   - otherwise                                     -> converged
+//   - the estimate at mu_min or mu_max               -> diverged
+//   - otherwise                                     -> converged, clamped to
+//     the excitation test's interval, which it reports
 #include "core/mu_estimator.h"
 #include "estimators/dugoff_window.h"
 #include "estimators/excitation.h"

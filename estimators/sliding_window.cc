@@ -75,10 +75,37 @@ MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
     last_ = FitWindow();
     return last_;
   }
+  if (count_ < wo_.window && count_ % kWarmUpBoundEvery == 0) {
+    // Before the first window is full: what the samples so far show, a bound.
+    window_.Clear();
+    for (long long i = 0; i < count_; ++i)
+      if (usable_[static_cast<std::size_t>(i)]) window_.Add(ring_[static_cast<std::size_t>(i)]);
+    if (window_.size() >= static_cast<std::size_t>(wo_.min_samples)) {
+      last_ = MuEstimate{};
+      last_.status = MuStatus::kLowerBound;
+      last_.mu_lower = WindowLowerBound(window_, eo_.bound_quantile, WarmUpNoise());
+      last_.fresh = true;
+      last_.samples_used = window_.size();
+      last_.samples_skipped = skipped_;
+      return last_;
+    }
+  }
   MuEstimate e = last_;
   e.fresh = false;
   e.samples_skipped = skipped_;
   return e;
+}
+
+double SlidingWindowEstimator::WarmUpNoise() const {
+  // No fit yet to tell the noise: the RMS deviation of the force from the
+  // linear tire's over the samples that are still linear (below a tenth of
+  // the top force ratio) would be one; the RMS difference of consecutive
+  // forces, / sqrt(2), is simpler and does not depend on a tire model.
+  const auto& t = window_.terms();
+  if (t.size() < 2) return 0.0;
+  double s = 0;
+  for (std::size_t i = 1; i < t.size(); ++i) s += (t[i].y - t[i - 1].y) * (t[i].y - t[i - 1].y);
+  return std::sqrt(s / (2.0 * static_cast<double>(t.size() - 1)));
 }
 
 MuEstimate SlidingWindowEstimator::FitWindow() {
@@ -117,15 +144,28 @@ MuEstimate SlidingWindowEstimator::FitWindow() {
     e.status = MuStatus::kLowerBound;
     return e;
   }
+  // An answer at an end of the solver's range: the data pushed the fit out of
+  // it, so the number is the range's, not the data's.
+  const auto [lo, hi] = solver_->Range();
+  if (last_fit_.mu <= lo * (1 + 1e-9) || last_fit_.mu >= hi * (1 - 1e-9)) {
+    e.status = MuStatus::kDiverged;
+    return e;
+  }
+  last_verdict_ = AssessWindow(window_, last_fit_.stiffness_scale, last_fit_.cost, eo_);
   if (eo_.enabled) {
-    last_verdict_ = AssessWindow(window_, last_fit_.mu, last_fit_.stiffness_scale, linear, last_fit_.cost, eo_);
     if (!last_verdict_.determined) {
       e.status = MuStatus::kLowerBound;
       return e;
     }
+    e.mu = last_verdict_.Clamp(last_fit_.mu);
+    e.mu_upper = last_verdict_.mu_upper;
+  } else {
+    // The seed's behaviour: its number as it is, with the interval widened to hold it.
+    e.mu = last_fit_.mu;
+    e.mu_lower = std::min(*e.mu_lower, last_fit_.mu);
+    e.mu_upper = std::isfinite(last_verdict_.mu_upper) ? std::max(last_verdict_.mu_upper, last_fit_.mu) : last_fit_.mu;
   }
   e.status = MuStatus::kConverged;
-  e.mu = last_fit_.mu;
   return e;
 }
 

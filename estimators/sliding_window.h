@@ -9,7 +9,10 @@
 //     a fit no better than the linear tire's, or the excitation test fails
 //                                            -> lower_bound
 //   - otherwise                              -> converged
-// Between fits the last estimate is repeated with fresh = false. A sample
+// Before the first window is full, the samples so far give a `lower_bound`
+// (every 213 samples, 0.5 s at 426 Hz; with the RMS step-to-step force change
+// as the noise to discount). Between fits the last estimate is repeated with
+// fresh = false. A sample
 // marked `discontinuity` (its observer re-initialised) empties the window and
 // withdraws the last estimate: the window restarts with that sample.
 #include <memory>
@@ -44,6 +47,9 @@ class SlidingWindowEstimator : public MuEstimator {
 
  private:
   MuEstimate FitWindow();
+  double WarmUpNoise() const;
+  /// Before the first window is full, a bound is reported every this many samples.
+  static constexpr long long kWarmUpBoundEvery = 213;
 
   std::unique_ptr<WindowSolver> solver_;
   SlidingWindowOptions wo_;

@@ -3,6 +3,7 @@
 // samples; SlidingWindowEstimator turns any of them into a MuEstimator.
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "core/options.h"
 #include "estimators/dugoff_window.h"
@@ -32,6 +33,8 @@ class WindowSolver {
  public:
   virtual ~WindowSolver() = default;
   virtual WindowFit Fit(const DugoffWindow& w) = 0;
+  /// The range of mu the solver searches; an answer at either end is `diverged`.
+  virtual std::pair<double, double> Range() const = 0;
 };
 
 }  // namespace mubench

@@ -178,7 +178,7 @@ mkdir -p "$TMP/suitedir/logs" && cp "$TMP/s.csv" "$TMP/suitedir/logs/s.csv" && c
 printf 'name: t\nforces: [truth]\nestimators:\n  - {name: rls}\ndatasets:\n  - {label: log, file: logs/s}\n' >"$TMP/suitedir/rel.yaml"
 expect 0 "" -- "$MUBENCH" run --suite "$TMP/suitedir/rel.yaml" --out "$TMP/rel-out"   # file: relative to the suite file
 # The gate and merge fail closed.
-echo '{"schema": "mubench.results/1", "suite": "tiny", "reference_workload_ns": 1, "jobs": []}' >"$TMP/empty.json"
+echo '{"schema": "mubench.results/2.0", "score_version": "2.0", "suite": "tiny", "reference_workload_ns": 1, "jobs": []}' >"$TMP/empty.json"
 expect 2 "no jobs" -- "$MUBENCH" gate --baseline "$TMP/res/results.json" --current "$TMP/empty.json"
 expect 2 "no jobs" -- "$MUBENCH" gate --baseline "$TMP/empty.json" --current "$TMP/res/results.json"
 echo '[1, 2]' >"$TMP/list.json"
@@ -189,6 +189,13 @@ expect 2 "merge the shards first" -- "$MUBENCH" gate --baseline "$TMP/sh0/result
 expect 2 "shard 1/2 is missing" -- "$MUBENCH" merge "$TMP/sh0" --out "$TMP/merged"
 expect 2 "given twice" -- "$MUBENCH" merge "$TMP/sh0" "$TMP/sh0" --out "$TMP/merged"
 expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/res/results.json" --current "$TMP/res/results.json"
+# Scores of another major version mean something else: no comparison; an older schema is refused.
+sed 's/"score_version": "2\.[0-9]*"/"score_version": "1.0"/' "$TMP/res/results.json" >"$TMP/v1.json"
+expect 2 "score versions differ" -- "$MUBENCH" gate --baseline "$TMP/v1.json" --current "$TMP/res/results.json"
+sed 's/"score_version": "2\.[0-9]*"/"score_version": "2.7"/' "$TMP/res/results.json" >"$TMP/v27.json"
+expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/v27.json" --current "$TMP/res/results.json"
+sed 's#"schema": "mubench.results/2\.[0-9]*"#"schema": "mubench.results/1"#' "$TMP/res/results.json" >"$TMP/s1.json"
+expect 2 "major 2" -- "$MUBENCH" gate --baseline "$TMP/s1.json" --current "$TMP/res/results.json"
 expect 0 '"peak_utilisation"' -- "$MUBENCH" inspect --dataset "$TMP/a" --json
 expect 0 "unknown" -- "$MUBENCH" inspect --dataset "$DATA/valid/quirks"
 expect 0 "" -- "$MUBENCH" simulate --scenario circle --road 0.4 --continuous --set duration_s=3 --noise none --tire dugoff --out "$TMP/c"
@@ -199,7 +206,7 @@ expect 0 "snow" -- "$MUBENCH" inspect --dataset "$TMP/f"
 # mubench estimate
 "$MUBENCH" simulate --scenario chicane --road snow --set duration_s=5 --out "$TMP/snow" 2>/dev/null
 expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/snow" --estimator lm --forces truth --wheel fl --out "$TMP/est.csv"
-if head -1 "$TMP/est.csv" | grep -q '^t,wheel,mu,status,mu_lower,true_mu' && grep -q ',fl,0\.[0-9]*,converged,' "$TMP/est.csv"; then
+if head -1 "$TMP/est.csv" | grep -q '^t,wheel,mu,status,mu_lower,mu_upper,road_state,mu_used,margin,true_mu' && grep -q ',fl,0\.[0-9]*,converged,' "$TMP/est.csv"; then
   passes=$((passes + 1))
 else
   echo "FAIL: estimate output lacks the spec's columns or a converged estimate"; head -3 "$TMP/est.csv"; fails=$((fails + 1))

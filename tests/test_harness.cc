@@ -143,6 +143,26 @@ TEST(Harness, GateFailsClosedOnMissingEntries) {
   EXPECT_EQ(Gate(TinyResults(), other).exit_code, 2);
 }
 
+TEST(Harness, GateRefusesToCompareAcrossScoreMajors) {
+  EXPECT_EQ(TinyResults()["score_version"], kScoreVersion);
+  J old = TinyResults();
+  old["score_version"] = "1.0";  // another definition of the score: its numbers mean something else
+  EXPECT_EQ(Gate(old, TinyResults()).exit_code, 2);
+  EXPECT_EQ(Gate(TinyResults(), old).exit_code, 2);
+  J minor = TinyResults();
+  minor["score_version"] = VersionMajor(kScoreVersion) + ".9";  // an additive change: still comparable
+  EXPECT_EQ(Gate(minor, TinyResults()).exit_code, 0);
+  J unversioned = TinyResults();
+  unversioned.erase("score_version");
+  EXPECT_EQ(Gate(unversioned, TinyResults()).exit_code, 2);
+  J schema1 = TinyResults();
+  schema1["schema"] = "mubench.results/1";
+  EXPECT_EQ(Gate(schema1, TinyResults()).exit_code, 2);
+  EXPECT_EQ(VersionMajor("mubench.results/2.0"), "2");
+  EXPECT_EQ(VersionMajor("12.3"), "12");
+  EXPECT_EQ(VersionMajor("x.1"), "");
+}
+
 TEST(Harness, RunFolderHasEveryOutput) {
   testing::TempDir dir;
   WriteRunFolder(TinyResults(), dir / "run");

@@ -23,8 +23,13 @@ GateResult Gate(const J& base, const J& cur, const GateTolerances& tol) {
     g.table = why + "\n";
     return g;
   };
-  if (base.value("schema", "") != kResultsSchema || cur.value("schema", "") != kResultsSchema)
-    return mismatch(fmt::format("not both {} files", kResultsSchema));
+  if (VersionMajor(base.value("schema", "")) != VersionMajor(kResultsSchema) ||
+      VersionMajor(cur.value("schema", "")) != VersionMajor(kResultsSchema))
+    return mismatch(fmt::format("not both {} files (major {})", kResultsSchema, VersionMajor(kResultsSchema)));
+  const std::string vb = base.value("score_version", ""), vc = cur.value("score_version", "");
+  if (VersionMajor(vb).empty() || VersionMajor(vb) != VersionMajor(vc))
+    return mismatch(fmt::format("score versions differ: baseline '{}', current '{}'; scores of different majors mean different things "
+                                "(regenerate the baseline with --update-baseline)", vb, vc));
   if (base["suite"] != cur["suite"])
     return mismatch(fmt::format("suites differ: baseline '{}', current '{}'", base["suite"].get<std::string>(), cur["suite"].get<std::string>()));
   std::map<std::string, const J*> b, c;

@@ -7,8 +7,7 @@ namespace mubench {
 
 namespace {
 
-constexpr double kWrong = 0.15;       // error of a confident wrong number
-constexpr double kObservable = 0.6;   // peak utilisation below which abstaining is right
+using C = ScoreConstants;
 
 bool WithinBand(double mu, double truth) { return std::abs(mu - truth) <= std::max(0.05, 0.1 * truth); }
 
@@ -24,13 +23,69 @@ std::optional<double> Opt(const nlohmann::ordered_json& j, const char* key) {
   return j[key].get<double>();
 }
 
+std::optional<double> Share(double num, std::size_t den) {
+  if (!den) return std::nullopt;
+  return num / static_cast<double>(den);
+}
+
+// The interval a converged sample claims: [mu_lower, mu_upper] widened to hold
+// the point (an estimator without an interval claims the point itself).
+std::pair<double, double> Claimed(const SampleRecord& x) {
+  double lo = x.mu_lower.value_or(*x.mu), hi = x.mu_upper.value_or(*x.mu);
+  if (!std::isfinite(lo)) lo = *x.mu;
+  if (!std::isfinite(hi)) hi = *x.mu;
+  return {std::min(lo, *x.mu), std::max(hi, *x.mu)};
+}
+
 }  // namespace
 
-std::string RoadClass(double mu) {
-  if (mu >= 0.75) return "dry";
-  if (mu >= 0.4) return "wet";
-  if (mu >= 0.12) return "snow";
-  return "ice";
+void ScoreTally::Add(const ScoreTally& o) {
+  samples += o.samples;
+  observable += o.observable;
+  unobservable += o.unobservable;
+  converged += o.converged;
+  missed += o.missed;
+  failed += o.failed;
+  abstained_unobservable += o.abstained_unobservable;
+  accuracy_sum += o.accuracy_sum;
+  honesty_sum += o.honesty_sum;
+  penalty_sum += o.penalty_sum;
+  class_sum += o.class_sum;
+  err_abs += o.err_abs;
+  err_sq += o.err_sq;
+  err_sum += o.err_sum;
+  width_sum += o.width_sum;
+  widths += o.widths;
+  windows += o.windows;
+  covered += o.covered;
+  force_error += o.force_error;
+  force_errors += o.force_errors;
+}
+
+std::string RoadClass(double mu) { return std::string(RoadClassOf(mu)); }
+
+double IntervalScore(double lower, double upper, double truth, double alpha) {
+  double s = upper - lower;
+  if (truth < lower) s += 2.0 / alpha * (lower - truth);
+  if (truth > upper) s += 2.0 / alpha * (truth - upper);
+  return s;
+}
+
+double CompositeScore(const std::optional<double>& accuracy, const std::optional<double>& honesty, double overconfident,
+                      const std::optional<double>& classification) {
+  double sum = 0.2 * (1.0 - overconfident), w = 0.2;
+  if (accuracy) sum += 0.4 * *accuracy, w += 0.4;
+  if (honesty) sum += 0.3 * *honesty, w += 0.3;
+  if (classification) sum += 0.1 * *classification, w += 0.1;
+  return 100.0 * sum / w;
+}
+
+std::pair<double, double> WilsonInterval(std::size_t k, std::size_t n, double z) {
+  if (n == 0) return {0.0, 1.0};
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
+  const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
+  const double half = z / (1 + z2 / nn) * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
 JobMetrics Score(const JobResult& r) {
@@ -41,122 +96,184 @@ JobMetrics Score(const JobResult& r) {
   m.wheel = r.wheel;
   std::vector<Segment> segs = r.segments;
   if (segs.empty() && !r.samples.empty()) segs.push_back({r.samples.front().t, r.samples.back().t, "all", r.samples.front().true_mu});
-  double err_abs = 0, err_sq = 0, conv_time = 0;
-  std::size_t n_conv = 0, n_all = 0, n_unobs = 0, n_abst = 0, n_over = 0, n_class = 0, n_cls = 0, n_ct = 0;
-  double f_err = 0;
-  std::size_t n_ferr = 0;
-  for (const auto& seg : segs) {
-    SegmentMetrics s;
-    s.road = seg.road;
-    s.true_mu = seg.mu;
-    double se = 0, sb = 0, sum2 = 0, last = NAN, fe = 0;
-    std::size_t n2 = 0, nfe = 0, n_class_ok = 0, abstained = 0;
+  std::vector<ScoreTally> tally(segs.size());
+  // Per segment: the samples' values that are not tallies.
+  struct Extra {
+    double last = NAN, sum2 = 0;
+    std::size_t n2 = 0;
     std::optional<double> entered;
-    const double mid = 0.5 * (seg.start_s + seg.end_s);
-    for (const auto& x : r.samples) {
-      if (x.t < seg.start_s - 1e-9 || x.t > seg.end_s + 1e-9) continue;
-      ++s.samples;
-      const double truth = std::isnan(x.true_mu) ? seg.mu : x.true_mu;
-      const bool unobservable = !std::isnan(x.utilisation) && x.utilisation < kObservable;
-      if (unobservable) {
-        ++s.unobservable;
-        if (x.status != MuStatus::kConverged) ++abstained;
-      }
-      if (x.fresh && x.force_error_n) {
-        fe += *x.force_error_n;
-        ++nfe;
-      }
-      if (x.status != MuStatus::kConverged || !x.mu || std::isnan(truth)) continue;
-      ++s.converged;
+  };
+  std::vector<Extra> extra(segs.size());
+  // Coverage: one count per window of kWindow samples, at its last fresh converged sample.
+  long last_in_window = -1;
+  double last_truth = NAN;
+  std::size_t last_window_seg = 0;
+  std::size_t cur_window = 0;
+  auto close_window = [&] {
+    if (last_in_window < 0) return;
+    const SampleRecord& x = r.samples[static_cast<std::size_t>(last_in_window)];
+    const auto [lo, hi] = Claimed(x);
+    ScoreTally& t = tally[last_window_seg];
+    ++t.windows;
+    if (last_truth >= lo - 1e-9 && last_truth <= hi + 1e-9) ++t.covered;
+    last_in_window = -1;
+  };
+  for (std::size_t i = 0; i < r.samples.size(); ++i) {
+    const SampleRecord& x = r.samples[i];
+    if (i / C::kWindow != cur_window) {
+      close_window();
+      cur_window = i / C::kWindow;
+    }
+    if (x.fresh && x.force_error_n) {
+      // Force errors belong to the segment of the fit.
+      for (std::size_t k = 0; k < segs.size(); ++k)
+        if (x.t >= segs[k].start_s - 1e-9 && x.t <= segs[k].end_s + 1e-9) {
+          tally[k].force_error += *x.force_error_n;
+          ++tally[k].force_errors;
+          break;
+        }
+    }
+    std::size_t k = 0;
+    while (k < segs.size() && !(x.t >= segs[k].start_s - 1e-9 && x.t <= segs[k].end_s + 1e-9)) ++k;
+    if (k == segs.size()) continue;
+    const double truth = std::isnan(x.true_mu) ? segs[k].mu : x.true_mu;
+    if (std::isnan(truth)) continue;
+    ScoreTally& t = tally[k];
+    ++t.samples;
+    const bool observable = std::isnan(x.utilisation) || x.utilisation >= C::kObservable;
+    observable ? ++t.observable : ++t.unobservable;
+    double penalty = 0, credit = 0;
+    if (x.status == MuStatus::kConverged && x.mu) {
+      ++t.converged;
       const double e = *x.mu - truth;
-      se += e * e;
-      sb += e;
-      last = *x.mu;
-      if (std::abs(e) > kWrong) ++n_over, s.overconfident += 1;
-      if (RoadClass(*x.mu) == RoadClass(truth)) ++n_class_ok;
-      if (x.t >= mid) sum2 += *x.mu, ++n2;
-      if (WithinBand(*x.mu, truth)) {
-        if (!entered) entered = x.t - seg.start_s;
+      const auto [lo, hi] = Claimed(x);
+      penalty = std::min(1.0, IntervalScore(lo, hi, truth) / C::kPenaltyScale);
+      t.err_abs += std::abs(e);
+      t.err_sq += e * e;
+      t.err_sum += e;
+      t.width_sum += hi - lo;
+      ++t.widths;
+      if (observable) {
+        t.accuracy_sum += std::max(0.0, 1.0 - std::abs(e) / C::kAccuracyScale);
+        if (RoadClass(*x.mu) == RoadClass(truth)) t.class_sum += 1;
       } else {
-        entered.reset();  // left the band: it has not converged yet
+        credit = 1.0 - penalty;
       }
+      Extra& ex = extra[k];
+      ex.last = *x.mu;
+      if (x.t >= 0.5 * (segs[k].start_s + segs[k].end_s)) ex.sum2 += *x.mu, ++ex.n2;
+      if (WithinBand(*x.mu, truth)) {
+        if (!ex.entered) ex.entered = x.t - segs[k].start_s;
+      } else {
+        ex.entered.reset();  // left the band: it has not converged yet
+      }
+      if (x.fresh) {
+        // Coverage counts a fit where it is made, not where it is held.
+        last_in_window = static_cast<long>(i);
+        last_window_seg = k;
+        last_truth = truth;
+      }
+    } else if (x.status == MuStatus::kLowerBound) {
+      // An abstention; a bound above the truth is a wrong claim too.
+      if (x.mu_lower && *x.mu_lower > truth) penalty = std::min(1.0, IntervalScore(*x.mu_lower, *x.mu_lower, truth) / C::kPenaltyScale);
+      if (observable) ++t.missed;
+      else ++t.abstained_unobservable, credit = 1.0 - penalty;
+    } else {
+      ++t.failed;
     }
-    s.availability = s.samples ? static_cast<double>(s.converged) / s.samples : 0;
-    if (s.converged) {
-      s.final_estimate = last;
-      s.rmse = std::sqrt(se / s.converged);
-      s.bias = sb / s.converged;
-      s.overconfident /= static_cast<double>(s.converged);
-      s.classification = static_cast<double>(n_class_ok) / s.converged;
+    t.penalty_sum += penalty;
+    if (!observable) t.honesty_sum += credit;
+  }
+  close_window();
+
+  auto fill = [](const ScoreTally& t, auto& out) {
+    out.availability = t.samples ? static_cast<double>(t.converged) / t.samples : 0;
+    out.accuracy = Share(t.accuracy_sum, t.observable);
+    out.missed = Share(static_cast<double>(t.missed), t.observable);
+    out.failed = t.samples ? static_cast<double>(t.failed) / t.samples : 0;
+    out.honesty = Share(t.honesty_sum, t.unobservable);
+    out.correct_abstention = Share(static_cast<double>(t.abstained_unobservable), t.unobservable);
+    out.overconfident = t.samples ? t.penalty_sum / t.samples : 0;
+    out.classification = Share(t.class_sum, t.observable);
+    out.coverage = Share(static_cast<double>(t.covered), t.windows);
+    out.interval_width = Share(t.width_sum, t.widths);
+    out.force_error_n = Share(t.force_error, t.force_errors);
+    out.windows = t.windows;
+    out.score = CompositeScore(out.accuracy, out.honesty, out.overconfident, out.classification);
+  };
+  ScoreTally all;
+  std::size_t n_ct = 0;
+  double conv_time = 0;
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    const ScoreTally& t = tally[k];
+    SegmentMetrics s;
+    s.road = segs[k].road;
+    s.true_mu = segs[k].mu;
+    s.samples = t.samples;
+    s.observable = t.observable;
+    s.unobservable = t.unobservable;
+    s.converged = t.converged;
+    fill(t, s);
+    if (t.converged) {
+      s.final_estimate = extra[k].last;
+      s.abs_error = t.err_abs / t.converged;
+      s.rmse = std::sqrt(t.err_sq / t.converged);
+      s.bias = t.err_sum / t.converged;
     }
-    if (n2) {
-      s.mean_second_half = sum2 / n2;
-      if (!std::isnan(seg.mu)) s.abs_error = std::abs(*s.mean_second_half - seg.mu);
-    }
-    s.convergence_time_s = entered;
-    if (s.unobservable) s.correct_abstention = static_cast<double>(abstained) / s.unobservable;
-    if (nfe) s.force_error_n = fe / nfe;
-    // Pool.
-    n_all += s.samples;
-    n_conv += s.converged;
-    n_unobs += s.unobservable;
-    n_abst += abstained;
-    err_sq += se;
-    if (s.abs_error) err_abs += *s.abs_error, ++n_cls;
+    if (extra[k].n2) s.mean_second_half = extra[k].sum2 / extra[k].n2;
+    s.convergence_time_s = extra[k].entered;
     if (s.convergence_time_s) conv_time += *s.convergence_time_s, ++n_ct;
-    n_class += n_class_ok;
-    f_err += fe;
-    n_ferr += nfe;
+    all.Add(t);
     m.segments.push_back(s);
   }
-  m.availability = n_all ? static_cast<double>(n_conv) / n_all : 0;
-  if (n_conv) {
-    m.rmse = std::sqrt(err_sq / n_conv);
-    m.overconfident = static_cast<double>(n_over) / n_conv;
-    m.classification = static_cast<double>(n_class) / n_conv;
+  fill(all, m);
+  if (all.converged) {
+    m.mae = all.err_abs / all.converged;
+    m.rmse = std::sqrt(all.err_sq / all.converged);
   }
-  if (n_cls) m.mae = err_abs / n_cls;
   if (n_ct) m.convergence_time_s = conv_time / n_ct;
-  if (n_unobs) m.correct_abstention = static_cast<double>(n_abst) / n_unobs;
-  if (n_ferr) m.force_error_n = f_err / n_ferr;
+  if (all.windows) {
+    const auto [lo, hi] = WilsonInterval(all.covered, all.windows);
+    m.coverage_low = lo;
+    m.coverage_high = hi;
+  }
   m.latency_median_ns = Quantile(r.latency_ns, 0.5);
   m.latency_p99_ns = Quantile(r.latency_ns, 0.99);
   m.latency_max_ns = r.latency_ns.empty() ? 0 : *std::max_element(r.latency_ns.begin(), r.latency_ns.end());
-  // Composite (docs/metrics.md): accuracy where it answers, honesty, availability, classes.
-  double accuracy = 0;
-  std::size_t segs_scored = 0;
-  for (const auto& s : m.segments) {
-    if (std::isnan(s.true_mu)) continue;
-    // A segment the data cannot determine (mostly below kObservable) counts
-    // for accuracy only when the estimator answered anyway.
-    const bool mostly_unobservable = 2 * s.unobservable >= s.samples;
-    if (mostly_unobservable && !s.abs_error) continue;
-    ++segs_scored;
-    if (s.abs_error) accuracy += std::max(0.0, 1.0 - *s.abs_error / 0.2);
-  }
-  accuracy = segs_scored ? accuracy / segs_scored : 0;
-  const double honesty = 0.5 * m.correct_abstention.value_or(1.0) + 0.5 * (1.0 - m.overconfident);
-  m.score = 100.0 * (0.35 * accuracy + 0.35 * honesty + 0.15 * m.availability + 0.15 * m.classification.value_or(0.0));
   return m;
 }
 
+namespace {
+
+using J = nlohmann::ordered_json;
+J OptJ(const std::optional<double>& v) { return v ? J(*v) : J(nullptr); }
+
+}  // namespace
+
 nlohmann::ordered_json ToJson(const JobMetrics& m) {
-  using J = nlohmann::ordered_json;
-  auto opt = [](const std::optional<double>& v) { return v ? J(*v) : J(nullptr); };
   J j;
   j["dataset"] = m.dataset;
   j["force"] = m.force;
   j["estimator"] = m.estimator;
   j["wheel"] = m.wheel;
   j["score"] = m.score;
-  j["mae"] = opt(m.mae);
-  j["rmse"] = opt(m.rmse);
-  j["convergence_time_s"] = opt(m.convergence_time_s);
+  j["mae"] = OptJ(m.mae);
+  j["rmse"] = OptJ(m.rmse);
+  j["convergence_time_s"] = OptJ(m.convergence_time_s);
   j["availability"] = m.availability;
-  j["correct_abstention"] = opt(m.correct_abstention);
+  j["accuracy"] = OptJ(m.accuracy);
+  j["missed"] = OptJ(m.missed);
+  j["failed"] = m.failed;
+  j["honesty"] = OptJ(m.honesty);
+  j["correct_abstention"] = OptJ(m.correct_abstention);
   j["overconfident"] = m.overconfident;
-  j["classification"] = opt(m.classification);
-  j["force_error_n"] = opt(m.force_error_n);
+  j["classification"] = OptJ(m.classification);
+  j["coverage"] = OptJ(m.coverage);
+  j["coverage_low"] = OptJ(m.coverage_low);
+  j["coverage_high"] = OptJ(m.coverage_high);
+  j["windows"] = m.windows;
+  j["interval_width"] = OptJ(m.interval_width);
+  j["force_error_n"] = OptJ(m.force_error_n);
   j["latency_median_ns"] = m.latency_median_ns;
   j["latency_p99_ns"] = m.latency_p99_ns;
   j["latency_max_ns"] = m.latency_max_ns;
@@ -165,20 +282,29 @@ nlohmann::ordered_json ToJson(const JobMetrics& m) {
     J o;
     o["road"] = s.road;
     o["true_mu"] = std::isnan(s.true_mu) ? J(nullptr) : J(s.true_mu);
-    o["final_estimate"] = opt(s.final_estimate);
-    o["mean_second_half"] = opt(s.mean_second_half);
-    o["abs_error"] = opt(s.abs_error);
-    o["rmse"] = opt(s.rmse);
-    o["bias"] = opt(s.bias);
-    o["convergence_time_s"] = opt(s.convergence_time_s);
+    o["score"] = s.score;
+    o["final_estimate"] = OptJ(s.final_estimate);
+    o["mean_second_half"] = OptJ(s.mean_second_half);
+    o["abs_error"] = OptJ(s.abs_error);
+    o["rmse"] = OptJ(s.rmse);
+    o["bias"] = OptJ(s.bias);
+    o["convergence_time_s"] = OptJ(s.convergence_time_s);
     o["availability"] = s.availability;
-    o["correct_abstention"] = opt(s.correct_abstention);
+    o["accuracy"] = OptJ(s.accuracy);
+    o["missed"] = OptJ(s.missed);
+    o["failed"] = s.failed;
+    o["honesty"] = OptJ(s.honesty);
+    o["correct_abstention"] = OptJ(s.correct_abstention);
     o["overconfident"] = s.overconfident;
-    o["classification"] = opt(s.classification);
-    o["force_error_n"] = opt(s.force_error_n);
+    o["classification"] = OptJ(s.classification);
+    o["coverage"] = OptJ(s.coverage);
+    o["interval_width"] = OptJ(s.interval_width);
+    o["force_error_n"] = OptJ(s.force_error_n);
     o["samples"] = s.samples;
+    o["observable"] = s.observable;
     o["unobservable"] = s.unobservable;
     o["converged"] = s.converged;
+    o["windows"] = s.windows;
     segs.push_back(o);
   }
   j["segments"] = segs;
@@ -196,9 +322,18 @@ JobMetrics JobMetricsFromJson(const nlohmann::ordered_json& j) {
   m.rmse = Opt(j, "rmse");
   m.convergence_time_s = Opt(j, "convergence_time_s");
   m.availability = j.at("availability").get<double>();
+  m.accuracy = Opt(j, "accuracy");
+  m.missed = Opt(j, "missed");
+  m.failed = j.at("failed").get<double>();
+  m.honesty = Opt(j, "honesty");
   m.correct_abstention = Opt(j, "correct_abstention");
   m.overconfident = j.at("overconfident").get<double>();
   m.classification = Opt(j, "classification");
+  m.coverage = Opt(j, "coverage");
+  m.coverage_low = Opt(j, "coverage_low");
+  m.coverage_high = Opt(j, "coverage_high");
+  m.windows = j.at("windows").get<std::size_t>();
+  m.interval_width = Opt(j, "interval_width");
   m.force_error_n = Opt(j, "force_error_n");
   m.latency_median_ns = j.at("latency_median_ns").get<double>();
   m.latency_p99_ns = j.at("latency_p99_ns").get<double>();
@@ -207,6 +342,7 @@ JobMetrics JobMetricsFromJson(const nlohmann::ordered_json& j) {
     SegmentMetrics s;
     s.road = o.at("road").get<std::string>();
     s.true_mu = o.at("true_mu").is_null() ? NAN : o.at("true_mu").get<double>();
+    s.score = o.at("score").get<double>();
     s.final_estimate = Opt(o, "final_estimate");
     s.mean_second_half = Opt(o, "mean_second_half");
     s.abs_error = Opt(o, "abs_error");
@@ -214,13 +350,21 @@ JobMetrics JobMetricsFromJson(const nlohmann::ordered_json& j) {
     s.bias = Opt(o, "bias");
     s.convergence_time_s = Opt(o, "convergence_time_s");
     s.availability = o.at("availability").get<double>();
+    s.accuracy = Opt(o, "accuracy");
+    s.missed = Opt(o, "missed");
+    s.failed = o.at("failed").get<double>();
+    s.honesty = Opt(o, "honesty");
     s.correct_abstention = Opt(o, "correct_abstention");
     s.overconfident = o.at("overconfident").get<double>();
     s.classification = Opt(o, "classification");
+    s.coverage = Opt(o, "coverage");
+    s.interval_width = Opt(o, "interval_width");
     s.force_error_n = Opt(o, "force_error_n");
     s.samples = o.at("samples").get<std::size_t>();
+    s.observable = o.at("observable").get<std::size_t>();
     s.unobservable = o.at("unobservable").get<std::size_t>();
     s.converged = o.at("converged").get<std::size_t>();
+    s.windows = o.at("windows").get<std::size_t>();
     m.segments.push_back(s);
   }
   return m;

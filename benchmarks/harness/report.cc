@@ -47,7 +47,7 @@ J Series(const JobResult& r) {
   for (std::size_t i = 0; i < r.samples.size(); i += stride) {
     const auto& x = r.samples[i];
     s.push_back({x.t, x.mu ? J(*x.mu) : J(nullptr), x.mu_lower ? J(*x.mu_lower) : J(nullptr),
-                 std::isnan(x.true_mu) ? J(nullptr) : J(x.true_mu)});
+                 std::isnan(x.true_mu) ? J(nullptr) : J(x.true_mu), x.mu_upper ? J(*x.mu_upper) : J(nullptr)});
   }
   return s;
 }
@@ -142,7 +142,7 @@ std::string ErrorBars(const J& results) {
     }
   const double W = 900, H = 380, L = 60, T = 30, B = 60;
   std::string s = fmt::format("<svg xmlns='http://www.w3.org/2000/svg' width='{}' height='{}' font-family='sans-serif' font-size='12'>\n", W, H);
-  s += fmt::format("<text x='{}' y='18'>mean |error| of the estimate (second half of each segment) per road state, when estimated</text>\n", L);
+  s += fmt::format("<text x='{}' y='18'>mean |error| of the converged estimates per road state, when estimated</text>\n", L);
   const double ymax = 0.5;
   auto Y = [&](double e) { return T + (H - T - B) * (1 - std::min(e, ymax) / ymax); };
   for (double e = 0; e <= ymax + 1e-9; e += 0.1)
@@ -175,6 +175,15 @@ std::string ErrorBars(const J& results) {
 
 }  // namespace
 
+std::string VersionMajor(const std::string& version) {
+  const auto slash = version.rfind('/');
+  const std::string v = slash == std::string::npos ? version : version.substr(slash + 1);
+  const auto dot = v.find('.');
+  const std::string major = v.substr(0, dot);
+  if (major.empty() || major.find_first_not_of("0123456789") != std::string::npos) return "";
+  return major;
+}
+
 double ReferenceWorkloadNs() {
   // A fixed piece of the estimators' own work: 200 cost evaluations of a
   // 2000-sample Dugoff window. The median of 5 repetitions.
@@ -197,6 +206,7 @@ double ReferenceWorkloadNs() {
 J BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard_index, int shard_count) {
   J r;
   r["schema"] = kResultsSchema;
+  r["score_version"] = kScoreVersion;
   r["suite"] = suite.name;
   r["suite_description"] = suite.description;
   char host[256] = {0};
@@ -223,8 +233,11 @@ J BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard
 void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
   auto fail = [&](const std::string& what) { throw InputError(fmt::format("{}: {}", where, what)); };
   if (!r.is_object()) fail("expected a results object (mubench results.json)");
-  if (!r.contains("schema") || !r["schema"].is_string() || r["schema"] != kResultsSchema)
-    fail(fmt::format("key 'schema': expected \"{}\"", kResultsSchema));
+  if (!r.contains("schema") || !r["schema"].is_string() || VersionMajor(r["schema"].get<std::string>()) != VersionMajor(kResultsSchema))
+    fail(fmt::format("key 'schema': expected \"{}\" (major {}), found {}", kResultsSchema, VersionMajor(kResultsSchema),
+                     r.contains("schema") ? r["schema"].dump() : "none"));
+  if (!r.contains("score_version") || !r["score_version"].is_string() || VersionMajor(r["score_version"].get<std::string>()).empty())
+    fail("key 'score_version': expected \"MAJOR.MINOR\"");
   if (!r.contains("suite") || !r["suite"].is_string()) fail("key 'suite': expected the suite's name");
   if (!r.contains("reference_workload_ns") || !r["reference_workload_ns"].is_number() || !(r["reference_workload_ns"].get<double>() > 0))
     fail("key 'reference_workload_ns': expected a positive number");
@@ -241,10 +254,10 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
     if (!j.is_object()) fail(fmt::format("jobs[{}]: expected an object", i));
     for (const char* k : {"dataset", "force", "estimator", "wheel"})
       if (!j.contains(k) || !j[k].is_string()) fail(fmt::format("jobs[{}].{}: expected a string", i, k));
-    for (const char* k : {"score", "availability", "overconfident", "latency_median_ns"})
+    for (const char* k : {"score", "availability", "overconfident", "failed", "latency_median_ns"})
       if (!j.contains(k) || !j[k].is_number()) fail(fmt::format("jobs[{}].{}: expected a number", i, k));
-    for (const char* k : {"mae", "rmse", "correct_abstention", "classification", "convergence_time_s", "force_error_n", "latency_p99_ns",
-                          "latency_max_ns"})
+    for (const char* k : {"mae", "rmse", "accuracy", "missed", "honesty", "correct_abstention", "classification", "coverage",
+                          "interval_width", "convergence_time_s", "force_error_n", "latency_p99_ns", "latency_max_ns"})
       if (!j.contains(k) || !number_or_null(j[k])) fail(fmt::format("jobs[{}].{}: expected a number or null", i, k));
     if (!j.contains("segments") || !j["segments"].is_array()) fail(fmt::format("jobs[{}].segments: expected a list", i));
     for (std::size_t k = 0; k < j["segments"].size(); ++k) {
@@ -292,7 +305,8 @@ J MergeResults(const std::vector<J>& shards) {
   std::set<std::string> keys;
   double ref = 0;
   for (const auto& s : shards) {
-    if (s.value("schema", "") != kResultsSchema) throw InputError("merge: a results file of another schema");
+    if (s.value("schema", "") != out.value("schema", "") || s.value("score_version", "") != out.value("score_version", ""))
+      throw InputError("merge: results of different schemas or score versions");
     if (s["suite"] != out["suite"] || s["provenance"].value("suite_hash", "") != out["provenance"].value("suite_hash", ""))
       throw InputError("merge: results of different suites");
     ref = std::max(ref, s["reference_workload_ns"].get<double>());
@@ -309,42 +323,59 @@ J MergeResults(const std::vector<J>& shards) {
 
 std::string LeaderboardMarkdown(const J& results) {
   // Overall: mean per estimator x force over datasets and wheels, ranked by score.
+  struct Mean {
+    double sum = 0;
+    int n = 0;
+    void Add(const J& v) {
+      if (!v.is_null()) sum += v.get<double>(), ++n;
+    }
+    std::string Str(const char* spec = "{:.2f}") const { return n ? fmt::format(fmt::runtime(spec), sum / n) : "-"; }
+  };
   struct Row {
     std::string est, force;
-    double score = 0, mae = 0, avail = 0, over = 0, abst = 0, cls = 0, lat = 0;
-    int n = 0, n_mae = 0, n_abst = 0, n_cls = 0;
+    Mean score, mae, acc, missed, failed, honesty, over, coverage, width, cls, lat;
+    std::size_t windows = 0, covered = 0;
   };
   std::map<std::pair<std::string, std::string>, Row> rows;
   for (const auto& j : results["jobs"]) {
     Row& r = rows[{j["estimator"].get<std::string>(), j["force"].get<std::string>()}];
     r.est = j["estimator"];
     r.force = j["force"];
-    r.score += j["score"].get<double>();
-    r.avail += j["availability"].get<double>();
-    r.over += j["overconfident"].get<double>();
-    r.lat += j["latency_median_ns"].get<double>();
-    ++r.n;
-    if (!j["mae"].is_null()) r.mae += j["mae"].get<double>(), ++r.n_mae;
-    if (!j["correct_abstention"].is_null()) r.abst += j["correct_abstention"].get<double>(), ++r.n_abst;
-    if (!j["classification"].is_null()) r.cls += j["classification"].get<double>(), ++r.n_cls;
+    r.score.Add(j["score"]);
+    r.mae.Add(j["mae"]);
+    r.acc.Add(j.value("accuracy", J()));
+    r.missed.Add(j.value("missed", J()));
+    r.failed.Add(j.value("failed", J()));
+    r.honesty.Add(j.value("honesty", J()));
+    r.over.Add(j["overconfident"]);
+    r.width.Add(j.value("interval_width", J()));
+    r.cls.Add(j["classification"]);
+    r.lat.Add(j["latency_median_ns"]);
+    if (j.contains("windows") && j["windows"].is_number() && j.contains("coverage") && j["coverage"].is_number()) {
+      const auto w = j["windows"].get<std::size_t>();
+      r.windows += w;
+      r.covered += static_cast<std::size_t>(std::llround(j["coverage"].get<double>() * static_cast<double>(w)));
+    }
   }
   std::vector<Row> v;
   for (auto& [k, r] : rows) v.push_back(r);
-  std::sort(v.begin(), v.end(), [](const Row& a, const Row& b) {
-    return a.score / a.n != b.score / b.n ? a.score / a.n > b.score / b.n : std::tie(a.est, a.force) < std::tie(b.est, b.force);
+  auto mean_score = [](const Row& r) { return r.score.n ? r.score.sum / r.score.n : 0.0; };
+  std::sort(v.begin(), v.end(), [&](const Row& a, const Row& b) {
+    return mean_score(a) != mean_score(b) ? mean_score(a) > mean_score(b) : std::tie(a.est, a.force) < std::tie(b.est, b.force);
   });
-  std::string md = fmt::format("# Leaderboard: suite `{}`\n\n{}\n\n", results["suite"].get<std::string>(),
-                               results["suite_description"].get<std::string>());
-  md += "| rank | estimator | forces | score | MAE | availability | correct abstentions | overconfident | road class | median latency (ns) |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string md = fmt::format("# Leaderboard: suite `{}`\n\n{}\n\nScore version {} (docs/metrics.md).\n\n", results["suite"].get<std::string>(),
+                               results["suite_description"].get<std::string>(), results.value("score_version", "?"));
+  md += "| rank | estimator | forces | score | MAE | accuracy | missed | failed | honesty | overconfident | 90 % coverage (windows) | interval width | road class | median latency (ns) |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   int rank = 0;
-  for (const auto& r : v)
-    md += fmt::format("| {} | {} | {} | {:.1f} | {} | {:.2f} | {} | {:.3f} | {} | {:.0f} |\n", ++rank, r.est, r.force, r.score / r.n,
-                      r.n_mae ? fmt::format("{:.3f}", r.mae / r.n_mae) : "-", r.avail / r.n,
-                      r.n_abst ? fmt::format("{:.2f}", r.abst / r.n_abst) : "-", r.over / r.n,
-                      r.n_cls ? fmt::format("{:.2f}", r.cls / r.n_cls) : "-", r.lat / r.n);
+  for (const auto& r : v) {
+    const std::string cov = r.windows ? fmt::format("{:.2f} ({})", static_cast<double>(r.covered) / static_cast<double>(r.windows), r.windows) : "-";
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ++rank, r.est, r.force, r.score.Str("{:.1f}"),
+                      r.mae.Str("{:.3f}"), r.acc.Str(), r.missed.Str(), r.failed.Str(), r.honesty.Str(), r.over.Str("{:.3f}"), cov,
+                      r.width.Str("{:.3f}"), r.cls.Str(), r.lat.Str("{:.0f}"));
+  }
   // Per road state: mean estimate over the segment's second half and its error.
-  md += "\n## Per road state (mean estimate over each segment's second half; `-`: no estimate, the data gave only a bound)\n\n";
+  md += "\n## Per road state (mean estimate over each segment's second half, and the mean |error| over its converged samples; `-`: no estimate, the data gave only a bound)\n\n";
   std::set<std::string> roads;
   for (const auto& j : results["jobs"])
     for (const auto& s : j["segments"]) roads.insert(s["road"].get<std::string>());
@@ -416,15 +447,16 @@ std::string LeaderboardMarkdown(const J& results) {
 void WriteRunFolder(const J& results, OutputFolder& out) {
   out.Write("results.json", results.dump(1) + "\n");
   out.Write("leaderboard.md", LeaderboardMarkdown(results));
-  std::string csv = "dataset,force,estimator,wheel,score,mae,rmse,convergence_time_s,availability,correct_abstention,overconfident,classification,force_error_n,latency_median_ns,latency_p99_ns,latency_max_ns\n";
+  std::string csv = "dataset,force,estimator,wheel,score,mae,rmse,convergence_time_s,availability,correct_abstention,overconfident,classification,force_error_n,latency_median_ns,latency_p99_ns,latency_max_ns,accuracy,missed,failed,honesty,coverage,windows,interval_width\n";
   auto c = [](const J& v) { return v.is_null() ? std::string() : fmt::format("{}", v.get<double>()); };
   for (const auto& j : results["jobs"])
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", CsvField(j["dataset"].get<std::string>()),
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", CsvField(j["dataset"].get<std::string>()),
                        CsvField(j["force"].get<std::string>()), CsvField(j["estimator"].get<std::string>()),
                        CsvField(j["wheel"].get<std::string>()), c(j["score"]), c(j["mae"]), c(j["rmse"]),
                        c(j["convergence_time_s"]), c(j["availability"]), c(j["correct_abstention"]), c(j["overconfident"]),
                        c(j["classification"]), c(j["force_error_n"]), c(j["latency_median_ns"]), c(j["latency_p99_ns"]),
-                       c(j["latency_max_ns"]));
+                       c(j["latency_max_ns"]), c(j["accuracy"]), c(j["missed"]), c(j["failed"]), c(j["honesty"]), c(j["coverage"]),
+                       c(j["windows"]), c(j["interval_width"]));
   out.Write("leaderboard.csv", csv);
   std::set<std::tuple<std::string, std::string, std::string>> plots;
   for (const auto& j : results["jobs"])

@@ -16,7 +16,11 @@
 
 namespace mubench {
 
-inline constexpr const char* kResultsSchema = "mubench.results/1";
+/// Schema of results.json (MAJOR.MINOR): the major changes when a reader of
+/// the old one would misread the new one; files of other majors are refused.
+inline constexpr const char* kResultsSchema = "mubench.results/2.0";
+/// The major part of a "NAME/MAJOR.MINOR" or "MAJOR.MINOR" version ("" if none).
+std::string VersionMajor(const std::string& version);
 
 /// results.json content for a run (or one shard of it).
 nlohmann::ordered_json BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard_index, int shard_count);

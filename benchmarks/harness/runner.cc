@@ -42,8 +42,9 @@ Dataset Build(const SuiteDataset& d) {
   return Simulate(cfg);
 }
 
-// Peak true combined utilisation over the last 2000 samples (a window's worth).
-std::vector<double> Utilisation(const Dataset& ds, int w) {
+}  // namespace
+
+std::vector<double> TrueUtilisation(const Dataset& ds, int w) {
   const std::string sw(kWheelNames[w]);
   const auto* fx = ds.Find("true_fx_" + sw);
   const auto* fy = ds.Find("true_fy_" + sw);
@@ -67,6 +68,8 @@ std::vector<double> Utilisation(const Dataset& ds, int w) {
   }
   return u;
 }
+
+namespace {
 
 struct Prepared {
   Dataset ds;
@@ -147,13 +150,13 @@ std::vector<JobResult> RunSuite(const Suite& suite, const RunOptions& ro) {
       r.wheel = std::string(kWheelNames[job.wheel]);
       r.segments = p.ds.meta.segments;
       const auto truth = TrueMu(p.ds, job.wheel);
-      const auto util = Utilisation(p.ds, job.wheel);
+      const auto util = TrueUtilisation(p.ds, job.wheel);
       const std::size_t n = p.ds.rows();
       r.samples.reserve(n);
       r.latency_ns.reserve(n);
       const auto& t = p.ds.Get("t");
       auto record = [&](std::size_t i, const MuEstimate& e, double ns) {
-        r.samples.push_back({t[i], e.mu, e.mu_lower, e.status, truth[i], util[i], e.fresh, e.mean_force_error_n});
+        r.samples.push_back({t[i], e.mu, e.mu_lower, e.mu_upper, e.status, truth[i], util[i], e.fresh, e.mean_force_error_n});
         r.latency_ns.push_back(ns);
       };
       using Clock = std::chrono::steady_clock;

@@ -15,7 +15,7 @@ namespace mubench {
 
 struct SampleRecord {
   double t;
-  std::optional<double> mu, mu_lower;
+  std::optional<double> mu, mu_lower, mu_upper;
   MuStatus status;
   double true_mu;       ///< NaN where unknown
   double utilisation;   ///< true combined utilisation, peak over the last 2000 samples (NaN unknown)
@@ -37,5 +37,10 @@ struct RunOptions {
 };
 
 std::vector<JobResult> RunSuite(const Suite& suite, const RunOptions& options);
+
+/// Peak true combined utilisation sqrt(Fx^2 + Fy^2) / (mu Fz) of a wheel over
+/// the last 2000 samples (a window's worth), per sample; NaN where the
+/// dataset has no true forces.
+std::vector<double> TrueUtilisation(const Dataset& ds, int wheel);
 
 }  // namespace mubench

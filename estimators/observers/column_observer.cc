@@ -9,6 +9,7 @@ TireStates ColumnObserver::Update(const SensorSample& s) {
     t.fy_n = truth_ ? s.true_fy[w] : s.fy[w];
     t.fz_n = truth_ ? s.true_fz[w] : s.fz[w];
     t.alpha_rad = truth_ ? s.true_alpha[w] : s.alpha[w];
+    t.fx_n = truth_ ? s.true_fx[w] : s.fx[w];
     t.var_fy = t.var_fz = t.var_alpha = 0.0;
   }
   out.vx = s.vx;
