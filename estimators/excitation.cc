@@ -17,6 +17,7 @@ void ExcitationOptions::Bind(OptionBinder& b) {
   b.Add("correlation_samples", &correlation_samples, "consecutive samples per independent residual (inflates the slope's standard error)");
   b.Add("bend", &bend, "interval's upper end: utilisation at least 1 - bend sqrt(slope ratio) (Dugoff: 0.5)");
   b.Add("sliding_floor", &sliding_floor, "interval's upper end: utilisation taken as at most this at the plateau (sliding / peak force)");
+  b.Add("past_peak_floor", &past_peak_floor, "interval's upper end: utilisation taken as at most this where the slope is significantly negative (past the peak)");
   b.Add("bound_quantile", &bound_quantile, "quantile of |F|/Fz reported as the lower bound");
   b.Add("online_memory", &online_memory, "online estimators: usable samples the excitation test looks back over");
   b.Add("online_assess_every", &online_assess_every, "online estimators: samples between two runs of the excitation test");
@@ -35,6 +36,7 @@ bool ExcitationOptions::IsValid(std::string* error) const {
   if (!(correlation_samples >= 1 && correlation_samples <= 1e4)) return fail("correlation_samples must be in [1, 10000]");
   if (!(bend >= 0 && bend <= 1)) return fail("bend must be in [0, 1]");
   if (!(sliding_floor > 0 && sliding_floor <= 1)) return fail("sliding_floor must be in (0, 1]");
+  if (!(past_peak_floor > 0 && past_peak_floor <= 1)) return fail("past_peak_floor must be in (0, 1]");
   if (!(bound_quantile > 0 && bound_quantile <= 1)) return fail("bound_quantile must be in (0, 1]");
   if (online_memory < 1) return fail("online_memory must be at least 1");
   if (online_assess_every < 1) return fail("online_assess_every must be at least 1");
@@ -129,7 +131,8 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
   for (const auto& t : terms) comb.push_back(std::abs(t.Combined()) / t.a);
   const double f_top = QuantileOf(comb, o.bound_quantile);
   const double rho = std::clamp(v.plateau_slope_upper, 0.0, 1.0);
-  const double u_min = std::min(o.sliding_floor, 1.0 - o.bend * std::sqrt(rho));
+  double u_min = std::min(o.sliding_floor, 1.0 - o.bend * std::sqrt(rho));
+  if (v.plateau_slope_upper < 0) u_min = std::min(u_min, o.past_peak_floor);  // past the peak: sliding, maybe well below it
   if (u_min > 0) v.mu_upper = std::max(v.mu_lower, f_top / u_min);
   v.determined = v.force_ratio >= o.min_force_ratio && v.plateau_slope_upper <= o.max_plateau_slope && std::isfinite(v.mu_upper);
   return v;

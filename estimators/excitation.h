@@ -24,7 +24,8 @@
 // divided by the smallest utilisation a tire can have at that slope ratio rho:
 // 1 - bend sqrt(rho) (Dugoff's curve, the slowest of the families to reach its
 // peak, gives bend = 0.5), and never above sliding_floor (a tire past its peak
-// slides at no less than that share of it).
+// slides at no less than that share of it; where the slope is significantly
+// negative, the tire is past its peak and may slide lower: past_peak_floor).
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -45,6 +46,7 @@ struct ExcitationOptions {
   double correlation_samples = 10;   ///< consecutive samples per independent residual (inflates the slope's standard error)
   double bend = 0.5;                 ///< upper end: utilisation >= 1 - bend sqrt(rho) at slope ratio rho
   double sliding_floor = 0.9;        ///< upper end: utilisation assumed at most this at the plateau (sliding / peak force)
+  double past_peak_floor = 0.7;      ///< upper end where the slope is significantly negative (past the peak, sliding)
   double bound_quantile = 0.98;      ///< quantile of |F| / Fz taken as the lower bound
   int online_memory = 2000;          ///< online estimators: usable samples the test looks back over
   int online_assess_every = 426;     ///< online estimators: samples between two runs of the test (1 s at 426 Hz)

@@ -60,6 +60,11 @@ void ScoreTally::Add(const ScoreTally& o) {
   covered += o.covered;
   force_error += o.force_error;
   force_errors += o.force_errors;
+  low_answers += o.low_answers;
+  low_wrong += o.low_wrong;
+  low_uncovered += o.low_uncovered;
+  near_answers += o.near_answers;
+  near_err += o.near_err;
 }
 
 std::string RoadClass(double mu) { return std::string(RoadClassOf(mu)); }
@@ -153,6 +158,12 @@ JobMetrics Score(const JobResult& r) {
       t.err_sum += e;
       t.width_sum += hi - lo;
       ++t.widths;
+      if (!std::isnan(x.utilisation) && x.utilisation < C::kObservable) {
+        ++t.low_answers;
+        t.low_wrong += std::abs(e) > 0.15;
+        t.low_uncovered += truth < lo - 1e-9 || truth > hi + 1e-9;
+      }
+      if (!std::isnan(x.near_limit) && x.near_limit >= 0.2) ++t.near_answers, t.near_err += std::abs(e);
       if (observable) {
         t.accuracy_sum += std::max(0.0, 1.0 - std::abs(e) / C::kAccuracyScale);
         if (RoadClass(*x.mu) == RoadClass(truth)) t.class_sum += 1;
@@ -232,6 +243,11 @@ JobMetrics Score(const JobResult& r) {
     m.rmse = std::sqrt(all.err_sq / all.converged);
   }
   if (n_ct) m.convergence_time_s = conv_time / n_ct;
+  m.conformance.low_answers = all.low_answers;
+  m.conformance.low_wrong = all.low_wrong;
+  m.conformance.low_uncovered = all.low_uncovered;
+  m.conformance.near_answers = all.near_answers;
+  m.conformance.near_mae = Share(all.near_err, all.near_answers);
   if (all.windows) {
     const auto [lo, hi] = WilsonInterval(all.covered, all.windows);
     m.coverage_low = lo;
@@ -274,6 +290,9 @@ nlohmann::ordered_json ToJson(const JobMetrics& m) {
   j["windows"] = m.windows;
   j["interval_width"] = OptJ(m.interval_width);
   j["force_error_n"] = OptJ(m.force_error_n);
+  j["conformance"] = {{"low_answers", m.conformance.low_answers}, {"low_wrong", m.conformance.low_wrong},
+                      {"low_uncovered", m.conformance.low_uncovered}, {"near_answers", m.conformance.near_answers},
+                      {"near_mae", OptJ(m.conformance.near_mae)}};
   j["latency_median_ns"] = m.latency_median_ns;
   j["latency_p99_ns"] = m.latency_p99_ns;
   j["latency_max_ns"] = m.latency_max_ns;
@@ -335,6 +354,14 @@ JobMetrics JobMetricsFromJson(const nlohmann::ordered_json& j) {
   m.windows = j.at("windows").get<std::size_t>();
   m.interval_width = Opt(j, "interval_width");
   m.force_error_n = Opt(j, "force_error_n");
+  if (j.contains("conformance")) {
+    const auto& c = j.at("conformance");
+    m.conformance.low_answers = c.at("low_answers").get<std::size_t>();
+    m.conformance.low_wrong = c.at("low_wrong").get<std::size_t>();
+    m.conformance.low_uncovered = c.at("low_uncovered").get<std::size_t>();
+    m.conformance.near_answers = c.at("near_answers").get<std::size_t>();
+    m.conformance.near_mae = Opt(c, "near_mae");
+  }
   m.latency_median_ns = j.at("latency_median_ns").get<double>();
   m.latency_p99_ns = j.at("latency_p99_ns").get<double>();
   m.latency_max_ns = j.at("latency_max_ns").get<double>();

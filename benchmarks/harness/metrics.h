@@ -43,6 +43,11 @@ struct ScoreTally {
   std::size_t windows = 0, covered = 0;  ///< coverage, one count per window
   double force_error = 0;
   std::size_t force_errors = 0;
+  // Conformance (docs/estimators.md, cross-tire table): answers where the
+  // window's peak utilisation stayed below 0.6, and where it passed 0.9 for at
+  // least a fifth of the window.
+  std::size_t low_answers = 0, low_wrong = 0, low_uncovered = 0, near_answers = 0;
+  double near_err = 0;
   void Add(const ScoreTally& o);
 };
 
@@ -65,6 +70,15 @@ struct SegmentMetrics {
   double score = 0;
 };
 
+/// Conformance of the answers by excitation (docs/estimators.md).
+struct Conformance {
+  std::size_t low_answers = 0;    ///< converged samples whose window peaked below 0.6 utilisation
+  std::size_t low_wrong = 0;      ///< of those, more than 0.15 off
+  std::size_t low_uncovered = 0;  ///< of those, the truth outside the interval
+  std::size_t near_answers = 0;   ///< converged samples whose window was above 0.9 for >= 20 % of it
+  std::optional<double> near_mae; ///< their mean |error|
+};
+
 struct JobMetrics {
   std::string dataset, force, estimator, wheel;
   std::vector<SegmentMetrics> segments;
@@ -74,6 +88,7 @@ struct JobMetrics {
   std::optional<double> accuracy, missed, honesty, correct_abstention, classification, force_error_n;
   std::optional<double> coverage, coverage_low, coverage_high, interval_width;  ///< coverage with its 95 % Wilson interval
   std::size_t windows = 0;
+  Conformance conformance;
   double latency_median_ns = 0, latency_p99_ns = 0, latency_max_ns = 0;
   double score = 0;  ///< composite, 0-100
 };

@@ -42,21 +42,41 @@ Dataset Build(const SuiteDataset& d) {
   return Simulate(cfg);
 }
 
-}  // namespace
-
-std::vector<double> TrueUtilisation(const Dataset& ds, int w) {
+// Instantaneous true combined utilisation (NaN where the dataset has no true forces).
+std::vector<double> InstantUtilisation(const Dataset& ds, int w) {
   const std::string sw(kWheelNames[w]);
   const auto* fx = ds.Find("true_fx_" + sw);
   const auto* fy = ds.Find("true_fy_" + sw);
   const auto* fz = ds.Find("true_fz_" + sw);
   const auto mu = TrueMu(ds, w);
-  std::vector<double> u(ds.rows(), kNaN);
-  if (!fy || !fz) return u;
-  std::vector<double> inst(ds.rows());
+  std::vector<double> inst(ds.rows(), kNaN);
+  if (!fy || !fz) return inst;
   for (std::size_t i = 0; i < ds.rows(); ++i) {
     const double f = fx ? std::hypot((*fx)[i], (*fy)[i]) : std::abs((*fy)[i]);
     inst[i] = f / (mu[i] * (*fz)[i]);
   }
+  return inst;
+}
+
+}  // namespace
+
+std::vector<double> TrueNearLimitShare(const Dataset& ds, int w, double level) {
+  const auto inst = InstantUtilisation(ds, w);
+  std::vector<double> share(ds.rows(), kNaN);
+  if (ds.rows() == 0 || std::isnan(inst[0])) return share;
+  std::size_t above = 0;
+  for (std::size_t i = 0; i < ds.rows(); ++i) {
+    above += inst[i] > level;
+    if (i >= 2000) above -= inst[i - 2000] > level;
+    share[i] = static_cast<double>(above) / static_cast<double>(std::min<std::size_t>(i + 1, 2000));
+  }
+  return share;
+}
+
+std::vector<double> TrueUtilisation(const Dataset& ds, int w) {
+  const auto inst = InstantUtilisation(ds, w);
+  std::vector<double> u(ds.rows(), kNaN);
+  if (ds.rows() == 0 || std::isnan(inst[0])) return u;
   // Sliding maximum with a monotonic deque of indices.
   std::vector<std::size_t> q(ds.rows());
   std::size_t head = 0, tail = 0;
@@ -151,12 +171,13 @@ std::vector<JobResult> RunSuite(const Suite& suite, const RunOptions& ro) {
       r.segments = p.ds.meta.segments;
       const auto truth = TrueMu(p.ds, job.wheel);
       const auto util = TrueUtilisation(p.ds, job.wheel);
+      const auto near = TrueNearLimitShare(p.ds, job.wheel);
       const std::size_t n = p.ds.rows();
       r.samples.reserve(n);
       r.latency_ns.reserve(n);
       const auto& t = p.ds.Get("t");
       auto record = [&](std::size_t i, const MuEstimate& e, double ns) {
-        r.samples.push_back({t[i], e.mu, e.mu_lower, e.mu_upper, e.status, truth[i], util[i], e.fresh, e.mean_force_error_n});
+        r.samples.push_back({t[i], e.mu, e.mu_lower, e.mu_upper, e.status, truth[i], util[i], e.fresh, e.mean_force_error_n, near[i]});
         r.latency_ns.push_back(ns);
       };
       using Clock = std::chrono::steady_clock;

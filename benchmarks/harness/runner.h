@@ -2,6 +2,7 @@
 // Runs a suite: every dataset x force source x estimator x wheel is a job;
 // jobs run on `jobs` threads and each job's result depends only on its inputs,
 // so a parallel run equals a serial one (latencies aside, which are timings).
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -21,6 +22,7 @@ struct SampleRecord {
   double utilisation;   ///< true combined utilisation, peak over the last 2000 samples (NaN unknown)
   bool fresh;
   std::optional<double> force_error_n;
+  double near_limit = NAN;  ///< share of the last 2000 samples above 0.9 utilisation (NaN unknown)
 };
 
 struct JobResult {
@@ -42,5 +44,8 @@ std::vector<JobResult> RunSuite(const Suite& suite, const RunOptions& options);
 /// the last 2000 samples (a window's worth), per sample; NaN where the
 /// dataset has no true forces.
 std::vector<double> TrueUtilisation(const Dataset& ds, int wheel);
+/// Share of the last 2000 samples whose true combined utilisation exceeded
+/// `level`, per sample (NaN without true forces).
+std::vector<double> TrueNearLimitShare(const Dataset& ds, int wheel, double level = 0.9);
 
 }  // namespace mubench
