@@ -6,6 +6,8 @@
 #include "benchmarks/harness/suite.h"
 #include "cli/commands.h"
 #include "core/tire_model.h"
+#include "core/tire_presets.h"
+#include "datasets/vehicle_presets.h"
 #include "datasets/road.h"
 #include "estimators/observers/observer_registry.h"
 #include "estimators/registry.h"
@@ -43,6 +45,18 @@ Action AddList(CLI::App& app) {
     out["scenarios"] = scenarios;
     out["roads"] = roads;
     out["tire_models"] = tires;
+    Json tire_presets = Json::array();
+    for (const auto& p : TirePresets()) {
+      Json params = Json::object();
+      for (const auto& [k, v] : p.params) params[k] = v;
+      tire_presets.push_back({{"name", p.name}, {"model", p.model}, {"description", p.description}, {"params", params}});
+    }
+    out["tire_presets"] = tire_presets;
+    Json vehicles = Json::array();
+    for (const auto& p : VehiclePresets())
+      vehicles.push_back({{"name", p.name}, {"description", p.description}, {"vehicle", VehicleToJson(p.vehicle)},
+                          {"drive_share_front", p.chassis.drive_share_front}});
+    out["vehicle_presets"] = vehicles;
     if (*json) {
       std::cout << out.dump(2) << "\n";
       return 0;
@@ -53,6 +67,8 @@ Action AddList(CLI::App& app) {
     for (const auto& r : NamedRoadStates())
       std::cout << fmt::format("road       {:<20} mu = {} (or give any number)\n", r.name, r.mu);
     for (const auto& [n, d] : TireModelNames()) std::cout << fmt::format("tire       {:<20} {}\n", n, d);
+    for (const auto& p : TirePresets()) std::cout << fmt::format("tire       {:<20} {} ({} preset)\n", p.name, p.description, p.model);
+    for (const auto& p : VehiclePresets()) std::cout << fmt::format("vehicle    {:<20} {}\n", p.name, p.description);
     for (const auto& [n, d] : BuiltinSuites()) std::cout << fmt::format("suite      {:<20} {}\n", n, d);
     return 0;
   };

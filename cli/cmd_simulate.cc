@@ -22,6 +22,7 @@ struct SimulateArgs {
   double rate = 426.0;
   std::string noise;
   std::string tire;
+  std::string vehicle;
   bool concat = false, continuous = false;
   std::vector<std::string> sets, mismatch;
   std::vector<std::string> argv;
@@ -44,8 +45,12 @@ Action AddSimulate(CLI::App& app) {
   app.add_option("--vehicle-mismatch", a->mismatch,
                  "KEY=VALUE: write a vehicle description off from the simulated car by a relative VALUE; keys mass, "
                  "cornering_stiffness, cg_position (repeatable)");
-  app.add_option("--tire", a->tire, "Tire truth: magic_formula (default), dugoff or brush")
-      ->check(CLI::IsMember({"magic_formula", "dugoff", "brush"}));
+  app.add_option("--tire", a->tire,
+                 "Tire truth: a preset (mf_default, mf_early_bend, mf_peaky, mf_load_sensitive, tmeasy_car, "
+                 "brush_static_sliding; mubench list) or a family (magic_formula (default), tmeasy, dugoff, brush)");
+  app.add_option("--vehicle", a->vehicle,
+                 "Vehicle preset: midsize (default), compact_fwd, midsize_rwd or suv (mubench list); a scenario "
+                 "file's vehicle: and chassis: keys refine it");
   auto* concat = app.add_flag("--concat", a->concat, "One run per road, concatenated in time (the seed's protocol)");
   app.add_flag("--continuous", a->continuous, "One drive whose road changes under the car at equal distances")->excludes(concat);
   app.add_option("--set", a->sets,
@@ -56,8 +61,9 @@ Action AddSimulate(CLI::App& app) {
     const bool from_file = a->scenario.size() > 5 &&
                            (a->scenario.ends_with(".yaml") || a->scenario.ends_with(".yml"));
     if (from_file) {
-      cfg = LoadSimulationFile(a->scenario);
+      cfg = LoadSimulationFile(a->scenario, a->vehicle);
     } else {
+      if (!a->vehicle.empty()) SelectVehicle(cfg, a->vehicle, "--vehicle");
       cfg.scenario = a->scenario;
       if (!FindScenario(cfg.scenario)) BuildScenario(cfg.scenario, {});  // throws, listing the valid names
     }
@@ -85,7 +91,7 @@ Action AddSimulate(CLI::App& app) {
       auto [k, v] = SplitKeyValue(s, "--vehicle-mismatch");
       cfg.vehicle_mismatch.Set(k, ParseNumber(v, "--vehicle-mismatch " + k), "--vehicle-mismatch");
     }
-    if (!a->tire.empty()) cfg.tire_model = a->tire;
+    if (!a->tire.empty()) SelectTire(cfg, a->tire, "--tire");
     for (const auto& s : a->sets) {
       auto [k, v] = SplitKeyValue(s, "--set");
       const auto values = SplitComma(v);
@@ -109,7 +115,8 @@ Action AddSimulate(CLI::App& app) {
     cmd += fmt::format(" --seed {} --rate {}", cfg.seed, cfg.rate_hz);
     cmd += std::string(" --noise ") + (cfg.noise ? cfg.noise_profile : "none");
     for (const auto& s : a->mismatch) cmd += " --vehicle-mismatch " + s;
-    cmd += " --tire " + cfg.tire_model;
+    cmd += " --tire " + (cfg.tire_preset.empty() ? cfg.tire_model : cfg.tire_preset);
+    if (!cfg.vehicle_preset.empty()) cmd += " --vehicle " + cfg.vehicle_preset;
     for (const auto& s : a->sets) cmd += " --set " + s;
     cfg.generator = cmd;
     const Dataset ds = Simulate(cfg);

@@ -20,6 +20,7 @@ Action AddObserve(CLI::App& app);
 Action AddRun(CLI::App& app);
 Action AddMerge(CLI::App& app);
 Action AddGate(CLI::App& app);
+Action AddTires(CLI::App& app);
 
 /// Prints a warning line to stderr.
 void Warn(const std::string& message);

@@ -14,10 +14,29 @@ TireForces BrushTire::Forces(double fz_n, double kappa, double alpha_rad, double
   const double sy = c_alpha * std::tan(alpha_rad) / one_k;
   const double phi = std::sqrt(sx * sx + sy * sy);
   if (phi == 0.0) return {};
-  const double limit = mu * fz_n;
-  double f = limit;
-  if (phi < 3.0 * limit) f = phi - phi * phi / (3.0 * limit) + phi * phi * phi / (27.0 * limit * limit);
+  const double limit = mu * fz_n * p_.PeakFrictionFactor(fz_n);
+  const double r = p_.sliding_friction_ratio;
+  double f;
+  if (r == 1.0) {
+    f = limit;
+    if (phi < 3.0 * limit) f = phi - phi * phi / (3.0 * limit) + phi * phi * phi / (27.0 * limit * limit);
+  } else {
+    const double z = phi / (3.0 * limit);
+    f = r * limit;
+    if (z < 1.0) f = limit * (3.0 * z * (1.0 - z) * (1.0 - z) + r * z * z * (3.0 - 2.0 * z));
+  }
   return {f * sx / phi, -f * sy / phi};
+}
+
+double BrushTire::PeakOverStatic(double r) {
+  if (r >= 1.0) return 1.0;
+  const double z = 1.0 / (3.0 - 2.0 * r);
+  return 3.0 * z * (1.0 - z) * (1.0 - z) + r * z * z * (3.0 - 2.0 * z);
+}
+
+double BrushTire::PeakFriction(double fz_n, double mu_road) const {
+  if (p_.sliding_friction_ratio == 1.0) return mu_road * p_.PeakFrictionFactor(fz_n);
+  return mu_road * p_.PeakFrictionFactor(fz_n) * PeakOverStatic(p_.sliding_friction_ratio);
 }
 
 }  // namespace mubench

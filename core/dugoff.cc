@@ -21,9 +21,10 @@ TireForces DugoffTire::Forces(double fz_n, double kappa, double alpha_rad, doubl
   const double sx = c_kappa * kappa / one_k;
   const double sy = c_alpha * std::tan(alpha_rad) / one_k;
   const double demand = 2.0 * std::sqrt(sx * sx + sy * sy);
+  const double limit = mu * fz_n * p_.PeakFrictionFactor(fz_n);
   double f = 1.0;
-  if (demand > mu * fz_n) {
-    const double lambda = mu * fz_n / demand;
+  if (demand > limit) {
+    const double lambda = limit / demand;
     f = (2.0 - lambda) * lambda;
   }
   return {sx * f, -sy * f};

@@ -3,6 +3,7 @@
 //   Fy = -C_alpha tan(alpha) f(lambda),  lambda = mu Fz / (2 C_alpha |tan alpha|),
 //   f = (2 - lambda) lambda if lambda < 1, else 1.
 // Below half the friction limit (lambda >= 1) the force does not depend on mu.
+// The truth model's mu is the road's times TireParams::PeakFrictionFactor.
 #include "core/tire_model.h"
 
 namespace mubench {
@@ -14,6 +15,8 @@ class DugoffTire : public TireModel {
  public:
   explicit DugoffTire(const TireParams& p) : p_(p) {}
   TireForces Forces(double fz_n, double kappa, double alpha_rad, double mu) const override;
+  /// The force tends to mu_peak Fz at large slip: the supremum.
+  double PeakFriction(double fz_n, double mu_road) const override { return mu_road * p_.PeakFrictionFactor(fz_n); }
   std::string_view name() const override { return "dugoff"; }
 
  private:

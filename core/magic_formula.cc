@@ -35,7 +35,7 @@ MagicFormulaTire::MagicFormulaTire(const TireParams& p)
 
 TireForces MagicFormulaTire::Forces(double fz_n, double kappa, double alpha_rad, double mu) const {
   if (!(fz_n > 0.0) || !(mu > 0.0)) return {};
-  const double d = mu * fz_n;
+  const double d = mu * fz_n * p_.PeakFrictionFactor(fz_n);
   const double cy = p_.mf_shape_lateral, ey = p_.mf_curvature_lateral;
   const double cx = p_.mf_shape_longitudinal, ex = p_.mf_curvature_longitudinal;
   const double by = p_.CorneringStiffness(fz_n) / (cy * d);
@@ -49,6 +49,12 @@ TireForces MagicFormulaTire::Forces(double fz_n, double kappa, double alpha_rad,
   const double fx0 = d * Shape(s * u_peak_x_, cx, ex);
   const double fy0 = d * Shape(s * u_peak_y_, cy, ey);
   return {fx0 * nx / s, -fy0 * ny / s};
+}
+
+double MagicFormulaTire::PeakFriction(double fz_n, double mu_road) const {
+  // Both pure curves peak at D, and the combined force is D on the normalised
+  // circle s = 1, so the peak is D / Fz in every direction.
+  return mu_road * p_.PeakFrictionFactor(fz_n);
 }
 
 }  // namespace mubench

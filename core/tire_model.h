@@ -1,8 +1,11 @@
 #pragma once
 // Tire force models used as the simulator's truth. Each is a function of the
 // vertical load, the longitudinal slip ratio, the slip angle and the road's
-// friction, with combined slip, and none exceeds the friction limit:
-// sqrt(Fx^2 + Fy^2) <= mu Fz for every input.
+// friction, with combined slip, and none exceeds its friction limit:
+// sqrt(Fx^2 + Fy^2) <= PeakFriction(Fz, mu) Fz <= mu Fz x (load factor) for
+// every input. The road's mu is the tire's peak friction unless the tire's
+// peak falls with load (mu_load_sensitivity) or it slides below its static
+// friction (brush with sliding_friction_ratio < 1).
 #include <memory>
 #include <string>
 #include <string_view>
@@ -29,10 +32,47 @@ struct TireParams {
   double mf_curvature_lateral = -0.5;          ///< Magic Formula E_y (< 1)
   double mf_shape_longitudinal = 1.65;         ///< Magic Formula C_x
   double mf_curvature_longitudinal = -0.5;     ///< Magic Formula E_x (< 1)
+  /// Peak friction falling with load: mu_peak = mu_road x clamp(1 + d log2(Fz/Fz0),
+  /// kMinLoadFactor, kMaxLoadFactor); d = -0.1 is -10 % per doubling of the load.
+  /// 0 (default) keeps the peak at the road's mu for every load. Every family.
+  double mu_load_sensitivity = 0.0;
+  /// Brush: sliding over static friction (mu_sliding / mu_static, in (0, 1]); the
+  /// adhesion limit uses the road's mu, the sliding zone mu x this ratio. 1 keeps
+  /// one friction coefficient.
+  double sliding_friction_ratio = 1.0;
+  // TMeasy (Hirschberg/Rill), per direction: slip at the peak s_M and slip s_S
+  // from which the force stays at the sliding level F_S, both at peak friction 1
+  // (they scale with the peak friction, as Rill proposes for other roads), and
+  // F_S / F_M. Slips as the Magic Formula's: kappa/(1+kappa), tan(alpha)/(1+kappa).
+  // Defaults: Rill's typical passenger-car values at 4 kN (Road Vehicle Dynamics,
+  // 2011: s_My 0.20, s_Sy 0.80, s_Mx 0.11, s_Sx 0.50, F_Sx/F_Mx 0.95); the lateral
+  // sliding ratio is 0.95 where Rill's table has 0.99, so that the fall is visible.
+  double tm_peak_slip_lateral = 0.20;           ///< s_My at peak friction 1 (tan alpha)
+  double tm_sliding_slip_lateral = 0.80;        ///< s_Sy at peak friction 1 (> s_My)
+  double tm_sliding_ratio_lateral = 0.95;       ///< F_Sy / F_My, in (0, 1]
+  double tm_peak_slip_longitudinal = 0.11;      ///< s_Mx at peak friction 1
+  double tm_sliding_slip_longitudinal = 0.50;   ///< s_Sx at peak friction 1 (> s_Mx)
+  double tm_sliding_ratio_longitudinal = 0.95;  ///< F_Sx / F_Mx, in (0, 1]
+
+  static constexpr double kMinLoadFactor = 0.25;  ///< floor of the load factor of the peak friction
+  static constexpr double kMaxLoadFactor = 1.5;   ///< ceiling (light loads)
 
   /// Cornering stiffness of the truth at load fz_n (N/rad).
   double CorneringStiffness(double fz_n) const;
+  /// Peak friction over the road's friction at load fz_n (exactly 1 when
+  /// mu_load_sensitivity is 0).
+  double PeakFrictionFactor(double fz_n) const;
   bool IsValid(std::string* error) const;
+
+  /// The keys a scenario file's `tire:` map and a preset may set (name, field, meaning).
+  struct Key {
+    const char* name;
+    double TireParams::*member;
+    const char* help;
+  };
+  static const std::vector<Key>& Keys();
+  /// Sets one key; InputError naming `where` and the valid keys for an unknown one.
+  void Set(const std::string& key, double value, const std::string& where);
 };
 
 class TireModel {
@@ -40,10 +80,19 @@ class TireModel {
   virtual ~TireModel() = default;
   /// Forces at load fz_n (N), slip ratio kappa, slip angle alpha_rad, friction mu.
   virtual TireForces Forces(double fz_n, double kappa, double alpha_rad, double mu) const = 0;
+  /// The largest |F| / Fz the tire can give at load fz_n on a road of friction
+  /// mu_road, over every combination of slips (the truth's mu_max at that load).
+  /// Every built-in family has it in closed form.
+  virtual double PeakFriction(double fz_n, double mu_road) const = 0;
   virtual std::string_view name() const = 0;
 };
 
-/// Names of the tire models: magic_formula, dugoff, brush.
+/// Brute-force peak of |F| / Fz over a grid of slip angles and slip ratios
+/// (pure lateral, pure longitudinal and combined; for tests and for checking
+/// a model's closed form). Resolution: `steps` points per slip axis.
+double SearchPeakFriction(const TireModel& tire, double fz_n, double mu_road, int steps = 2000);
+
+/// Names of the tire models (families): magic_formula, tmeasy, dugoff, brush.
 const std::vector<std::pair<std::string, std::string>>& TireModelNames();
 /// Creates a model by name; throws InputError on an unknown name.
 std::unique_ptr<TireModel> CreateTireModel(const std::string& name, const TireParams& params);

@@ -83,9 +83,16 @@ Controls Driver::Update(const VehicleState& s, double t, double dt) {
     return std::clamp(1.0 - (slip - o_.slip_control_threshold) / o_.slip_control_band, 0.0, 1.0);
   };
   if (torque >= 0) {
-    // Front-wheel drive, open differential.
-    u.drive_nm[kFL] = 0.5 * torque * limit(kFL);
-    u.drive_nm[kFR] = 0.5 * torque * limit(kFR);
+    // A fixed front/rear split (1: front-wheel drive), open differentials.
+    const double front = c_.drive_share_front;
+    if (front > 0.0) {
+      u.drive_nm[kFL] = 0.5 * front * torque * limit(kFL);
+      u.drive_nm[kFR] = 0.5 * front * torque * limit(kFR);
+    }
+    if (front < 1.0) {
+      u.drive_nm[kRL] = 0.5 * (1.0 - front) * torque * limit(kRL);
+      u.drive_nm[kRR] = 0.5 * (1.0 - front) * torque * limit(kRR);
+    }
   } else {
     const double b = -torque;
     for (int w = 0; w < kNumWheels; ++w)

@@ -1,7 +1,8 @@
 #pragma once
 // Closed-loop driver: pure-pursuit path following with a steering actuator of
 // limited angle, rate and bandwidth, and a PI speed controller with feed-forward
-// that commands front-wheel drive torque or four-wheel brake torque, both
+// that commands drive torque (split front/rear by ChassisParams::drive_share_front)
+// or four-wheel brake torque, both
 // through a wheel-slip limiter (the car's traction control and ABS).
 // Open-loop steering (sine steer, step steer) replaces the path follower.
 #include <functional>

@@ -7,7 +7,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
+#include "core/tire_presets.h"
 #include "datasets/scenario.h"
+#include "datasets/vehicle_presets.h"
 
 namespace mubench {
 
@@ -60,7 +62,7 @@ class FileContext {
 
 }  // namespace
 
-SimulationConfig LoadSimulationFile(const std::string& path) {
+SimulationConfig LoadSimulationFile(const std::string& path, const std::string& vehicle_preset) {
   FileContext ctx(path);
   YAML::Node root;
   try {
@@ -83,6 +85,17 @@ SimulationConfig LoadSimulationFile(const std::string& path) {
     if (name == "realistic") {
       cfg.sensors = SensorOptions::Realistic();
       cfg.noise_profile = "realistic";
+    }
+  }
+  // The vehicle preset next, so that `vehicle:` and `chassis:` refine it wherever they stand.
+  if (!vehicle_preset.empty()) {
+    SelectVehicle(cfg, vehicle_preset, "--vehicle");
+  } else if (const YAML::Node n = root["vehicle_preset"]) {
+    const std::string name = ctx.String(n, "vehicle_preset");
+    try {
+      SelectVehicle(cfg, name, "key 'vehicle_preset'");
+    } catch (const InputError& e) {
+      ctx.Fail(n, e.what());
     }
   }
   std::map<std::string, std::vector<double>> per_road;
@@ -144,7 +157,7 @@ SimulationConfig LoadSimulationFile(const std::string& path) {
     } else if (key == "internal_rate_hz") {
       cfg.min_internal_rate_hz = ctx.Number(v, key);
       if (!(cfg.min_internal_rate_hz >= 1000.0)) ctx.Fail(v, "key 'internal_rate_hz': expected at least 1000");
-    } else if (key == "noise") {
+    } else if (key == "noise" || key == "vehicle_preset") {
       // Read before the loop.
     } else if (key == "vehicle_mismatch") {
       if (!v.IsMap()) ctx.Fail(v, "key 'vehicle_mismatch': expected a map of mass, cornering_stiffness, cg_position");
@@ -172,26 +185,31 @@ SimulationConfig LoadSimulationFile(const std::string& path) {
       ctx.Fields(v, key, {{"wheel_inertia_kgm2", &c.wheel_inertia_kgm2}, {"drag_area_m2", &c.drag_area_m2},
                           {"air_density_kg_m3", &c.air_density_kg_m3}, {"rolling_resistance", &c.rolling_resistance},
                           {"ride_rate_n_per_m", &c.ride_rate_n_per_m}, {"brake_share_front", &c.brake_share_front},
-                          {"min_slip_speed_mps", &c.min_slip_speed_mps}});
+                          {"drive_share_front", &c.drive_share_front}, {"min_slip_speed_mps", &c.min_slip_speed_mps}});
+      if (!(c.drive_share_front >= 0.0 && c.drive_share_front <= 1.0))
+        ctx.Fail(v, fmt::format("key 'chassis.drive_share_front': expected a number in [0, 1], found {}", c.drive_share_front));
     } else if (key == "tire") {
-      if (!v.IsMap()) ctx.Fail(v, "key 'tire': expected a map");
-      auto& t = cfg.tire;
+      // `tire: NAME` or `tire: {model: NAME, KEY: VALUE, ...}`: NAME a preset or a
+      // family; the preset is applied first, so the keys refine it in any order.
+      auto select = [&](const YAML::Node& n, const char* what) {
+        try {
+          SelectTire(cfg, ctx.String(n, what), fmt::format("key '{}'", what));
+        } catch (const InputError& e) {
+          ctx.Fail(n, e.what());
+        }
+      };
+      if (v.IsScalar()) {
+        select(v, "tire");
+        continue;
+      }
+      if (!v.IsMap()) ctx.Fail(v, "key 'tire': expected a preset or model name, or a map");
+      if (const YAML::Node m = v["model"]) select(m, "tire.model");
       double load_p = -1.0;
-      std::map<std::string, double*> table = {
-          {"stiffness_scale", &t.stiffness_scale}, {"load_sensitivity_p", &load_p},
-          {"longitudinal_stiffness_per_n", &t.longitudinal_stiffness_per_n}, {"mf_shape_lateral", &t.mf_shape_lateral},
-          {"mf_curvature_lateral", &t.mf_curvature_lateral}, {"mf_shape_longitudinal", &t.mf_shape_longitudinal},
-          {"mf_curvature_longitudinal", &t.mf_curvature_longitudinal}};
+      std::map<std::string, double*> table = {{"load_sensitivity_p", &load_p}};
+      for (const auto& k : TireParams::Keys()) table[k.name] = &(cfg.tire.*(k.member));
       for (const auto& p : v) {
         const std::string k = p.first.Scalar();
-        if (k == "model") {
-          cfg.tire_model = ctx.String(p.second, "tire.model");
-          bool known = false;
-          for (const auto& [n, d] : TireModelNames()) known = known || n == cfg.tire_model;
-          if (!known)
-            ctx.Fail(p.second, fmt::format("key 'tire.model': unknown tire model '{}'; valid: magic_formula, dugoff, brush", cfg.tire_model));
-          continue;
-        }
+        if (k == "model") continue;
         auto it = table.find(k);
         if (it == table.end()) {
           std::string valid = "model";
@@ -226,7 +244,7 @@ SimulationConfig LoadSimulationFile(const std::string& path) {
       }
     } else {
       ctx.Fail(kv.first, fmt::format("unknown key '{}'; valid: scenario, params, roads, mu_right, mode, seed, rate_hz, "
-                                     "internal_rate_hz, noise, name, vehicle, vehicle_mismatch, chassis, tire, driver, sensors", key));
+                                     "internal_rate_hz, noise, name, vehicle_preset, vehicle, vehicle_mismatch, chassis, tire, driver, sensors", key));
     }
   }
   for (const auto& [k, values] : per_road) {

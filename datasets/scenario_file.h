@@ -9,6 +9,9 @@
 
 namespace mubench {
 
-SimulationConfig LoadSimulationFile(const std::string& path);
+/// `vehicle_preset`, when not empty, replaces the file's `vehicle_preset` key
+/// (the command line's --vehicle); the file's `vehicle:` and `chassis:` keys
+/// still refine it.
+SimulationConfig LoadSimulationFile(const std::string& path, const std::string& vehicle_preset = "");
 
 }  // namespace mubench

@@ -7,7 +7,9 @@
 
 #include "core/error.h"
 #include "core/rng.h"
+#include "core/tire_presets.h"
 #include "datasets/scenario.h"
+#include "datasets/vehicle_presets.h"
 
 namespace mubench {
 
@@ -86,7 +88,7 @@ class Recorder {
     for (int w = 0; w < 4; ++w) Put(cols_.fy[w], Measure(cols_.fy[w], o.fy[w], sensors_.fy));
     for (int w = 0; w < 4; ++w) Put(cols_.fz[w], std::max(Measure(cols_.fz[w], o.fz[w], sensors_.fz), 1.0));
     for (int w = 0; w < 4; ++w) Put(cols_.alpha[w], Measure(cols_.alpha[w], o.alpha[w], sensors_.alpha));
-    for (int w = 0; w < 4; ++w) Put(cols_.true_mu[w], o.mu[w]);
+    for (int w = 0; w < 4; ++w) Put(cols_.true_mu[w], o.peak_mu[w]);
     for (int w = 0; w < 4; ++w) Put(cols_.true_fx[w], o.fx[w]);
     for (int w = 0; w < 4; ++w) Put(cols_.true_fy[w], o.fy[w]);
     // A lifted wheel is written with a 1 N load: the format requires fz > 0.
@@ -183,8 +185,21 @@ TireParams AxleTireParams(const SimulationConfig& cfg, bool front) {
   p.cornering_stiffness_n_per_rad =
       front ? cfg.vehicle.cornering_stiffness_front_n_per_rad : cfg.vehicle.cornering_stiffness_rear_n_per_rad;
   p.nominal_load_n = cfg.vehicle.static_load_n(front ? kFL : kRL);
-  p.load_sensitivity_p = cfg.load_sensitivity_p.value_or(cfg.tire_model == "magic_formula" ? cfg.tire.load_sensitivity_p : 0.0);
+  const bool real_tire = cfg.tire_model == "magic_formula" || cfg.tire_model == "tmeasy";
+  p.load_sensitivity_p = cfg.load_sensitivity_p.value_or(real_tire ? cfg.tire.load_sensitivity_p : 0.0);
   return p;
+}
+
+void SelectTire(SimulationConfig& cfg, const std::string& name, const std::string& where) {
+  const bool preset = ApplyTireChoice(name, &cfg.tire_model, &cfg.tire, where);
+  cfg.tire_preset = preset ? name : "";
+}
+
+void SelectVehicle(SimulationConfig& cfg, const std::string& name, const std::string& where) {
+  const VehiclePreset& p = GetVehiclePreset(name, where);
+  cfg.vehicle = p.vehicle;
+  cfg.chassis = p.chassis;
+  cfg.vehicle_preset = p.name;
 }
 
 Dataset Simulate(const SimulationConfig& cfg) {
@@ -201,6 +216,8 @@ Dataset Simulate(const SimulationConfig& cfg) {
                                  cfg.roads.size(), cfg.road_params.size()));
   std::string err;
   if (!cfg.vehicle.IsValid(&err)) throw InputError(err);
+  if (!(cfg.chassis.drive_share_front >= 0.0 && cfg.chassis.drive_share_front <= 1.0))
+    throw InputError(fmt::format("chassis.drive_share_front: expected a number in [0, 1], found {}", cfg.chassis.drive_share_front));
 
   const auto tf = CreateTireModel(cfg.tire_model, AxleTireParams(cfg, true));
   const auto tr = CreateTireModel(cfg.tire_model, AxleTireParams(cfg, false));
@@ -249,8 +266,10 @@ Dataset Simulate(const SimulationConfig& cfg) {
   ds.meta.name = cfg.name.empty() ? cfg.scenario + "-" + roads_text : cfg.name;
   const char* mode = cfg.mode == RoadMode::kContinuous ? "continuous drive" : cfg.mode == RoadMode::kConcat ? "concatenated runs" : "single run";
   const std::string noise_name = cfg.noise ? cfg.noise_profile : "none";
+  const std::string tire_text = cfg.tire_preset.empty() ? cfg.tire_model : cfg.tire_preset + " (" + cfg.tire_model + ")";
   ds.meta.description = fmt::format("mubench simulation: {} on {} ({}), {} tire truth, noise {}", cfg.scenario, roads_text,
-                                    mode, cfg.tire_model, noise_name);
+                                    mode, tire_text, noise_name);
+  if (!cfg.vehicle_preset.empty()) ds.meta.description += ", vehicle " + cfg.vehicle_preset;
   if (cfg.vehicle_mismatch.any()) ds.meta.description += ", vehicle description mismatched";
   ds.meta.sample_rate_hz = cfg.rate_hz;
   ds.meta.vehicle = cfg.vehicle;
@@ -287,6 +306,21 @@ Dataset Simulate(const SimulationConfig& cfg) {
   src["tire_model"] = cfg.tire_model;
   src["tire_stiffness_scale"] = cfg.tire.stiffness_scale;
   src["tire_load_sensitivity_p"] = AxleTireParams(cfg, true).load_sensitivity_p;
+  // Written only when they say something the keys above do not, so that the
+  // default run's files stay what they were.
+  if (!cfg.tire_preset.empty()) src["tire_preset"] = cfg.tire_preset;
+  {
+    const TireParams defaults;
+    bool differs = !cfg.tire_preset.empty();
+    nlohmann::ordered_json tp = nlohmann::ordered_json::object();
+    for (const auto& k : TireParams::Keys()) {
+      tp[k.name] = cfg.tire.*(k.member);
+      differs = differs || (k.member != &TireParams::stiffness_scale && cfg.tire.*(k.member) != defaults.*(k.member));
+    }
+    if (differs) src["tire_params"] = tp;
+  }
+  if (!cfg.vehicle_preset.empty()) src["vehicle_preset"] = cfg.vehicle_preset;
+  if (!cfg.vehicle_preset.empty() || cfg.chassis.drive_share_front != 1.0) src["drive_share_front"] = cfg.chassis.drive_share_front;
   src["noise"] = noise_name;
   if (cfg.vehicle_mismatch.any())
     src["vehicle_mismatch"] = {{"mass", cfg.vehicle_mismatch.mass},

@@ -48,10 +48,13 @@ struct SimulationConfig {
   RoadMode mode = RoadMode::kSingle;
   VehicleParams vehicle;
   ChassisParams chassis;
-  std::string tire_model = "magic_formula";
+  std::string tire_model = "magic_formula";  ///< the family (TireModelNames)
+  std::string tire_preset;   ///< the preset that set tire_model and tire, for the provenance; empty: none
+  std::string vehicle_preset;  ///< the preset that set vehicle and chassis, for the provenance; empty: none
   TireParams tire;  ///< shape and load sensitivity; C_alpha and Fz0 come from the vehicle
-  /// Load sensitivity: when unset, the Magic Formula is load dependent and
-  /// Dugoff and brush are not (so an estimator assuming them can be exact).
+  /// Load sensitivity of the stiffness: when unset, the Magic Formula and
+  /// TMeasy are load dependent and Dugoff and brush are not (so an estimator
+  /// assuming them can be exact).
   std::optional<double> load_sensitivity_p;
   DriverOptions driver;
   SensorOptions sensors;
@@ -70,5 +73,12 @@ Dataset Simulate(const SimulationConfig& config);
 
 /// The tire truth parameters of one axle for a configuration.
 TireParams AxleTireParams(const SimulationConfig& config, bool front);
+
+/// Chooses the tire truth by preset or family name (core/tire_presets.h): a
+/// family name changes the family only, a preset its family and shape values.
+/// InputError naming `where` and the valid names for an unknown name.
+void SelectTire(SimulationConfig& config, const std::string& name, const std::string& where);
+/// Replaces vehicle and chassis by a named vehicle (datasets/vehicle_presets.h).
+void SelectVehicle(SimulationConfig& config, const std::string& name, const std::string& where);
 
 }  // namespace mubench

@@ -83,6 +83,7 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
       out->alpha[w] = alpha;
       out->kappa[w] = kappa;
       out->mu[w] = mu;
+      out->peak_mu[w] = tire_[front ? 0 : 1]->PeakFriction(fz, mu);
       const double track = v_.track_m(w);
       const double roll_part = (left ? -0.5 : 0.5) * track * std::sin(s.phi);
       const double pitch_part = (front ? -0.5 : 0.5) * d_long / c_.ride_rate_n_per_m;

@@ -12,6 +12,7 @@
 // below the suspension's time constants).
 // Roll:  I_x phi'' = m ay (h - h_rc) + m g (h - h_rc) sin(phi) - K phi - C phi'.
 // Wheels: I_w omega' = T_drive - T_brake - R Fx - R f_rr Fz.
+// Drive torque per wheel comes from the driver (ChassisParams::drive_share_front).
 #include <array>
 #include <memory>
 
@@ -30,6 +31,7 @@ struct ChassisParams {
   double rolling_resistance = 0.010;      ///< f_rr, times Fz
   double ride_rate_n_per_m = 30000.0;     ///< per wheel, for the deflection sensors
   double brake_share_front = 0.65;        ///< of the brake torque
+  double drive_share_front = 1.0;         ///< of the drive torque: 1 front-wheel drive, 0 rear, between: all-wheel (fixed split, open differentials)
   double min_slip_speed_mps = 3.0;        ///< speed floor in slip denominators (no standstill)
 };
 
@@ -51,6 +53,9 @@ struct Controls {
 struct VehicleOutputs {
   double ax = 0, ay = 0;  ///< cg acceleration in the body frame (m/s^2), no gravity
   std::array<double, kNumWheels> fx{}, fy{}, fz{}, alpha{}, kappa{}, mu{};
+  /// The tire's peak |F| / Fz at its load on this road (TireModel::PeakFriction):
+  /// the road's mu unless the tire's peak depends on load or on sliding.
+  std::array<double, kNumWheels> peak_mu{};
   std::array<double, kNumWheels> deflection_m{};
 };
 

@@ -25,6 +25,8 @@ namespace {
 Dataset Build(const SuiteDataset& d) {
   if (!d.file.empty()) return ReadDataset(d.file);
   SimulationConfig cfg;
+  if (!d.vehicle.empty()) SelectVehicle(cfg, d.vehicle, "suite dataset " + d.label);
+  if (!d.tire.empty()) SelectTire(cfg, d.tire, "suite dataset " + d.label);
   cfg.scenario = d.scenario;
   cfg.scenario_params = d.params;
   cfg.roads.clear();

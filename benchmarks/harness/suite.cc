@@ -12,7 +12,9 @@
 
 #include "core/error.h"
 #include "datasets/road.h"
+#include "core/tire_presets.h"
 #include "datasets/scenario.h"
+#include "datasets/vehicle_presets.h"
 #include "estimators/registry.h"
 #include "estimators/observers/observer_registry.h"
 
@@ -203,6 +205,22 @@ Suite Parse(const std::string& text, const std::string& path) {
                 Fail(p.first, path, fmt::format("unknown vehicle_mismatch key '{}'; valid: mass, cornering_stiffness, cg_position", mk));
               ds.vehicle_mismatch[mk] = Number(p.second, path, "vehicle_mismatch." + mk);
             }
+          } else if (k == "tire") {
+            ds.tire = Scalar(x, path, k);
+            std::string model;
+            TireParams params;
+            try {
+              (void)ApplyTireChoice(ds.tire, &model, &params, "key 'tire'");
+            } catch (const InputError& e) {
+              Fail(x, path, e.what());
+            }
+          } else if (k == "vehicle") {
+            ds.vehicle = Scalar(x, path, k);
+            try {
+              (void)GetVehiclePreset(ds.vehicle, "key 'vehicle'");
+            } catch (const InputError& e) {
+              Fail(x, path, e.what());
+            }
           } else if (k == "roads") {
             if (!x.IsSequence()) Fail(x, path, "key 'roads': expected a list, e.g. [dry] or [dry, wet, snow, ice]");
             ds.roads.clear();
@@ -231,11 +249,11 @@ Suite Parse(const std::string& text, const std::string& path) {
             }
           } else {
             Fail(f.first, path,
-                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, vehicle_mismatch, params", k));
+                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, tire, vehicle, vehicle_mismatch, params", k));
           }
         }
         if (!ds.file.empty()) {
-          for (const char* sim : {"scenario", "roads", "mode", "seed", "noise", "vehicle_mismatch", "params"})
+          for (const char* sim : {"scenario", "roads", "mode", "seed", "noise", "tire", "vehicle", "vehicle_mismatch", "params"})
             if (given.count(sim))
               Fail(d, path, fmt::format("dataset '{}': 'file' and '{}' exclude each other (a file is read, not simulated)", ds.file, sim));
           // Relative to the suite file, not to the working folder.

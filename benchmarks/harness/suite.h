@@ -23,6 +23,8 @@ struct SuiteDataset {
   bool noise = true;
   std::string noise_profile = "default";   ///< default or realistic (when noise)
   std::map<std::string, double> vehicle_mismatch;  ///< relative errors of the written vehicle
+  std::string tire;     ///< tire preset or family (core/tire_presets.h); empty: the default truth
+  std::string vehicle;  ///< vehicle preset (datasets/vehicle_presets.h); empty: the default vehicle
 };
 
 struct SuiteEstimator {
