@@ -2,6 +2,7 @@
 // law on the written columns, vertical load balance and roll-model load
 // transfer, the friction bound on every road, the seed's chicane excitation,
 // ice, determinism, and the road layouts (concatenated, continuous, mu-split).
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -10,13 +11,22 @@
 #include "core/dataset_io.h"
 #include "core/error.h"
 #include "datasets/scenario.h"
+#include "datasets/driver.h"
 #include "datasets/simulator.h"
+#include "datasets/vehicle_presets.h"
+#include "core/tire_presets.h"
 #include "tests/test_util.h"
 
 namespace mubench {
 namespace {
 
 using testing::CleanConfig;
+
+// Peak over static friction of the brush at sliding/static 0.8 (core/brush.h).
+const double BrushTire_PeakOverStatic08 = [] {
+  const double z = 1.0 / (3.0 - 2.0 * 0.8);
+  return 3 * z * (1 - z) * (1 - z) + 0.8 * z * z * (3 - 2 * z);
+}();
 
 double MeanOver(const std::vector<double>& v, std::size_t from, std::size_t to) {
   return std::accumulate(v.begin() + static_cast<long>(from), v.begin() + static_cast<long>(to), 0.0) /
@@ -254,6 +264,137 @@ TEST(Simulator, MuSplitRoadGivesEachSideItsFriction) {
   EXPECT_TRUE(std::isnan(ds.meta.segments[0].mu));  // no single friction for the segment
 }
 
+TEST(Simulator, DefaultPresetsReproduceTheDefaultRun) {
+  // mf_default and midsize are today's defaults value for value: the same
+  // signals; only the provenance names the presets.
+  SimulationConfig base;
+  base.scenario = "chicane";
+  const Dataset a = Simulate(base);
+  SimulationConfig cfg = base;
+  SelectTire(cfg, "mf_default", "test");
+  SelectVehicle(cfg, "midsize", "test");
+  const Dataset b = Simulate(cfg);
+  ASSERT_EQ(a.num_columns(), b.num_columns());
+  for (std::size_t c = 0; c < a.num_columns(); ++c) EXPECT_EQ(a.column(c), b.column(c)) << a.names()[c];
+  EXPECT_EQ(b.meta.source["tire_preset"], "mf_default");
+  EXPECT_EQ(b.meta.source["vehicle_preset"], "midsize");
+  EXPECT_FALSE(a.meta.source.contains("tire_preset"));
+  EXPECT_FALSE(a.meta.source.contains("vehicle_preset"));
+  EXPECT_FALSE(a.meta.source.contains("tire_params"));
+}
+
+TEST(Simulator, TrueMuIsTheTiresPeakAtItsLoad) {
+  // A circle to the limit on a dry road: loads from a third to twice the static one.
+  for (const char* tire : {"mf_load_sensitive", "brush_static_sliding", "tmeasy_car", "mf_peaky", "mf_early_bend"}) {
+    SimulationConfig cfg = CleanConfig("circle");
+    cfg.scenario_params["duration_s"] = 30.0;
+    SelectTire(cfg, tire, "test");
+    const Dataset ds = Simulate(cfg);
+    EXPECT_DOUBLE_EQ(ds.meta.segments[0].mu, 0.9) << tire;  // segments keep the road's mu
+    double peak_u = 0;
+    for (int w = 0; w < kNumWheels; ++w) {
+      const TireParams p = AxleTireParams(cfg, IsFront(w));
+      const auto& mu = ds.Get(W("true_mu_", w));
+      const auto& fz = ds.Get(W("true_fz_", w));
+      const auto& fx = ds.Get(W("true_fx_", w));
+      const auto& fy = ds.Get(W("true_fy_", w));
+      for (std::size_t i = 0; i < ds.rows(); ++i) {
+        double expected = 0.9;
+        if (p.mu_load_sensitivity != 0.0) expected = 0.9 * std::clamp(1 - 0.1 * std::log2(fz[i] / p.nominal_load_n), 0.25, 1.5);
+        if (std::string(tire) == "brush_static_sliding") expected = 0.9 * BrushTire_PeakOverStatic08;
+        ASSERT_NEAR(mu[i], expected, 2e-8) << tire << " wheel " << w << " row " << i;  // 9 digits written
+        ASSERT_LE(std::hypot(fx[i], fy[i]), mu[i] * fz[i] * (1 + 1e-7)) << tire << " row " << i;
+        peak_u = std::max(peak_u, std::hypot(fx[i], fy[i]) / (mu[i] * fz[i]));
+      }
+    }
+    // The circle drives deep into the nonlinear range (the early-bending tire
+    // peaks near 30 deg, further than the understeering car gets).
+    EXPECT_GT(peak_u, 0.85) << tire;
+  }
+}
+
+TEST(Simulator, LoadSensitivePeakVariesAcrossWheelsInACorner) {
+  SimulationConfig cfg = CleanConfig("circle");
+  cfg.scenario_params = {{"start_speed_kmh", 50.0}, {"accel_mps2", 0.0}, {"duration_s", 10.0}};
+  SelectTire(cfg, "mf_load_sensitive", "test");
+  const Dataset ds = Simulate(cfg);
+  const std::size_t i = ds.rows() - 1;
+  // A left turn loads the right wheels: less friction there than on the left.
+  EXPECT_LT(ds.Get("true_mu_fr")[i], 0.9);
+  EXPECT_GT(ds.Get("true_mu_fl")[i], 0.9);
+}
+
+TEST(VehiclePresets, AreValidAndTheDefaultIsMidsize) {
+  ASSERT_GE(VehiclePresets().size(), 4u);
+  const VehiclePreset& def = VehiclePresets().front();
+  EXPECT_EQ(def.name, "midsize");
+  EXPECT_EQ(VehicleToJson(def.vehicle), VehicleToJson(VehicleParams{}));
+  EXPECT_EQ(def.chassis.drive_share_front, ChassisParams{}.drive_share_front);
+  EXPECT_EQ(def.chassis.wheel_inertia_kgm2, ChassisParams{}.wheel_inertia_kgm2);
+  EXPECT_EQ(def.chassis.drag_area_m2, ChassisParams{}.drag_area_m2);
+  EXPECT_EQ(def.chassis.brake_share_front, ChassisParams{}.brake_share_front);
+  for (const auto& p : VehiclePresets()) {
+    std::string err;
+    EXPECT_TRUE(p.vehicle.IsValid(&err)) << p.name << ": " << err;
+    EXPECT_FALSE(p.description.empty());
+    double sum = 0;
+    for (int w = 0; w < kNumWheels; ++w) sum += p.vehicle.static_load_n(w);
+    EXPECT_NEAR(sum, p.vehicle.mass_kg * kGravity, 1e-9 * sum) << p.name;
+    EXPECT_GE(p.chassis.drive_share_front, 0.0);
+    EXPECT_LE(p.chassis.drive_share_front, 1.0);
+    // Understeer: the front axle saturates first (positive understeer gradient).
+    const VehicleParams& v = p.vehicle;
+    EXPECT_GT(v.cg_to_rear_axle_m / v.cornering_stiffness_front_n_per_rad,
+              v.cg_to_front_axle_m / v.cornering_stiffness_rear_n_per_rad) << p.name;
+  }
+  EXPECT_EQ(FindVehiclePreset("compact_fwd")->chassis.drive_share_front, 1.0);
+  EXPECT_EQ(FindVehiclePreset("midsize_rwd")->chassis.drive_share_front, 0.0);
+  EXPECT_GE(FindVehiclePreset("suv")->vehicle.cg_height_m, 0.7);
+  EXPECT_THROW(GetVehiclePreset("van", "test"), InputError);
+}
+
+TEST(VehiclePresets, EachDrivesTheChicaneOnEveryRoad) {
+  for (const auto& p : VehiclePresets()) {
+    SimulationConfig cfg = CleanConfig("chicane");
+    cfg.roads = {ParseRoadState("dry", "t"), ParseRoadState("snow", "t")};
+    cfg.mode = RoadMode::kConcat;
+    SelectVehicle(cfg, p.name, "test");
+    const Dataset ds = Simulate(cfg);
+    const double mg = p.vehicle.mass_kg * kGravity;
+    double peak_ay = 0;
+    for (std::size_t i = 0; i < ds.rows(); ++i) {
+      double sum = 0;
+      for (int w = 0; w < kNumWheels; ++w) sum += ds.Get(W("true_fz_", w))[i];
+      ASSERT_NEAR(sum, mg, 1e-6 * mg) << p.name << " row " << i;
+      peak_ay = std::max(peak_ay, std::abs(ds.Get("ay")[i]));
+    }
+    EXPECT_GT(peak_ay, 2.0) << p.name;
+    EXPECT_LT(peak_ay, 6.0) << p.name;
+    EXPECT_EQ(ds.meta.vehicle.mass_kg, p.vehicle.mass_kg);
+    EXPECT_EQ(ds.meta.source["vehicle_preset"], p.name);
+    // The speed is held (the drive reaches the road whichever axle it goes to).
+    const auto& vx = ds.Get("true_vx");
+    EXPECT_NEAR(vx[ds.rows() / 2 - 1], 60.0 / 3.6, 1.0) << p.name;
+  }
+}
+
+TEST(VehiclePresets, DriveSplitPutsTheTorqueOnTheDrivenAxle) {
+  const Scenario sc = BuildScenario("straight", {});
+  for (double share : {1.0, 0.0, 0.4}) {
+    ChassisParams chassis;
+    chassis.drive_share_front = share;
+    Driver driver(DriverOptions{}, VehicleParams{}, chassis, sc.path, [](double) { return 30.0; }, nullptr);
+    VehicleState s;
+    s.vx = 20.0;
+    for (auto& w : s.omega) w = s.vx / VehicleParams{}.wheel_radius_m;
+    const Controls u = driver.Update(s, 0.0, 1e-3);
+    const double front = u.drive_nm[kFL] + u.drive_nm[kFR], rear = u.drive_nm[kRL] + u.drive_nm[kRR];
+    ASSERT_GT(front + rear, 0.0);
+    EXPECT_NEAR(front / (front + rear), share, 1e-12);
+    EXPECT_EQ(u.drive_nm[kFL], u.drive_nm[kFR]);
+  }
+}
+
 TEST(Simulator, BadOptionsAreInputErrors) {
   SimulationConfig cfg = CleanConfig("chicane");
   cfg.rate_hz = -1;
@@ -267,6 +408,12 @@ TEST(Simulator, BadOptionsAreInputErrors) {
   EXPECT_THROW(ParseRoadState("mud", "--road"), InputError);
   EXPECT_THROW(ParseRoadState("0", "--road"), InputError);
   EXPECT_DOUBLE_EQ(ParseRoadState("0.35", "--road").mu, 0.35);
+  cfg = CleanConfig("chicane");
+  cfg.chassis.drive_share_front = 1.5;
+  EXPECT_THROW(Simulate(cfg), InputError);
+  cfg = CleanConfig("chicane");
+  EXPECT_THROW(SelectTire(cfg, "slick", "--tire"), InputError);
+  EXPECT_THROW(SelectVehicle(cfg, "van", "--vehicle"), InputError);
 }
 
 }  // namespace
