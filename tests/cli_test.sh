@@ -49,6 +49,28 @@ expect 0 "" -- "$MUBENCH" simulate --scenario chicane --road dry,ice --concat --
 if cmp -s "$TMP/a.csv" "$TMP/b.csv"; then passes=$((passes + 1)); else echo "FAIL: same arguments, different bytes"; fails=$((fails + 1)); fi
 expect 0 "ice" -- "$MUBENCH" inspect --dataset "$TMP/a"
 
+# Tire and vehicle presets (docs/tires.md, docs/simulator.md).
+expect 0 "tmeasy_car" -- "$MUBENCH" list
+expect 0 '"vehicle_presets"' -- "$MUBENCH" list --json
+expect 0 "brush_static_sliding" -- "$MUBENCH" tires
+expect 0 "" -- "$MUBENCH" simulate --scenario chicane --tire mf_peaky --vehicle suv --set duration_s=2 --out "$TMP/p"
+expect 0 '"tire_preset": "mf_peaky"' -- cat "$TMP/p.json"
+expect 0 '"vehicle_preset": "suv"' -- cat "$TMP/p.json"
+expect 0 "" -- "$MUBENCH" simulate --scenario chicane --tire dugoff --set duration_s=2 --out "$TMP/p"
+expect 2 "unknown tire model 'slick'; valid presets and models: mf_default" -- "$MUBENCH" simulate --tire slick --out "$TMP/x"
+expect 2 "unknown vehicle 'van'; valid: midsize, compact_fwd" -- "$MUBENCH" simulate --vehicle van --out "$TMP/x"
+printf 'scenario: chicane\nvehicle_preset: van\n' >"$TMP/vp.yaml"
+expect 2 "vp.yaml:2:17: key 'vehicle_preset': unknown vehicle 'van'" -- "$MUBENCH" simulate --scenario "$TMP/vp.yaml" --out "$TMP/x"
+printf 'name: t\nestimators: [{name: lm}]\ndatasets:\n  - {label: a, scenario: chicane, tire: slick}\n' >"$TMP/tp.yaml"
+expect 2 "tp.yaml:4:41: key 'tire': unknown tire model 'slick'" -- "$MUBENCH" run --suite "$TMP/tp.yaml" --out "$TMP/x"
+expect 0 "" -- "$MUBENCH" tires --svg "$TMP"
+expect 0 "</svg>" -- cat "$TMP/tire-mf_peaky.svg"
+# The default run's bytes are a fixed point: the golden digests of the default
+# chicane (a deliberate change to the simulator's numbers updates them).
+expect 0 "" -- "$MUBENCH" simulate --scenario chicane --road dry --out "$TMP/default"
+expect 0 "97861ec6e467e81581d1446c4ca501858145bc130fadb61d1f597b781119a8b3" -- sha256sum "$TMP/default.csv"
+expect 0 "c73da0c627c01ce6074e9a400ea29455ffb7aefed4a2acc16c7aff585d59f323" -- sha256sum "$TMP/default.json"
+
 # Observers, per-road parameters, noise profiles, vehicle mismatch.
 expect 2 "one road each" -- "$MUBENCH" simulate --scenario chicane --set speed_kmh=60,40 --out "$TMP/x"
 expect 2 "unknown vehicle_mismatch key 'wheels'" -- "$MUBENCH" simulate --vehicle-mismatch wheels=0.1 --out "$TMP/x"
