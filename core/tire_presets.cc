@@ -13,7 +13,7 @@ const std::vector<TirePreset>& TirePresets() {
       {"mf_default", "magic_formula", "the default truth: Magic Formula C 1.3, E -0.5, peak at the road's mu for every load",
        {{"mf_shape_lateral", 1.3}, {"mf_curvature_lateral", -0.5}, {"mf_shape_longitudinal", 1.65},
         {"mf_curvature_longitudinal", -0.5}, {"mu_load_sensitivity", 0.0}}},
-      {"mf_early_bend", "magic_formula", "Magic Formula C 1.2, E 0.6: bends earlier than the default (26 % below linear at 3 deg), late flat peak",
+      {"mf_early_bend", "magic_formula", "Magic Formula C 1.2, E 0.6: bends earlier than the default (26 % below linear at 3 deg on dry, the default 17 %), late flat peak",
        {{"mf_shape_lateral", 1.2}, {"mf_curvature_lateral", 0.6}, {"mf_shape_longitudinal", 1.4},
         {"mf_curvature_longitudinal", 0.3}, {"mu_load_sensitivity", 0.0}}},
       {"mf_peaky", "magic_formula", "Magic Formula C 1.7, E -2: stays linear longer, sharp peak near 5.5 deg, strong fall-off (sliding at 45 % of the peak)",
