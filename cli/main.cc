@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
     actions[sub] = fn(*sub);
     actions_by_name[name] = sub;
   };
-  add("list", "List registered estimators, observers, scenarios, roads, tire models and suites", cli::AddList);
+  add("list", "List registered estimators, observers, scenarios, roads, tire models and presets, vehicle presets and suites", cli::AddList);
   add("inspect", "Validate a dataset and summarise it", cli::AddInspect);
   add("simulate", "Simulate a scenario on one or more roads and write a dataset", cli::AddSimulate);
   add("estimate", "Run one mu_max estimator over a dataset's tire forces", cli::AddEstimate);

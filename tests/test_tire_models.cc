@@ -140,11 +140,19 @@ TEST_P(AllTireChoices, PeakFrictionMatchesABruteForceSearch) {
     }
 }
 
-TEST_P(AllTireChoices, TodaysTiresKeepTheRoadsMuExactly) {
-  const Built b = Build(GetParam());
-  if (b.params.mu_load_sensitivity != 0.0 || (b.model == "brush" && b.params.sliding_friction_ratio != 1.0)) GTEST_SKIP();
-  for (double mu : {0.05, 0.2, 0.6, 0.9})
-    for (double fz : {0.0, 1.0, 4000.0, 9000.0}) EXPECT_EQ(b.tire->PeakFriction(fz, mu), mu);
+TEST(TireModel, TodaysTiresKeepTheRoadsMuExactly) {
+  // Where the peak depends neither on load nor on sliding, true_mu is the road's
+  // mu bit for bit (so the default datasets are unchanged); elsewhere it is not.
+  for (const auto& name : ChoiceNames()) {
+    const Built b = Build(name);
+    const bool todays = b.params.mu_load_sensitivity == 0.0 && !(b.model == "brush" && b.params.sliding_friction_ratio != 1.0);
+    if (!todays) {
+      EXPECT_NE(b.tire->PeakFriction(2 * b.params.nominal_load_n, 0.9), 0.9) << name;
+      continue;
+    }
+    for (double mu : {0.05, 0.2, 0.6, 0.9})
+      for (double fz : {0.0, 1.0, 4000.0, 9000.0}) EXPECT_EQ(b.tire->PeakFriction(fz, mu), mu) << name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Choices, AllTireChoices, ::testing::ValuesIn(ChoiceNames()));
