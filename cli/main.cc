@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
     actions[sub] = fn(*sub);
     actions_by_name[name] = sub;
   };
-  add("list", "List registered estimators, observers, scenarios, roads, tire models and suites", cli::AddList);
+  add("list", "List registered estimators, observers, scenarios, roads, tire models and presets, vehicle presets and suites", cli::AddList);
   add("inspect", "Validate a dataset and summarise it", cli::AddInspect);
   add("simulate", "Simulate a scenario on one or more roads and write a dataset", cli::AddSimulate);
   add("estimate", "Run one mu_max estimator over a dataset's tire forces", cli::AddEstimate);
@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
   add("run", "Run a suite and write results.json, leaderboards and plots", cli::AddRun);
   add("merge", "Merge the results of shards into one results folder", cli::AddMerge);
   add("gate", "Compare a run with a baseline; exit 1 on a regression", cli::AddGate);
+  add("tires", "Characterise the tire truths (peak slip, fall-off, load) and plot their curves as SVG", cli::AddTires);
   if (argc > 1 && argv[1][0] != '-' && !actions_by_name.count(argv[1])) {
     std::string valid;
     for (const auto& [name, sub] : actions_by_name) valid += (valid.empty() ? "" : ", ") + name;
