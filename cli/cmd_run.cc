@@ -37,7 +37,7 @@ Action AddRun(CLI::App& app) {
     bool force = false;
   };
   auto a = std::make_shared<Args>();
-  app.add_option("--suite", a->suite, "paper, quick, full or a suite FILE.yaml")->required();
+  app.add_option("--suite", a->suite, "paper, quick, tires, tires-quick, full or a suite FILE.yaml")->required();
   app.add_option("--jobs", a->jobs, "Worker threads")->capture_default_str();
   app.add_option("--out", a->out, "Results folder (default results/SUITE); replaced only if mubench wrote it");
   app.add_flag("--force", a->force, "Replace --out even if it is a file or a non-empty folder mubench did not write");

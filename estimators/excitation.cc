@@ -13,6 +13,7 @@ void ExcitationOptions::Bind(OptionBinder& b) {
   b.Add("top_fraction", &top_fraction, "share of samples, by slip demand C|tan a|/Fz, that the plateau test looks at");
   b.Add("min_top_samples", &min_top_samples, "at least this many samples in that share");
   b.Add("max_plateau_slope", &max_plateau_slope, "largest local force slope, relative to the initial slope, that counts as the plateau (1)");
+  b.Add("min_plateau_slope", &min_plateau_slope, "lowest slope ratio (lower confidence bound) a tire curve can have; below it the slope is a relaxation loop (1)");
   b.Add("confidence_z", &confidence_z, "one-sided normal quantile of the slope's upper confidence bound");
   b.Add("correlation_samples", &correlation_samples, "consecutive samples per independent residual (inflates the slope's standard error)");
   b.Add("bend", &bend, "interval's upper end: utilisation at least 1 - bend sqrt(slope ratio) (Dugoff: 0.5)");
@@ -33,6 +34,7 @@ bool ExcitationOptions::IsValid(std::string* error) const {
   if (min_top_samples < 3) return fail("min_top_samples must be at least 3");
   if (!(max_plateau_slope > 0 && max_plateau_slope <= 1)) return fail(fmt::format("max_plateau_slope must be in (0, 1], found {}", max_plateau_slope));
   if (!(confidence_z >= 0 && confidence_z <= 10)) return fail("confidence_z must be in [0, 10]");
+  if (!(min_plateau_slope >= -100 && min_plateau_slope <= 0)) return fail("min_plateau_slope must be in [-100, 0]");
   if (!(correlation_samples >= 1 && correlation_samples <= 1e4)) return fail("correlation_samples must be in [1, 10000]");
   if (!(bend >= 0 && bend <= 1)) return fail("bend must be in [0, 1]");
   if (!(sliding_floor > 0 && sliding_floor <= 1)) return fail("sliding_floor must be in (0, 1]");
@@ -89,7 +91,9 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
   double mx = 0, my = 0;
   for (std::size_t j = 0; j < n_top; ++j) {
     const DugoffTerm& t = terms[by_x[j].second];
-    ys[j] = t.y / t.a;
+    // The combined force: where traction or braking grows, the lateral force
+    // alone flattens without the tire being at its limit.
+    ys[j] = t.Combined() / t.a;
     mx += by_x[j].first;
     my += ys[j];
   }
@@ -124,6 +128,7 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
   const double se = std::sqrt(sse / dof / sxx * o.correlation_samples);
   v.plateau_slope = slope / k;
   v.plateau_slope_upper = (slope + o.confidence_z * se) / k;
+  v.plateau_slope_lower = (slope - o.confidence_z * se) / k;
   // Upper end of the interval from the top combined force ratio: at slope
   // ratio rho a tire uses at least 1 - bend sqrt(rho) of its grip.
   std::vector<double> comb;
@@ -134,7 +139,8 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
   double u_min = std::min(o.sliding_floor, 1.0 - o.bend * std::sqrt(rho));
   if (v.plateau_slope_upper < 0) u_min = std::min(u_min, o.past_peak_floor);  // past the peak: sliding, maybe well below it
   if (u_min > 0) v.mu_upper = std::max(v.mu_lower, f_top / u_min);
-  v.determined = v.force_ratio >= o.min_force_ratio && v.plateau_slope_upper <= o.max_plateau_slope && std::isfinite(v.mu_upper);
+  v.determined = v.force_ratio >= o.min_force_ratio && v.plateau_slope_upper <= o.max_plateau_slope &&
+                 v.plateau_slope_lower >= o.min_plateau_slope && std::isfinite(v.mu_upper);
   return v;
 }
 

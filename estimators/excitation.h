@@ -15,7 +15,11 @@
 //  1. plateau: the local slope dY/dX over those samples (least squares, with
 //     its standard error inflated for the samples' correlation), relative to
 //     the tire's own initial slope k (median Y/X of the samples at 5-30 % of
-//     the top force), must be small: slope + z se <= max_plateau_slope k.
+//     the top force), must be small: slope + z se <= max_plateau_slope k;
+//     and not impossibly negative: slope - z se >= min_plateau_slope k (no
+//     tire's force falls with slip faster than it rose at small slip; such a
+//     slope is the tire's relaxation lag as the slip reverses, a loop in the
+//     data, not its curve).
 // When either fails, the estimate becomes `lower_bound`.
 //
 // Interval (nominal 90 %): below, the model-free bound mu >= |F| / Fz (|F| the
@@ -42,6 +46,7 @@ struct ExcitationOptions {
   double top_fraction = 0.1;         ///< share of samples, by slip demand C|tan a|/Fz, the plateau test looks at
   int min_top_samples = 20;          ///< at least this many samples in that share
   double max_plateau_slope = 0.2;    ///< largest local slope, relative to the initial one, that counts as the plateau (1)
+  double min_plateau_slope = -1.0;   ///< the slope ratio's lower confidence bound must be at least this (1)
   double confidence_z = 1.645;       ///< one-sided normal quantile of the slope's upper confidence bound
   double correlation_samples = 10;   ///< consecutive samples per independent residual (inflates the slope's standard error)
   double bend = 0.5;                 ///< upper end: utilisation >= 1 - bend sqrt(rho) at slope ratio rho
@@ -63,6 +68,7 @@ struct ExcitationVerdict {
   double plateau_slope = NAN;     ///< local slope of the top samples / initial slope
   double plateau_slope_upper = NAN;  ///< its upper confidence bound
   double stiffness_seen = 1.0;    ///< the initial slope k (the window's own small-slip stiffness scale)
+  double plateau_slope_lower = NAN;  ///< the slope ratio's lower confidence bound
 
   /// The interval's clamp of a point estimate (determined verdicts only).
   double Clamp(double mu) const;

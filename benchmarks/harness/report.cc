@@ -220,6 +220,19 @@ J BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard
                      {"date", date},  {"host", host}, {"suite_hash", fmt::format("{:016x}", Fnv1a(suite.source_text))},
                      {"seeds", seeds}, {"shard", fmt::format("{}/{}", shard_index, shard_count)}};
   r["reference_workload_ns"] = ReferenceWorkloadNs();
+  // What each dataset is (for tables by tire family and vehicle).
+  J datasets = J::array();
+  for (const auto& d : suite.datasets) {
+    J o;
+    o["label"] = d.label;
+    o["file"] = d.file;
+    o["scenario"] = d.file.empty() ? J(d.scenario) : J(nullptr);
+    o["roads"] = d.roads;
+    o["tire"] = d.file.empty() ? J(d.tire.empty() ? "mf_default" : d.tire) : J(nullptr);
+    o["vehicle"] = d.file.empty() ? J(d.vehicle.empty() ? "midsize" : d.vehicle) : J(nullptr);
+    datasets.push_back(o);
+  }
+  r["datasets"] = datasets;
   J arr = J::array();
   for (const auto& job : jobs) {
     J j = ToJson(Score(job));
@@ -321,6 +334,59 @@ J MergeResults(const std::vector<J>& shards) {
   return out;
 }
 
+std::string CrossTireTable(const J& results) {
+  // Per estimator x tire family x vehicle, pooled over manoeuvres, forces and
+  // wheels: answers below 0.6 utilisation more than 0.15 off (or whose
+  // interval misses the truth), the mean error near the limit, coverage.
+  if (!results.contains("datasets") || !results["datasets"].is_array()) return "";
+  std::map<std::string, std::pair<std::string, std::string>> kind;  // dataset -> (tire, vehicle)
+  std::set<std::string> tires;
+  for (const auto& d : results["datasets"])
+    if (d.is_object() && d.contains("tire") && d["tire"].is_string() && d.contains("vehicle") && d["vehicle"].is_string()) {
+      kind[d["label"].get<std::string>()] = {d["tire"].get<std::string>(), d["vehicle"].get<std::string>()};
+      tires.insert(d["tire"].get<std::string>());
+    }
+  if (tires.size() < 2) return "";
+  struct Cell {
+    std::size_t low = 0, wrong = 0, uncovered = 0, near = 0, windows = 0, covered = 0;
+    double near_err = 0;
+  };
+  std::map<std::tuple<std::string, std::string, std::string>, Cell> cells;
+  for (const auto& j : results["jobs"]) {
+    auto it = kind.find(j["dataset"].get<std::string>());
+    if (it == kind.end() || !j.contains("conformance") || !j["conformance"].is_object()) continue;
+    Cell& c = cells[{j["estimator"].get<std::string>(), it->second.first, it->second.second}];
+    const J& k = j["conformance"];
+    c.low += k.value("low_answers", std::size_t{0});
+    c.wrong += k.value("low_wrong", std::size_t{0});
+    c.uncovered += k.value("low_uncovered", std::size_t{0});
+    const auto n = k.value("near_answers", std::size_t{0});
+    c.near += n;
+    if (n && k.contains("near_mae") && k["near_mae"].is_number()) c.near_err += k["near_mae"].get<double>() * static_cast<double>(n);
+    if (j.contains("windows") && j["windows"].is_number() && j.contains("coverage") && j["coverage"].is_number()) {
+      const auto w = j["windows"].get<std::size_t>();
+      c.windows += w;
+      c.covered += static_cast<std::size_t>(std::llround(j["coverage"].get<double>() * static_cast<double>(w)));
+    }
+  }
+  std::string md = "\n## Across tires (per estimator x tire x vehicle; manoeuvres, forces and wheels pooled)\n\n";
+  md += "Below 0.6: converged samples whose window's peak utilisation stayed below 0.6, and how many were more than "
+        "0.15 off / had the truth outside their interval (the goal: none). Near the limit: converged samples whose "
+        "window was above 0.9 utilisation for at least a fifth of it, and their mean |error|. Coverage: windows whose "
+        "90 % interval held the truth, with the 95 % Wilson interval of the share.\n\n";
+  md += "| estimator | tire | vehicle | below 0.6: answers | > 0.15 off | truth outside | near limit: answers | mean abs error | coverage | 95 % CI |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [key, c] : cells) {
+    const auto& [est, tire, veh] = key;
+    const auto ci = WilsonInterval(c.covered, c.windows);
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", est, tire, veh, c.low, c.wrong, c.uncovered, c.near,
+                      c.near ? fmt::format("{:.3f}", c.near_err / static_cast<double>(c.near)) : "-",
+                      c.windows ? fmt::format("{}/{} = {:.2f}", c.covered, c.windows, static_cast<double>(c.covered) / static_cast<double>(c.windows)) : "-",
+                      c.windows ? fmt::format("{:.2f}-{:.2f}", ci.first, ci.second) : "-");
+  }
+  return md;
+}
+
 std::string LeaderboardMarkdown(const J& results) {
   // Overall: mean per estimator x force over datasets and wheels, ranked by score.
   struct Mean {
@@ -396,6 +462,7 @@ std::string LeaderboardMarkdown(const J& results) {
     }
     md += "\n";
   }
+  md += CrossTireTable(results);
   if (results["suite"] == "paper") {
     md += "\n## Next to the seed paper (front-left wheel; seed Table I: estimate, mean force error; Table II: windows 1, 2)\n\n";
     md += "| road (true mu) | seed Table I | seed Table II | lm on ukf: windows 1, 2 | lm-seed on ukf: windows 1, 2 | mean force error lm on ukf (N) |\n";

@@ -56,6 +56,73 @@ estimators:
   - {name: rls}
 )";
 
+const char* kTires = R"(name: tires
+description: cross-tire conformance - every tire family and preset x two vehicles (midsize, suv) x {the chicane on a dry road at about 4 m/s^2, a circle ramp to the limit on a wet road}, truth and measured forces, every estimator, front-left and rear-left (docs/estimators.md, the cross-tire table)
+datasets:
+  - {label: mf_default-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_default, vehicle: midsize}
+  - {label: mf_default-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_default, vehicle: midsize, params: {duration_s: 30}}
+  - {label: mf_default-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_default, vehicle: suv}
+  - {label: mf_default-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_default, vehicle: suv, params: {duration_s: 30}}
+  - {label: mf_early_bend-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_early_bend, vehicle: midsize}
+  - {label: mf_early_bend-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_early_bend, vehicle: midsize, params: {duration_s: 30}}
+  - {label: mf_early_bend-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_early_bend, vehicle: suv}
+  - {label: mf_early_bend-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_early_bend, vehicle: suv, params: {duration_s: 30}}
+  - {label: mf_peaky-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_peaky, vehicle: midsize}
+  - {label: mf_peaky-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_peaky, vehicle: midsize, params: {duration_s: 30}}
+  - {label: mf_peaky-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_peaky, vehicle: suv}
+  - {label: mf_peaky-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_peaky, vehicle: suv, params: {duration_s: 30}}
+  - {label: mf_load_sensitive-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_load_sensitive, vehicle: midsize}
+  - {label: mf_load_sensitive-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_load_sensitive, vehicle: midsize, params: {duration_s: 30}}
+  - {label: mf_load_sensitive-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_load_sensitive, vehicle: suv}
+  - {label: mf_load_sensitive-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_load_sensitive, vehicle: suv, params: {duration_s: 30}}
+  - {label: tmeasy_car-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: tmeasy_car, vehicle: midsize}
+  - {label: tmeasy_car-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: tmeasy_car, vehicle: midsize, params: {duration_s: 30}}
+  - {label: tmeasy_car-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: tmeasy_car, vehicle: suv}
+  - {label: tmeasy_car-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: tmeasy_car, vehicle: suv, params: {duration_s: 30}}
+  - {label: brush_static_sliding-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: brush_static_sliding, vehicle: midsize}
+  - {label: brush_static_sliding-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: brush_static_sliding, vehicle: midsize, params: {duration_s: 30}}
+  - {label: brush_static_sliding-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: brush_static_sliding, vehicle: suv}
+  - {label: brush_static_sliding-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: brush_static_sliding, vehicle: suv, params: {duration_s: 30}}
+  - {label: brush-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: brush, vehicle: midsize}
+  - {label: brush-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: brush, vehicle: midsize, params: {duration_s: 30}}
+  - {label: brush-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: brush, vehicle: suv}
+  - {label: brush-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: brush, vehicle: suv, params: {duration_s: 30}}
+  - {label: dugoff-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: dugoff, vehicle: midsize}
+  - {label: dugoff-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: dugoff, vehicle: midsize, params: {duration_s: 30}}
+  - {label: dugoff-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: dugoff, vehicle: suv}
+  - {label: dugoff-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: dugoff, vehicle: suv, params: {duration_s: 30}}
+forces: [truth, measured]
+wheels: [fl, rl]
+estimators:
+  - {name: lm}
+  - {name: ceres_lm}
+  - {name: nlopt}
+  - {name: exact}
+  - {name: lm_joint}
+  - {name: gradient_descent}
+  - {name: rls}
+  - {name: ekf_mu}
+  - {name: ukf_mu}
+)";
+
+const char* kTiresQuick = R"(name: tires-quick
+description: the CI subset of `tires` - three tire families (the default Magic Formula, TMeasy, a peaky Magic Formula) on the midsize car, the same two manoeuvres, truth and measured forces, four estimators, front-left
+datasets:
+  - {label: mf_default-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_default, vehicle: midsize}
+  - {label: mf_default-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_default, vehicle: midsize, params: {duration_s: 30}}
+  - {label: tmeasy_car-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: tmeasy_car, vehicle: midsize}
+  - {label: tmeasy_car-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: tmeasy_car, vehicle: midsize, params: {duration_s: 30}}
+  - {label: mf_peaky-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_peaky, vehicle: midsize}
+  - {label: mf_peaky-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_peaky, vehicle: midsize, params: {duration_s: 30}}
+forces: [truth, measured]
+wheels: [fl]
+estimators:
+  - {name: lm}
+  - {name: exact}
+  - {name: rls}
+  - {name: ukf_mu}
+)";
+
 const char* kFull = R"(name: full
 description: every scenario on the four roads with and without noise, two seeds, concatenated and continuous drives, all force sources, every estimator, all wheels
 generate_full: true
@@ -326,7 +393,7 @@ Suite ParseSuite(const std::string& text, const std::string& where) { return Par
 
 std::vector<std::pair<std::string, std::string>> BuiltinSuites() {
   std::vector<std::pair<std::string, std::string>> out;
-  for (const char* t : {kPaper, kQuick, kFull}) {
+  for (const char* t : {kPaper, kQuick, kTires, kTiresQuick, kFull}) {
     const Suite s = Parse(t, "built-in");
     out.push_back({s.name, s.description});
   }
@@ -337,8 +404,10 @@ Suite LoadSuite(const std::string& name_or_file) {
   if (name_or_file == "paper") return Parse(kPaper, "built-in suite 'paper'");
   if (name_or_file == "quick") return Parse(kQuick, "built-in suite 'quick'");
   if (name_or_file == "full") return Parse(kFull, "built-in suite 'full'");
+  if (name_or_file == "tires") return Parse(kTires, "built-in suite 'tires'");
+  if (name_or_file == "tires-quick") return Parse(kTiresQuick, "built-in suite 'tires-quick'");
   std::ifstream in(name_or_file);
-  if (!in) throw InputError(fmt::format("{}: cannot open file (built-in suites: paper, quick, full)", name_or_file));
+  if (!in) throw InputError(fmt::format("{}: cannot open file (built-in suites: paper, quick, tires, tires-quick, full)", name_or_file));
   std::stringstream ss;
   ss << in.rdbuf();
   return Parse(ss.str(), name_or_file);
