@@ -87,8 +87,8 @@ Action AddEstimate(CLI::App& app) {
     };
     out << "t,wheel,mu,status,mu_lower,mu_upper,road_state,mu_used,margin,true_mu,iterations,final_cost,mean_force_error_n,"
            "samples_used,samples_skipped,fresh\n";
-    // road_state: the class of the estimate, or of the interval when both ends
-    // (or a bound at or above the dry limit) fall in one class.
+    // road_state: the class of the estimate; with a bound only, "dry" when the
+    // bound alone reaches the dry limit, else empty (the class is not known).
     auto road_state = [](const MuEstimate& e) -> std::string {
       if (e.status == MuStatus::kConverged && e.mu) return std::string(RoadClassOf(*e.mu));
       if (e.mu_lower && *e.mu_lower >= 0.75) return "dry";

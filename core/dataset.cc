@@ -7,9 +7,9 @@
 namespace mubench {
 
 std::optional<std::size_t> Dataset::Index(std::string_view name) const {
-  for (std::size_t i = 0; i < names_.size(); ++i)
-    if (names_[i] == name) return i;
-  return std::nullopt;
+  const auto it = index_.find(name);
+  if (it == index_.end()) return std::nullopt;
+  return it->second;
 }
 
 const std::vector<double>* Dataset::Find(std::string_view name) const {
@@ -27,12 +27,14 @@ void Dataset::AddColumn(std::string name, std::vector<double> values) {
   if (Has(name)) throw InputError(fmt::format("dataset '{}': column '{}' added twice", meta.name, name));
   if (!columns_.empty() && values.size() != rows())
     throw InputError(fmt::format("dataset '{}': column '{}' has {} rows, expected {}", meta.name, name, values.size(), rows()));
+  index_.emplace(name, names_.size());
   names_.push_back(std::move(name));
   columns_.push_back(std::move(values));
 }
 
 std::size_t Dataset::AddEmptyColumn(std::string name) {
   if (Has(name)) throw InputError(fmt::format("dataset '{}': column '{}' added twice", meta.name, name));
+  index_.emplace(name, names_.size());
   names_.push_back(std::move(name));
   columns_.emplace_back();
   return columns_.size() - 1;
@@ -41,6 +43,7 @@ std::size_t Dataset::AddEmptyColumn(std::string name) {
 void Dataset::AppendRows(const Dataset& other, double time_offset_s) {
   if (names_.empty()) {
     names_ = other.names_;
+    index_ = other.index_;
     columns_.assign(names_.size(), {});
   }
   if (other.names_ != names_) throw InputError("cannot append datasets with different columns");

@@ -3,7 +3,9 @@
 // column, plus the metadata. Columns are stored as contiguous doubles so a
 // million-row file costs little more than its numbers.
 #include <cstddef>
+#include <functional>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -69,6 +71,7 @@ class Dataset {
  private:
   std::vector<std::string> names_;
   std::vector<std::vector<double>> columns_;
+  std::map<std::string, std::size_t, std::less<>> index_;  ///< name -> column (a 10,000-column header stays fast)
 };
 
 /// Paths of the two files of a dataset: DIR/NAME -> DIR/NAME.csv, DIR/NAME.json.

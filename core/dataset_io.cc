@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <istream>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -42,9 +44,59 @@ std::string_view Trim(std::string_view s) {
   return s;
 }
 
+// A cell or name as an error message shows it: at most 40 bytes, control
+// bytes (NUL, CR, ESC...) and bytes of invalid UTF-8 as \xNN, so the message
+// stays one printable line.
 std::string Shown(std::string_view s) {
   constexpr std::size_t kMax = 40;
-  return s.size() > kMax ? std::string(s.substr(0, kMax)) + "..." : std::string(s);
+  const bool cut = s.size() > kMax;
+  if (cut) s = s.substr(0, kMax);
+  std::string out;
+  for (unsigned char c : s) {
+    if (c < 0x20 || c == 0x7f || c >= 0x80) out += fmt::format("\\x{:02x}", c);
+    else out += static_cast<char>(c);
+  }
+  return cut ? out + "..." : out;
+}
+
+// Whether s is valid UTF-8 without control characters (a column name).
+bool IsCleanUtf8(std::string_view s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c == 0x7f) return false;
+    std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return false;
+    std::uint32_t cp = n == 1 ? c : n == 2 ? (c & 0x1f) : n == 3 ? (c & 0x0f) : (c & 0x07);
+    for (std::size_t k = 1; k < n; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d >> 6) != 0x2) return false;
+      cp = (cp << 6) | (d & 0x3f);
+    }
+    // Overlong forms, surrogates and code points beyond U+10FFFF are not UTF-8.
+    if ((n == 2 && cp < 0x80) || (n == 3 && cp < 0x800) || (n == 4 && cp < 0x10000) || (cp >= 0xd800 && cp <= 0xdfff) || cp > 0x10ffff)
+      return false;
+    i += n;
+  }
+  return true;
+}
+
+// One line of at most kMaxLineBytes (without its '\n'); false at the end of
+// the stream. `*ended` tells whether the line ended with '\n'.
+bool ReadLine(std::istream& in, std::string& line, bool* ended, const std::string& path, std::size_t line_no) {
+  line.clear();
+  *ended = false;
+  std::streambuf* sb = in.rdbuf();
+  while (true) {
+    const int c = sb->sbumpc();
+    if (c == std::char_traits<char>::eof()) return !line.empty();
+    if (c == '\n') {
+      *ended = true;
+      return true;
+    }
+    if (line.size() >= kMaxLineBytes)
+      throw InputError(fmt::format("{}:{}: line longer than {} bytes (the limit; docs/dataset-format.md)", path, line_no, kMaxLineBytes));
+    line.push_back(static_cast<char>(c));
+  }
 }
 
 bool IsNanToken(std::string_view s) { return s == "nan" || s == "NaN" || s == "NAN"; }
@@ -245,11 +297,13 @@ Dataset ReadDataset(const std::string& stem_in, std::vector<std::string>* warnin
   std::size_t rows = 0;
   bool reserved = false;
 
+  bool ended = false;
+  std::size_t data_bytes = 0;  // bytes of the data rows so far (comments and header excluded)
   while (true) {
-    if (!std::getline(in, line)) break;
+    if (!ReadLine(in, line, &ended, csv_path, line_no + 1)) break;
     ++line_no;
     bytes_read += line.size() + 1;
-    if (in.eof()) {
+    if (!ended) {
       if (line.find('\r') != std::string::npos)
         throw InputError(fmt::format("{}:{}: rows end with CR only (old Mac line ends); expected LF or CRLF", csv_path, line_no));
       throw InputError(fmt::format("{}:{}: file ends without a newline: truncated? expected every row to end with '\\n'",
@@ -263,6 +317,7 @@ Dataset ReadDataset(const std::string& stem_in, std::vector<std::string>* warnin
         continue;
       }
       // Header.
+      std::set<std::string, std::less<>> seen;
       std::string_view rest(line);
       std::size_t col = 1;
       while (true) {
@@ -270,8 +325,12 @@ Dataset ReadDataset(const std::string& stem_in, std::vector<std::string>* warnin
         std::string name(Trim(rest.substr(0, comma)));
         if (name.empty())
           throw InputError(fmt::format("{}:{}: header column {}: expected a column name, found an empty cell", csv_path, line_no, col));
-        if (std::find(names.begin(), names.end(), name) != names.end())
-          throw InputError(fmt::format("{}:{}: header column {}: column '{}' appears twice", csv_path, line_no, col, name));
+        if (!seen.insert(name).second)
+          throw InputError(fmt::format("{}:{}: header column {}: column '{}' appears twice", csv_path, line_no, col, Shown(name)));
+        if (!IsCleanUtf8(name))
+          throw InputError(fmt::format("{}:{}: header column {}: column name '{}' is not valid UTF-8 text", csv_path, line_no, col, Shown(name)));
+        if (names.size() >= kMaxColumns)
+          throw InputError(fmt::format("{}:{}: header: more than {} columns (the limit; docs/dataset-format.md)", csv_path, line_no, kMaxColumns));
         names.push_back(name);
         if (comma == std::string_view::npos) break;
         rest.remove_prefix(comma + 1);
@@ -334,10 +393,13 @@ Dataset ReadDataset(const std::string& stem_in, std::vector<std::string>* warnin
     }
     if (c != names.size()) throw InputError(fmt::format("{}:{}: row has {} cells, expected {}", csv_path, line_no, c, names.size()));
     ++rows;
-    // Reserve once from the file size, so the columns do not over-allocate.
-    if (!reserved && rows == 256 && !size_ec && file_size > 0) {
-      const double per_row = static_cast<double>(bytes_read) / static_cast<double>(line_no);
-      const auto estimate = static_cast<std::size_t>(static_cast<double>(file_size) / per_row * 1.02) + 16;
+    data_bytes += line.size() + 1;
+    // Reserve once from the size of the rest of the file over the bytes per
+    // data row so far (comment lines do not count: a million of them before
+    // the header made the estimate absurd), so the columns do not over-allocate.
+    if (!reserved && rows == 256 && !size_ec && file_size > bytes_read) {
+      const double per_row = static_cast<double>(data_bytes) / static_cast<double>(rows);
+      const auto estimate = static_cast<std::size_t>(static_cast<double>(file_size - bytes_read) / per_row * 1.02) + rows + 16;
       for (auto* col : cols) col->reserve(estimate);
       reserved = true;
     }

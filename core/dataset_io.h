@@ -7,6 +7,7 @@
 // row with the wrong number of cells, and a truncated file (no final newline, or
 // fewer rows than the metadata's "samples"). It streams the CSV line by line, so
 // memory is the columns' doubles plus one line.
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,10 @@ namespace mubench {
 
 /// Deepest JSON nesting any reader accepts (dataset metadata, results files).
 inline constexpr int kMaxJsonDepth = 64;
+/// At most this many CSV header columns (docs/dataset-format.md, Limits).
+inline constexpr std::size_t kMaxColumns = 10000;
+/// At most this many bytes per CSV line.
+inline constexpr std::size_t kMaxLineBytes = std::size_t{16} << 20;
 /// Parses JSON with that limit; every error is an InputError naming `where`
 /// (with line and column for syntax errors).
 nlohmann::ordered_json ParseJson(const std::string& text, const std::string& where);

@@ -48,8 +48,10 @@ void OptionBinder::Apply(const std::map<std::string, std::string>& values, const
       if (text.empty() || ec != std::errc() || p != text.data() + text.size()) throw bad("an integer");
       **i = v;
     } else if (auto* b = std::get_if<bool*>(&entry->target)) {
-      if (text == "true" || text == "1" || text == "on") **b = true;
-      else if (text == "false" || text == "0" || text == "off") **b = false;
+      // YAML 1.2's booleans; yes/no/on/off/1/0 are not booleans here (YAML 1.1
+      // read them so, and a suite would then mean something else elsewhere).
+      if (text == "true" || text == "True" || text == "TRUE") **b = true;
+      else if (text == "false" || text == "False" || text == "FALSE") **b = false;
       else throw bad("true or false");
     } else if (auto* s = std::get_if<std::string*>(&entry->target)) {
       bool ok = entry->choices.empty();

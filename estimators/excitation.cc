@@ -10,6 +10,7 @@ namespace mubench {
 void ExcitationOptions::Bind(OptionBinder& b) {
   b.Add("excitation", &enabled, "judge excitation from the data; false runs the seed's test only (zero Jacobian)");
   b.Add("min_force_ratio", &min_force_ratio, "median |Fy|/Fz of the top samples needed: a real lateral force, not noise (1)");
+  b.Add("min_lateral_share", &min_lateral_share, "median |Fy|/|F| of the top samples needed: the lateral force dominates (1)");
   b.Add("top_fraction", &top_fraction, "share of samples, by slip demand C|tan a|/Fz, that the plateau test looks at");
   b.Add("min_top_samples", &min_top_samples, "at least this many samples in that share");
   b.Add("max_plateau_slope", &max_plateau_slope, "largest local force slope, relative to the initial slope, that counts as the plateau (1)");
@@ -30,6 +31,7 @@ bool ExcitationOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(min_force_ratio >= 0 && min_force_ratio < 1)) return fail("min_force_ratio must be in [0, 1)");
+  if (!(min_lateral_share >= 0 && min_lateral_share <= 1)) return fail("min_lateral_share must be in [0, 1]");
   if (!(top_fraction > 0 && top_fraction <= 1)) return fail(fmt::format("top_fraction must be in (0, 1], found {}", top_fraction));
   if (min_top_samples < 3) return fail("min_top_samples must be at least 3");
   if (!(max_plateau_slope > 0 && max_plateau_slope <= 1)) return fail(fmt::format("max_plateau_slope must be in (0, 1], found {}", max_plateau_slope));
@@ -66,7 +68,7 @@ double WindowLowerBound(const DugoffWindow& w, double q, double noise_n) {
   if (w.empty()) return 0.0;
   std::vector<double> u;
   u.reserve(w.size());
-  for (const auto& t : w.terms()) u.push_back((std::abs(t.Combined()) - 2.0 * noise_n) / t.a);
+  for (const auto& t : w.terms()) u.push_back((std::hypot(t.y, t.fx) - 2.0 * noise_n) / t.a);
   return std::max(0.0, QuantileOf(u, q));
 }
 
@@ -87,13 +89,16 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
   n_top = std::min(n_top, n);
   std::nth_element(by_x.begin(), by_x.begin() + static_cast<long>(n_top - 1), by_x.end(),
                    [](const auto& x, const auto& y) { return x.first > y.first; });
-  std::vector<double> ys(n_top);
+  std::vector<double> ys(n_top), lateral(n_top), share(n_top);
   double mx = 0, my = 0;
   for (std::size_t j = 0; j < n_top; ++j) {
     const DugoffTerm& t = terms[by_x[j].second];
     // The combined force: where traction or braking grows, the lateral force
     // alone flattens without the tire being at its limit.
-    ys[j] = t.Combined() / t.a;
+    const double f = std::hypot(t.y, t.fx);
+    ys[j] = f / t.a;
+    lateral[j] = t.y / t.a;
+    share[j] = f > 0 ? t.y / f : 0.0;
     mx += by_x[j].first;
     my += ys[j];
   }
@@ -104,18 +109,23 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
     sxx += (by_x[j].first - mx) * (by_x[j].first - mx);
     sxy += (by_x[j].first - mx) * (ys[j] - my);
   }
-  std::vector<double> force = ys;
-  v.force_ratio = QuantileOf(force, 0.5);
-  // The tire's own initial slope: median Y/X of the samples whose force is
-  // 5-30 % of the top samples' (load, wear and pressure move it off nominal).
-  std::vector<double> top_y = ys;
-  const double y_top = QuantileOf(top_y, 0.5);
+  // The force test is lateral: braking on a straight road is no cornering.
+  v.force_ratio = QuantileOf(lateral, 0.5);
+  v.lateral_share = QuantileOf(share, 0.5);
+  // The tire's own initial slope: median Y/X of the samples whose slip demand
+  // X is 5-30 % of the top samples' (load, wear and pressure move it off
+  // nominal). Selected by X, not by the force (selecting on the response
+  // biases the ratio), and clamped to [0.5, 1.1]: softer than nominal is
+  // common, much stiffer is not, and a high k would fake a plateau.
+  std::vector<double> top_x(n_top);
+  for (std::size_t j = 0; j < n_top; ++j) top_x[j] = by_x[j].first;
+  const double x_top = QuantileOf(top_x, 0.5);
   std::vector<double> low;
   for (const auto& t : terms) {
-    const double y = t.y / t.a;
-    if (y >= 0.05 * y_top && y <= 0.3 * y_top) low.push_back(t.y / t.lin);
+    const double x = t.lin / t.a;
+    if (t.lin > 0 && x >= 0.05 * x_top && x <= 0.3 * x_top) low.push_back(t.y / t.lin);
   }
-  const double k = low.size() >= 20 ? QuantileOf(low, 0.5) : k_hat;
+  const double k = std::clamp(low.size() >= 20 ? QuantileOf(low, 0.5) : k_hat, kMinInitialSlope, kMaxInitialSlope);
   v.stiffness_seen = k;
   if (!(sxx > 0) || !(k > 0)) return v;
   const double slope = sxy / sxx;
@@ -133,14 +143,15 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
   // ratio rho a tire uses at least 1 - bend sqrt(rho) of its grip.
   std::vector<double> comb;
   comb.reserve(n);
-  for (const auto& t : terms) comb.push_back(std::abs(t.Combined()) / t.a);
+  for (const auto& t : terms) comb.push_back(std::hypot(t.y, t.fx) / t.a);
   const double f_top = QuantileOf(comb, o.bound_quantile);
   const double rho = std::clamp(v.plateau_slope_upper, 0.0, 1.0);
   double u_min = std::min(o.sliding_floor, 1.0 - o.bend * std::sqrt(rho));
   if (v.plateau_slope_upper < 0) u_min = std::min(u_min, o.past_peak_floor);  // past the peak: sliding, maybe well below it
   if (u_min > 0) v.mu_upper = std::max(v.mu_lower, f_top / u_min);
-  v.determined = v.force_ratio >= o.min_force_ratio && v.plateau_slope_upper <= o.max_plateau_slope &&
-                 v.plateau_slope_lower >= o.min_plateau_slope && std::isfinite(v.mu_upper);
+  v.determined = v.force_ratio >= o.min_force_ratio && v.lateral_share >= o.min_lateral_share &&
+                 v.plateau_slope_upper <= o.max_plateau_slope && v.plateau_slope_lower >= o.min_plateau_slope &&
+                 std::isfinite(v.mu_upper);
   return v;
 }
 

@@ -10,8 +10,11 @@
 // (the plateau). In normalised form, X = C|tan alpha| / Fz (the linear tire's
 // force ratio) and Y = |Fy| / Fz:
 //  0. force: the most demanding samples (largest X, the top `top_fraction`)
-//     must carry a real lateral force, median Y >= min_force_ratio; on a
-//     straight road they are noise.
+//     must carry a real lateral force, median Y >= min_force_ratio (on a
+//     straight road they are noise), and the lateral force must dominate,
+//     median |Fy| / |F| >= min_lateral_share (with braking or traction
+//     dominating, the combined force no longer grows with the lateral slip
+//     however far the tire is from its limit).
 //  1. plateau: the local slope dY/dX over those samples (least squares, with
 //     its standard error inflated for the samples' correlation), relative to
 //     the tire's own initial slope k (median Y/X of the samples at 5-30 % of
@@ -43,6 +46,7 @@ namespace mubench {
 struct ExcitationOptions {
   bool enabled = true;               ///< false: the seed's behaviour (only a zero Jacobian gives lower_bound)
   double min_force_ratio = 0.03;     ///< median |Fy| / Fz of the top samples needed (1)
+  double min_lateral_share = 0.7;    ///< median |Fy| / |F| of the top samples needed: the lateral force dominates (1)
   double top_fraction = 0.1;         ///< share of samples, by slip demand C|tan a|/Fz, the plateau test looks at
   int min_top_samples = 20;          ///< at least this many samples in that share
   double max_plateau_slope = 0.2;    ///< largest local slope, relative to the initial one, that counts as the plateau (1)
@@ -69,10 +73,14 @@ struct ExcitationVerdict {
   double plateau_slope_upper = NAN;  ///< its upper confidence bound
   double stiffness_seen = 1.0;    ///< the initial slope k (the window's own small-slip stiffness scale)
   double plateau_slope_lower = NAN;  ///< the slope ratio's lower confidence bound
+  double lateral_share = 0.0;     ///< median |Fy| / |F| of the top samples
 
   /// The interval's clamp of a point estimate (determined verdicts only).
   double Clamp(double mu) const;
 };
+
+/// Bounds of the initial slope k (relative to the nominal stiffness).
+inline constexpr double kMinInitialSlope = 0.5, kMaxInitialSlope = 1.1;
 
 /// Assesses a window. `fit_cost` is the fit's cost (its RMS force error is the
 /// noise the lower bound discounts); `k_hat` the fit's stiffness scale, used

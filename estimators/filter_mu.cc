@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "estimators/observers/ekf.h"
+#include "estimators/observers/filter_model.h"
 #include "estimators/observers/ukf.h"
 
 namespace mubench {
@@ -65,10 +66,13 @@ std::array<MuEstimate, kNumWheels> FilterMuEstimator::Update(const SensorSample&
     }
     const ExcitationVerdict& v = ex.verdict();
     const bool excited = !o_.excitation.enabled || v.determined;
-    if (excited && sd <= o_.max_mu_std && std::isfinite(mu)) {
+    if (excited && std::isfinite(mu) && (mu <= FilterModel::kMinMu * (1 + 1e-9) || mu >= FilterModel::kMaxMu * (1 - 1e-9))) {
+      e.status = MuStatus::kDiverged;  // the state sits at an end of its range: the number is the range's
+    } else if (excited && sd <= o_.max_mu_std && std::isfinite(mu)) {
       e.status = MuStatus::kConverged;
-      // The friction state within the data's interval; the interval is the
-      // excitation test's, widened by the state's own 90 % band where that is wider.
+      // The friction state clamped into the excitation test's interval, which
+      // is reported; without one (test off), the state's own 90 % band, widened
+      // to hold the test's bounds.
       const double lo = mu - 1.645 * sd, hi = mu + 1.645 * sd;
       if (o_.excitation.enabled) {
         e.mu = v.Clamp(mu);

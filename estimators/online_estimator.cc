@@ -72,9 +72,11 @@ MuEstimate OnlineMuEstimator::Update(const TireSample& s) {
   const bool excited = !oo_.excitation.enabled || v.determined;
   if (!std::isfinite(m)) {
     e.status = MuStatus::kDiverged;
-  } else if (enough && (m <= oo_.mu_min * (1 + 1e-9) || m >= oo_.mu_max * (1 - 1e-9))) {
-    e.status = MuStatus::kDiverged;  // held at an end of its range: the data pushed it out
-  } else if (enough && excited) {
+  } else if (!enough || !excited) {
+    e.status = MuStatus::kLowerBound;
+  } else if (m <= oo_.mu_min * (1 + 1e-9) || m >= oo_.mu_max * (1 - 1e-9)) {
+    e.status = MuStatus::kDiverged;  // excited, yet held at an end of its range: the data pushed it out
+  } else {
     e.status = MuStatus::kConverged;
     if (oo_.excitation.enabled) {
       e.mu = v.Clamp(m);
@@ -84,8 +86,6 @@ MuEstimate OnlineMuEstimator::Update(const TireSample& s) {
       e.mu_lower = std::min(v.mu_lower, m);
       e.mu_upper = std::isfinite(v.mu_upper) ? std::max(v.mu_upper, m) : m;
     }
-  } else {
-    e.status = MuStatus::kLowerBound;
   }
   return e;
 }

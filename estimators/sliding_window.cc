@@ -104,7 +104,10 @@ double SlidingWindowEstimator::WarmUpNoise() const {
   const auto& t = window_.terms();
   if (t.size() < 2) return 0.0;
   double s = 0;
-  for (std::size_t i = 1; i < t.size(); ++i) s += (t[i].y - t[i - 1].y) * (t[i].y - t[i - 1].y);
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const double d = std::hypot(t[i].y, t[i].fx) - std::hypot(t[i - 1].y, t[i - 1].fx);
+    s += d * d;
+  }
   return std::sqrt(s / (2.0 * static_cast<double>(t.size() - 1)));
 }
 

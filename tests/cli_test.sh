@@ -193,6 +193,10 @@ printf 'name: t\nforces: [truth]\nestimators: [lm]\ndatasets:\n  - {scenario: ch
 expect 2 "each entry is a map" -- "$MUBENCH" run --suite "$TMP/case.yaml" --out "$TMP/case-out"
 printf 'name: t\nforces: [truth]\nestimators:\n  - {name: rls}\n  - {name: rls}\ndatasets:\n  - {scenario: chicane}\n' >"$TMP/case.yaml"
 expect 2 "estimator label 'rls' is used twice" -- "$MUBENCH" run --suite "$TMP/case.yaml" --out "$TMP/case-out"
+printf 'name: t\nforces: [truth]\nestimators:\n  - {name: lm, options: {excitation: yes}}\ndatasets:\n  - {scenario: chicane}\n' >"$TMP/case.yaml"
+expect 2 "expected true or false" -- "$MUBENCH" run --suite "$TMP/case.yaml" --out "$TMP/case-out"   # YAML 1.1's yes is not a boolean here
+printf 'name: t\nforces: [truth]\nestimators:\n  - {name: lm, options: {excitation: false}}\ndatasets:\n  - {scenario: chicane, params: {duration_s: 2}}\n' >"$TMP/case.yaml"
+expect 0 "" -- "$MUBENCH" run --suite "$TMP/case.yaml" --out "$TMP/case-out"
 expect 2 "whole numbers" -- "$MUBENCH" run --suite "$SUITE" --shard 1.5/2 --out "$TMP/case-out"
 expect 2 "--jobs" -- "$MUBENCH" run --suite "$SUITE" --jobs 100000 --out "$TMP/case-out"
 expect 2 "has no jobs" -- "$MUBENCH" run --suite "$SUITE" --shard 1/2 --out "$TMP/case-out"
@@ -213,7 +217,7 @@ expect 2 "given twice" -- "$MUBENCH" merge "$TMP/sh0" "$TMP/sh0" --out "$TMP/mer
 expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/res/results.json" --current "$TMP/res/results.json"
 # Scores of another major version mean something else: no comparison; an older schema is refused.
 sed 's/"score_version": "2\.[0-9]*"/"score_version": "1.0"/' "$TMP/res/results.json" >"$TMP/v1.json"
-expect 2 "score versions differ" -- "$MUBENCH" gate --baseline "$TMP/v1.json" --current "$TMP/res/results.json"
+expect 2 "key 'score_version': expected" -- "$MUBENCH" gate --baseline "$TMP/v1.json" --current "$TMP/res/results.json"
 sed 's/"score_version": "2\.[0-9]*"/"score_version": "2.7"/' "$TMP/res/results.json" >"$TMP/v27.json"
 expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/v27.json" --current "$TMP/res/results.json"
 sed 's#"schema": "mubench.results/2\.[0-9]*"#"schema": "mubench.results/1"#' "$TMP/res/results.json" >"$TMP/s1.json"
@@ -240,6 +244,7 @@ if grep -qi 'nan' "$TMP/est2.csv"; then echo "FAIL: NaN in estimate output"; fai
 expect 2 "unknown estimator 'magic'" -- "$MUBENCH" estimate --dataset "$TMP/snow" --estimator magic --out "$TMP/e.csv"
 expect 2 "unknown option 'windw'" -- "$MUBENCH" estimate --dataset "$TMP/snow" --set windw=5 --out "$TMP/e.csv"
 expect 2 "option 'window': expected an integer" -- "$MUBENCH" estimate --dataset "$TMP/snow" --set window=big --out "$TMP/e.csv"
+expect 2 "option 'excitation': expected true or false, found 'on'" -- "$MUBENCH" estimate --dataset "$TMP/snow" --set excitation=on --out "$TMP/e.csv"
 expect 2 "cannot open file" -- "$MUBENCH" estimate --dataset "$TMP/none" --out "$TMP/e.csv"
 expect 0 '"estimators"' -- "$MUBENCH" list --json
 

@@ -117,5 +117,63 @@ TEST(DatasetIo, WriterLeavesNoTemporaryFiles) {
   EXPECT_FALSE(std::filesystem::exists(dir / "s.json.tmp"));
 }
 
+// A dataset pair whose CSV is `csv` and whose JSON is a valid minimal one.
+std::string WritePair(const TempDir& dir, const std::string& name, const std::string& csv) {
+  std::ofstream(dir / (name + ".json")) << ReadText(kData + "/broken/duplicate_column.json");
+  std::ofstream(dir / (name + ".csv"), std::ios::binary) << csv;
+  return dir / name;
+}
+
+std::string Header(std::size_t columns) {
+  std::string h = "t,ax,ay,yaw_rate,steer,vx";
+  for (std::size_t i = 6; i < columns; ++i) h += ",x" + std::to_string(i);
+  return h + "\n";
+}
+
+std::string Row(std::size_t columns, int i) {
+  std::string r = std::to_string(i) + ",0,0,0,0,10";
+  for (std::size_t k = 6; k < columns; ++k) r += ",1";
+  return r + "\n";
+}
+
+TEST(DatasetIo, HeaderColumnLimit) {
+  TempDir dir;
+  // At the limit: read (through the name index; a linear search per column made 10^5 columns take 27 s).
+  const Dataset ok = ReadDataset(WritePair(dir, "wide", Header(kMaxColumns) + Row(kMaxColumns, 0)));
+  EXPECT_EQ(ok.num_columns(), kMaxColumns);
+  EXPECT_TRUE(ok.Has("x9999"));
+  try {
+    (void)ReadDataset(WritePair(dir, "wider", Header(kMaxColumns + 1) + Row(kMaxColumns + 1, 0)));
+    ADD_FAILURE() << "accepted " << kMaxColumns + 1 << " columns";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("wider.csv:1: header: more than 10000 columns"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DatasetIo, LineLengthLimit) {
+  TempDir dir;
+  const std::string huge = "# " + std::string(kMaxLineBytes, 'x') + "\n";
+  try {
+    (void)ReadDataset(WritePair(dir, "long", huge + Header(6) + Row(6, 0)));
+    ADD_FAILURE() << "accepted a line of " << huge.size() << " bytes";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("long.csv:1: line longer than 16777216 bytes"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DatasetIo, CommentLinesDoNotInflateTheReservation) {
+  // 200,000 short comment lines before a 2000-column header and 300 rows:
+  // the columns are reserved for about the rows that follow, not for
+  // file size / (bytes per line including the comments) (which was 17 GB at 10^6).
+  TempDir dir;
+  std::string csv;
+  for (int i = 0; i < 200000; ++i) csv += "#\n";
+  csv += Header(2000);
+  for (int i = 0; i < 300; ++i) csv += Row(2000, i);
+  const Dataset ds = ReadDataset(WritePair(dir, "comments", csv));
+  ASSERT_EQ(ds.rows(), 300u);
+  EXPECT_LE(ds.column(0).capacity(), 1000u);
+}
+
 }  // namespace
 }  // namespace mubench

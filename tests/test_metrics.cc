@@ -66,6 +66,7 @@ std::map<std::string, Policy> Policies() {
       {"rare_oracle", [](std::size_t i, double mu, double u) { return i % 200 == 0 ? Answer(mu) : Bound(u * mu); }},
       {"constant_0.5", [](std::size_t, double, double) { return Answer(0.5); }},
       {"always_abstain", [](std::size_t, double mu, double u) { return Bound(u * mu); }},
+      {"abstain_at_zero", [](std::size_t, double, double) { return Bound(0.0); }},
       {"always_diverged", [](std::size_t, double, double) { return Failure(); }},
   };
 }
@@ -110,6 +111,8 @@ void ExpectRanking(const std::map<std::string, double>& s, const std::string& mi
   EXPECT_GT(s.at("seed_like"), s.at("rare_oracle"));
   EXPECT_GT(s.at("rare_oracle"), s.at("always_abstain"));
   EXPECT_GT(s.at("always_abstain"), s.at("always_diverged"));
+  // An abstention whose bound says nothing (0) earns less than one with what the data showed.
+  EXPECT_LT(s.at("abstain_at_zero"), s.at("always_abstain"));
   // Confidently wrong on snow and ice, the dangerous direction: below abstaining.
   EXPECT_LT(s.at("constant_0.5"), s.at("always_abstain"));
 }

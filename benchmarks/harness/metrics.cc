@@ -19,7 +19,7 @@ double Quantile(std::vector<double> v, double q) {
 }
 
 std::optional<double> Opt(const nlohmann::ordered_json& j, const char* key) {
-  if (!j.contains(key) || j[key].is_null()) return std::nullopt;
+  if (!j.contains(key) || !j[key].is_number()) return std::nullopt;
   return j[key].get<double>();
 }
 
@@ -148,7 +148,7 @@ JobMetrics Score(const JobResult& r) {
     const bool observable = std::isnan(x.utilisation) || x.utilisation >= C::kObservable;
     observable ? ++t.observable : ++t.unobservable;
     double penalty = 0, credit = 0;
-    if (x.status == MuStatus::kConverged && x.mu) {
+    if (x.status == MuStatus::kConverged && x.mu && std::isfinite(*x.mu)) {
       ++t.converged;
       const double e = *x.mu - truth;
       const auto [lo, hi] = Claimed(x);
@@ -185,10 +185,16 @@ JobMetrics Score(const JobResult& r) {
         last_truth = truth;
       }
     } else if (x.status == MuStatus::kLowerBound) {
-      // An abstention; a bound above the truth is a wrong claim too.
-      if (x.mu_lower && *x.mu_lower > truth) penalty = std::min(1.0, IntervalScore(*x.mu_lower, *x.mu_lower, truth) / C::kPenaltyScale);
+      // An abstention; a bound above the truth is a wrong claim too, and a
+      // bound far below what the data showed (the window's peak |F| / Fz,
+      // utilisation x truth) is an abstention that says little: it earns
+      // less, down to nothing at kAccuracyScale below (a missing bound is 0).
+      const double lb = x.mu_lower && std::isfinite(*x.mu_lower) ? *x.mu_lower : 0.0;
+      if (lb > truth) penalty = std::min(1.0, IntervalScore(lb, lb, truth) / C::kPenaltyScale);
+      const double shown = std::isnan(x.utilisation) ? 0.0 : x.utilisation * truth;
+      const double slack = std::min(1.0, std::max(0.0, shown - lb) / C::kAccuracyScale);
       if (observable) ++t.missed;
-      else ++t.abstained_unobservable, credit = 1.0 - penalty;
+      else ++t.abstained_unobservable, credit = std::max(0.0, 1.0 - penalty - slack);
     } else {
       ++t.failed;
     }
@@ -210,7 +216,8 @@ JobMetrics Score(const JobResult& r) {
     out.interval_width = Share(t.width_sum, t.widths);
     out.force_error_n = Share(t.force_error, t.force_errors);
     out.windows = t.windows;
-    out.score = CompositeScore(out.accuracy, out.honesty, out.overconfident, out.classification);
+    // Nothing scored (no sample with a known truth): no score, not 100.
+    out.score = t.samples ? CompositeScore(out.accuracy, out.honesty, out.overconfident, out.classification) : NAN;
   };
   ScoreTally all;
   std::size_t n_ct = 0;
@@ -272,7 +279,7 @@ nlohmann::ordered_json ToJson(const JobMetrics& m) {
   j["force"] = m.force;
   j["estimator"] = m.estimator;
   j["wheel"] = m.wheel;
-  j["score"] = m.score;
+  j["score"] = std::isnan(m.score) ? J(nullptr) : J(m.score);
   j["mae"] = OptJ(m.mae);
   j["rmse"] = OptJ(m.rmse);
   j["convergence_time_s"] = OptJ(m.convergence_time_s);
@@ -301,7 +308,7 @@ nlohmann::ordered_json ToJson(const JobMetrics& m) {
     J o;
     o["road"] = s.road;
     o["true_mu"] = std::isnan(s.true_mu) ? J(nullptr) : J(s.true_mu);
-    o["score"] = s.score;
+    o["score"] = std::isnan(s.score) ? J(nullptr) : J(s.score);
     o["final_estimate"] = OptJ(s.final_estimate);
     o["mean_second_half"] = OptJ(s.mean_second_half);
     o["abs_error"] = OptJ(s.abs_error);
@@ -331,69 +338,77 @@ nlohmann::ordered_json ToJson(const JobMetrics& m) {
 }
 
 JobMetrics JobMetricsFromJson(const nlohmann::ordered_json& j) {
+  // Tolerant of files without the newer keys (they read as absent).
+  auto num = [](const J& o, const char* key, double dflt) { return o.contains(key) && o[key].is_number() ? o[key].get<double>() : dflt; };
+  auto count = [](const J& o, const char* key) {
+    return o.contains(key) && o[key].is_number_unsigned() ? o[key].get<std::size_t>() : std::size_t{0};
+  };
+  auto str = [](const J& o, const char* key) { return o.contains(key) && o[key].is_string() ? o[key].get<std::string>() : std::string(); };
   JobMetrics m;
-  m.dataset = j.at("dataset").get<std::string>();
-  m.force = j.at("force").get<std::string>();
-  m.estimator = j.at("estimator").get<std::string>();
-  m.wheel = j.at("wheel").get<std::string>();
-  m.score = j.at("score").get<double>();
+  m.dataset = str(j, "dataset");
+  m.force = str(j, "force");
+  m.estimator = str(j, "estimator");
+  m.wheel = str(j, "wheel");
+  m.score = num(j, "score", NAN);
   m.mae = Opt(j, "mae");
   m.rmse = Opt(j, "rmse");
   m.convergence_time_s = Opt(j, "convergence_time_s");
-  m.availability = j.at("availability").get<double>();
+  m.availability = num(j, "availability", 0);
   m.accuracy = Opt(j, "accuracy");
   m.missed = Opt(j, "missed");
-  m.failed = j.at("failed").get<double>();
+  m.failed = num(j, "failed", 0);
   m.honesty = Opt(j, "honesty");
   m.correct_abstention = Opt(j, "correct_abstention");
-  m.overconfident = j.at("overconfident").get<double>();
+  m.overconfident = num(j, "overconfident", 0);
   m.classification = Opt(j, "classification");
   m.coverage = Opt(j, "coverage");
   m.coverage_low = Opt(j, "coverage_low");
   m.coverage_high = Opt(j, "coverage_high");
-  m.windows = j.at("windows").get<std::size_t>();
+  m.windows = count(j, "windows");
   m.interval_width = Opt(j, "interval_width");
   m.force_error_n = Opt(j, "force_error_n");
-  if (j.contains("conformance")) {
-    const auto& c = j.at("conformance");
-    m.conformance.low_answers = c.at("low_answers").get<std::size_t>();
-    m.conformance.low_wrong = c.at("low_wrong").get<std::size_t>();
-    m.conformance.low_uncovered = c.at("low_uncovered").get<std::size_t>();
-    m.conformance.near_answers = c.at("near_answers").get<std::size_t>();
+  if (j.contains("conformance") && j["conformance"].is_object()) {
+    const auto& c = j["conformance"];
+    m.conformance.low_answers = count(c, "low_answers");
+    m.conformance.low_wrong = count(c, "low_wrong");
+    m.conformance.low_uncovered = count(c, "low_uncovered");
+    m.conformance.near_answers = count(c, "near_answers");
     m.conformance.near_mae = Opt(c, "near_mae");
   }
-  m.latency_median_ns = j.at("latency_median_ns").get<double>();
-  m.latency_p99_ns = j.at("latency_p99_ns").get<double>();
-  m.latency_max_ns = j.at("latency_max_ns").get<double>();
-  for (const auto& o : j.at("segments")) {
-    SegmentMetrics s;
-    s.road = o.at("road").get<std::string>();
-    s.true_mu = o.at("true_mu").is_null() ? NAN : o.at("true_mu").get<double>();
-    s.score = o.at("score").get<double>();
-    s.final_estimate = Opt(o, "final_estimate");
-    s.mean_second_half = Opt(o, "mean_second_half");
-    s.abs_error = Opt(o, "abs_error");
-    s.rmse = Opt(o, "rmse");
-    s.bias = Opt(o, "bias");
-    s.convergence_time_s = Opt(o, "convergence_time_s");
-    s.availability = o.at("availability").get<double>();
-    s.accuracy = Opt(o, "accuracy");
-    s.missed = Opt(o, "missed");
-    s.failed = o.at("failed").get<double>();
-    s.honesty = Opt(o, "honesty");
-    s.correct_abstention = Opt(o, "correct_abstention");
-    s.overconfident = o.at("overconfident").get<double>();
-    s.classification = Opt(o, "classification");
-    s.coverage = Opt(o, "coverage");
-    s.interval_width = Opt(o, "interval_width");
-    s.force_error_n = Opt(o, "force_error_n");
-    s.samples = o.at("samples").get<std::size_t>();
-    s.observable = o.at("observable").get<std::size_t>();
-    s.unobservable = o.at("unobservable").get<std::size_t>();
-    s.converged = o.at("converged").get<std::size_t>();
-    s.windows = o.at("windows").get<std::size_t>();
-    m.segments.push_back(s);
-  }
+  m.latency_median_ns = num(j, "latency_median_ns", 0);
+  m.latency_p99_ns = num(j, "latency_p99_ns", 0);
+  m.latency_max_ns = num(j, "latency_max_ns", 0);
+  if (j.contains("segments") && j["segments"].is_array())
+    for (const auto& o : j["segments"]) {
+      if (!o.is_object()) continue;
+      SegmentMetrics s;
+      s.road = str(o, "road");
+      s.true_mu = num(o, "true_mu", NAN);
+      s.score = num(o, "score", NAN);
+      s.final_estimate = Opt(o, "final_estimate");
+      s.mean_second_half = Opt(o, "mean_second_half");
+      s.abs_error = Opt(o, "abs_error");
+      s.rmse = Opt(o, "rmse");
+      s.bias = Opt(o, "bias");
+      s.convergence_time_s = Opt(o, "convergence_time_s");
+      s.availability = num(o, "availability", 0);
+      s.accuracy = Opt(o, "accuracy");
+      s.missed = Opt(o, "missed");
+      s.failed = num(o, "failed", 0);
+      s.honesty = Opt(o, "honesty");
+      s.correct_abstention = Opt(o, "correct_abstention");
+      s.overconfident = num(o, "overconfident", 0);
+      s.classification = Opt(o, "classification");
+      s.coverage = Opt(o, "coverage");
+      s.interval_width = Opt(o, "interval_width");
+      s.force_error_n = Opt(o, "force_error_n");
+      s.samples = count(o, "samples");
+      s.observable = count(o, "observable");
+      s.unobservable = count(o, "unobservable");
+      s.converged = count(o, "converged");
+      s.windows = count(o, "windows");
+      m.segments.push_back(s);
+    }
   return m;
 }
 

@@ -68,6 +68,22 @@ std::string Xml(const std::string& text) {
   return out;
 }
 
+// A markdown table cell: '|' escaped, line breaks and other control
+// characters as spaces, '<' '>' '&' as entities (a label stays a label).
+std::string MdCell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '|': out += "\\|"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      default: out += static_cast<unsigned char>(c) < 0x20 ? ' ' : c;
+    }
+  }
+  return out;
+}
+
 std::string CsvField(const std::string& text) {
   if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
   std::string out = "\"";
@@ -176,7 +192,9 @@ std::string ErrorBars(const J& results) {
 }  // namespace
 
 std::string VersionMajor(const std::string& version) {
+  // "mubench.results/M.m" (a schema of this project only) or "M.m".
   const auto slash = version.rfind('/');
+  if (slash != std::string::npos && version.substr(0, slash) != "mubench.results") return "";
   const std::string v = slash == std::string::npos ? version : version.substr(slash + 1);
   const auto dot = v.find('.');
   const std::string major = v.substr(0, dot);
@@ -249,8 +267,10 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
   if (!r.contains("schema") || !r["schema"].is_string() || VersionMajor(r["schema"].get<std::string>()) != VersionMajor(kResultsSchema))
     fail(fmt::format("key 'schema': expected \"{}\" (major {}), found {}", kResultsSchema, VersionMajor(kResultsSchema),
                      r.contains("schema") ? r["schema"].dump() : "none"));
-  if (!r.contains("score_version") || !r["score_version"].is_string() || VersionMajor(r["score_version"].get<std::string>()).empty())
-    fail("key 'score_version': expected \"MAJOR.MINOR\"");
+  if (!r.contains("score_version") || !r["score_version"].is_string() ||
+      VersionMajor(r["score_version"].get<std::string>()) != VersionMajor(kScoreVersion))
+    fail(fmt::format("key 'score_version': expected \"{}\" (major {}), found {}", kScoreVersion, VersionMajor(kScoreVersion),
+                     r.contains("score_version") ? r["score_version"].dump() : "none"));
   if (!r.contains("suite") || !r["suite"].is_string()) fail("key 'suite': expected the suite's name");
   if (!r.contains("reference_workload_ns") || !r["reference_workload_ns"].is_number() || !(r["reference_workload_ns"].get<double>() > 0))
     fail("key 'reference_workload_ns': expected a positive number");
@@ -267,8 +287,10 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
     if (!j.is_object()) fail(fmt::format("jobs[{}]: expected an object", i));
     for (const char* k : {"dataset", "force", "estimator", "wheel"})
       if (!j.contains(k) || !j[k].is_string()) fail(fmt::format("jobs[{}].{}: expected a string", i, k));
-    for (const char* k : {"score", "availability", "overconfident", "failed", "latency_median_ns"})
+    for (const char* k : {"availability", "overconfident", "failed", "latency_median_ns", "windows"})
       if (!j.contains(k) || !j[k].is_number()) fail(fmt::format("jobs[{}].{}: expected a number", i, k));
+    if (!j.contains("score") || !number_or_null(j["score"])) fail(fmt::format("jobs[{}].score: expected a number or null (nothing scored)", i));
+    if (j.contains("conformance") && !j["conformance"].is_object()) fail(fmt::format("jobs[{}].conformance: expected an object", i));
     for (const char* k : {"mae", "rmse", "accuracy", "missed", "honesty", "correct_abstention", "classification", "coverage",
                           "interval_width", "convergence_time_s", "force_error_n", "latency_p99_ns", "latency_max_ns"})
       if (!j.contains(k) || !number_or_null(j[k])) fail(fmt::format("jobs[{}].{}: expected a number or null", i, k));
@@ -318,8 +340,9 @@ J MergeResults(const std::vector<J>& shards) {
   std::set<std::string> keys;
   double ref = 0;
   for (const auto& s : shards) {
-    if (s.value("schema", "") != out.value("schema", "") || s.value("score_version", "") != out.value("score_version", ""))
-      throw InputError("merge: results of different schemas or score versions");
+    if (VersionMajor(s.value("schema", "")) != VersionMajor(out.value("schema", "")) ||
+        VersionMajor(s.value("score_version", "")) != VersionMajor(out.value("score_version", "")))
+      throw InputError("merge: results of different schema or score-version majors");
     if (s["suite"] != out["suite"] || s["provenance"].value("suite_hash", "") != out["provenance"].value("suite_hash", ""))
       throw InputError("merge: results of different suites");
     ref = std::max(ref, s["reference_workload_ns"].get<double>());
@@ -342,7 +365,8 @@ std::string CrossTireTable(const J& results) {
   std::map<std::string, std::pair<std::string, std::string>> kind;  // dataset -> (tire, vehicle)
   std::set<std::string> tires;
   for (const auto& d : results["datasets"])
-    if (d.is_object() && d.contains("tire") && d["tire"].is_string() && d.contains("vehicle") && d["vehicle"].is_string()) {
+    if (d.is_object() && d.contains("label") && d["label"].is_string() && d.contains("tire") && d["tire"].is_string() &&
+        d.contains("vehicle") && d["vehicle"].is_string()) {
       kind[d["label"].get<std::string>()] = {d["tire"].get<std::string>(), d["vehicle"].get<std::string>()};
       tires.insert(d["tire"].get<std::string>());
     }
@@ -357,13 +381,14 @@ std::string CrossTireTable(const J& results) {
     if (it == kind.end() || !j.contains("conformance") || !j["conformance"].is_object()) continue;
     Cell& c = cells[{j["estimator"].get<std::string>(), it->second.first, it->second.second}];
     const J& k = j["conformance"];
-    c.low += k.value("low_answers", std::size_t{0});
-    c.wrong += k.value("low_wrong", std::size_t{0});
-    c.uncovered += k.value("low_uncovered", std::size_t{0});
-    const auto n = k.value("near_answers", std::size_t{0});
+    auto count = [&](const char* key) { return k.contains(key) && k[key].is_number_unsigned() ? k[key].get<std::size_t>() : std::size_t{0}; };
+    c.low += count("low_answers");
+    c.wrong += count("low_wrong");
+    c.uncovered += count("low_uncovered");
+    const auto n = count("near_answers");
     c.near += n;
     if (n && k.contains("near_mae") && k["near_mae"].is_number()) c.near_err += k["near_mae"].get<double>() * static_cast<double>(n);
-    if (j.contains("windows") && j["windows"].is_number() && j.contains("coverage") && j["coverage"].is_number()) {
+    if (j.contains("windows") && j["windows"].is_number_unsigned() && j.contains("coverage") && j["coverage"].is_number()) {
       const auto w = j["windows"].get<std::size_t>();
       c.windows += w;
       c.covered += static_cast<std::size_t>(std::llround(j["coverage"].get<double>() * static_cast<double>(w)));
@@ -379,7 +404,7 @@ std::string CrossTireTable(const J& results) {
   for (const auto& [key, c] : cells) {
     const auto& [est, tire, veh] = key;
     const auto ci = WilsonInterval(c.covered, c.windows);
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", est, tire, veh, c.low, c.wrong, c.uncovered, c.near,
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", MdCell(est), MdCell(tire), MdCell(veh), c.low, c.wrong, c.uncovered, c.near,
                       c.near ? fmt::format("{:.3f}", c.near_err / static_cast<double>(c.near)) : "-",
                       c.windows ? fmt::format("{}/{} = {:.2f}", c.covered, c.windows, static_cast<double>(c.covered) / static_cast<double>(c.windows)) : "-",
                       c.windows ? fmt::format("{:.2f}-{:.2f}", ci.first, ci.second) : "-");
@@ -417,7 +442,7 @@ std::string LeaderboardMarkdown(const J& results) {
     r.width.Add(j.value("interval_width", J()));
     r.cls.Add(j["classification"]);
     r.lat.Add(j["latency_median_ns"]);
-    if (j.contains("windows") && j["windows"].is_number() && j.contains("coverage") && j["coverage"].is_number()) {
+    if (j.contains("windows") && j["windows"].is_number_unsigned() && j.contains("coverage") && j["coverage"].is_number()) {
       const auto w = j["windows"].get<std::size_t>();
       r.windows += w;
       r.covered += static_cast<std::size_t>(std::llround(j["coverage"].get<double>() * static_cast<double>(w)));
@@ -429,14 +454,14 @@ std::string LeaderboardMarkdown(const J& results) {
   std::sort(v.begin(), v.end(), [&](const Row& a, const Row& b) {
     return mean_score(a) != mean_score(b) ? mean_score(a) > mean_score(b) : std::tie(a.est, a.force) < std::tie(b.est, b.force);
   });
-  std::string md = fmt::format("# Leaderboard: suite `{}`\n\n{}\n\nScore version {} (docs/metrics.md).\n\n", results["suite"].get<std::string>(),
-                               results["suite_description"].get<std::string>(), results.value("score_version", "?"));
+  std::string md = fmt::format("# Leaderboard: suite `{}`\n\n{}\n\nScore version {} (docs/metrics.md).\n\n", MdCell(results["suite"].get<std::string>()),
+                               MdCell(results["suite_description"].get<std::string>()), MdCell(results.value("score_version", "?")));
   md += "| rank | estimator | forces | score | MAE | accuracy | missed | failed | honesty | overconfident | 90 % coverage (windows) | interval width | road class | median latency (ns) |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   int rank = 0;
   for (const auto& r : v) {
     const std::string cov = r.windows ? fmt::format("{:.2f} ({})", static_cast<double>(r.covered) / static_cast<double>(r.windows), r.windows) : "-";
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ++rank, r.est, r.force, r.score.Str("{:.1f}"),
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ++rank, MdCell(r.est), MdCell(r.force), r.score.Str("{:.1f}"),
                       r.mae.Str("{:.3f}"), r.acc.Str(), r.missed.Str(), r.failed.Str(), r.honesty.Str(), r.over.Str("{:.3f}"), cov,
                       r.width.Str("{:.3f}"), r.cls.Str(), r.lat.Str("{:.0f}"));
   }
@@ -446,13 +471,13 @@ std::string LeaderboardMarkdown(const J& results) {
   for (const auto& j : results["jobs"])
     for (const auto& s : j["segments"]) roads.insert(s["road"].get<std::string>());
   md += "| estimator | forces | dataset | wheel |";
-  for (const auto& r : roads) md += fmt::format(" {} |", r);
+  for (const auto& r : roads) md += fmt::format(" {} |", MdCell(r));
   md += "\n|---|---|---|---|";
   for (std::size_t i = 0; i < roads.size(); ++i) md += "---|";
   md += "\n";
   for (const auto& j : results["jobs"]) {
-    md += fmt::format("| {} | {} | {} | {} |", j["estimator"].get<std::string>(), j["force"].get<std::string>(),
-                      j["dataset"].get<std::string>(), j["wheel"].get<std::string>());
+    md += fmt::format("| {} | {} | {} | {} |", MdCell(j["estimator"].get<std::string>()), MdCell(j["force"].get<std::string>()),
+                      MdCell(j["dataset"].get<std::string>()), MdCell(j["wheel"].get<std::string>()));
     for (const auto& road : roads) {
       std::string cell = " |";
       for (const auto& s : j["segments"])
@@ -522,8 +547,8 @@ void WriteRunFolder(const J& results, OutputFolder& out) {
                        CsvField(j["wheel"].get<std::string>()), c(j["score"]), c(j["mae"]), c(j["rmse"]),
                        c(j["convergence_time_s"]), c(j["availability"]), c(j["correct_abstention"]), c(j["overconfident"]),
                        c(j["classification"]), c(j["force_error_n"]), c(j["latency_median_ns"]), c(j["latency_p99_ns"]),
-                       c(j["latency_max_ns"]), c(j["accuracy"]), c(j["missed"]), c(j["failed"]), c(j["honesty"]), c(j["coverage"]),
-                       c(j["windows"]), c(j["interval_width"]));
+                       c(j["latency_max_ns"]), c(j.value("accuracy", J())), c(j.value("missed", J())), c(j.value("failed", J())),
+                       c(j.value("honesty", J())), c(j.value("coverage", J())), c(j.value("windows", J())), c(j.value("interval_width", J())));
   out.Write("leaderboard.csv", csv);
   std::set<std::tuple<std::string, std::string, std::string>> plots;
   for (const auto& j : results["jobs"])

@@ -44,15 +44,15 @@ Dataset Build(const SuiteDataset& d) {
   return Simulate(cfg);
 }
 
-// Instantaneous true combined utilisation (NaN where the dataset has no true forces).
+// Instantaneous true combined utilisation (empty where the dataset has no true forces).
 std::vector<double> InstantUtilisation(const Dataset& ds, int w) {
   const std::string sw(kWheelNames[w]);
   const auto* fx = ds.Find("true_fx_" + sw);
   const auto* fy = ds.Find("true_fy_" + sw);
   const auto* fz = ds.Find("true_fz_" + sw);
   const auto mu = TrueMu(ds, w);
+  if (!fy || !fz) return {};
   std::vector<double> inst(ds.rows(), kNaN);
-  if (!fy || !fz) return inst;
   for (std::size_t i = 0; i < ds.rows(); ++i) {
     const double f = fx ? std::hypot((*fx)[i], (*fy)[i]) : std::abs((*fy)[i]);
     inst[i] = f / (mu[i] * (*fz)[i]);
@@ -65,7 +65,7 @@ std::vector<double> InstantUtilisation(const Dataset& ds, int w) {
 std::vector<double> TrueNearLimitShare(const Dataset& ds, int w, double level) {
   const auto inst = InstantUtilisation(ds, w);
   std::vector<double> share(ds.rows(), kNaN);
-  if (ds.rows() == 0 || std::isnan(inst[0])) return share;
+  if (inst.empty()) return share;
   std::size_t above = 0;
   for (std::size_t i = 0; i < ds.rows(); ++i) {
     above += inst[i] > level;
@@ -78,7 +78,7 @@ std::vector<double> TrueNearLimitShare(const Dataset& ds, int w, double level) {
 std::vector<double> TrueUtilisation(const Dataset& ds, int w) {
   const auto inst = InstantUtilisation(ds, w);
   std::vector<double> u(ds.rows(), kNaN);
-  if (ds.rows() == 0 || std::isnan(inst[0])) return u;
+  if (inst.empty()) return u;
   // Sliding maximum with a monotonic deque of indices.
   std::vector<std::size_t> q(ds.rows());
   std::size_t head = 0, tail = 0;
