@@ -153,10 +153,12 @@ SimulationConfig LoadSimulationFile(const std::string& path, const std::string& 
       }
     } else if (key == "rate_hz") {
       cfg.rate_hz = ctx.Number(v, key);
-      if (!(cfg.rate_hz > 0.0)) ctx.Fail(v, "key 'rate_hz': expected a positive number");
+      if (!(cfg.rate_hz > 0.0) || !(cfg.rate_hz <= kMaxRateHz))
+        ctx.Fail(v, fmt::format("key 'rate_hz': expected a rate in (0, {}] Hz", kMaxRateHz));
     } else if (key == "internal_rate_hz") {
       cfg.min_internal_rate_hz = ctx.Number(v, key);
-      if (!(cfg.min_internal_rate_hz >= 1000.0)) ctx.Fail(v, "key 'internal_rate_hz': expected at least 1000");
+      if (!(cfg.min_internal_rate_hz >= 1000.0) || !(cfg.min_internal_rate_hz <= kMaxInternalRateHz))
+        ctx.Fail(v, fmt::format("key 'internal_rate_hz': expected 1000 to {} Hz", kMaxInternalRateHz));
     } else if (key == "noise" || key == "vehicle_preset") {
       // Read before the loop.
     } else if (key == "vehicle_mismatch") {

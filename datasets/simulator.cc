@@ -202,10 +202,21 @@ void SelectVehicle(SimulationConfig& cfg, const std::string& name, const std::st
   cfg.vehicle_preset = p.name;
 }
 
+namespace {
+
+void CheckSamples(double samples) {
+  if (samples > kMaxSamples)
+    throw InputError(fmt::format("simulation: {:.3g} samples asked for (duration x rate); the limit is {:.0e} (docs/simulator.md)", samples,
+                                 kMaxSamples));
+}
+
+}  // namespace
+
 Dataset Simulate(const SimulationConfig& cfg) {
-  if (!(cfg.rate_hz > 0.0) || !std::isfinite(cfg.rate_hz))
-    throw InputError(fmt::format("rate: expected a positive sample rate in Hz, found {}", cfg.rate_hz));
-  if (!(cfg.min_internal_rate_hz > 0.0)) throw InputError("internal rate must be positive");
+  if (!(cfg.rate_hz > 0.0) || !(cfg.rate_hz <= kMaxRateHz))
+    throw InputError(fmt::format("rate: expected a sample rate in (0, {}] Hz, found {}", kMaxRateHz, cfg.rate_hz));
+  if (!(cfg.min_internal_rate_hz > 0.0) || !(cfg.min_internal_rate_hz <= kMaxInternalRateHz))
+    throw InputError(fmt::format("internal rate: expected (0, {}] Hz, found {}", kMaxInternalRateHz, cfg.min_internal_rate_hz));
   if (cfg.roads.empty()) throw InputError("road: expected at least one road");
   if (cfg.mode == RoadMode::kSingle && cfg.roads.size() > 1)
     throw InputError(fmt::format("road: {} roads given; several roads need --concat or --continuous", cfg.roads.size()));
@@ -235,6 +246,7 @@ Dataset Simulate(const SimulationConfig& cfg) {
 
   if (cfg.mode == RoadMode::kContinuous) {
     const Scenario sc = BuildScenario(cfg.scenario, cfg.scenario_params, static_cast<int>(cfg.roads.size()));
+    CheckSamples(sc.duration_s * cfg.rate_hz);
     const double run_m = sc.run_length_m;  // one run of the scenario per road
     std::vector<RoadStretch> stretches;
     for (std::size_t i = 0; i < cfg.roads.size(); ++i)
@@ -250,6 +262,14 @@ Dataset Simulate(const SimulationConfig& cfg) {
                                   cfg.roads[i].name, segment_mu(i)});
     }
   } else {
+    double total = 0;
+    for (std::size_t i = 0; i < cfg.roads.size(); ++i) {
+      std::map<std::string, double> params = cfg.scenario_params;
+      if (!cfg.road_params.empty())
+        for (const auto& [k, v] : cfg.road_params[i]) params[k] = v;
+      total += BuildScenario(cfg.scenario, params, 1).duration_s * cfg.rate_hz;
+    }
+    CheckSamples(total);  // before any run: a run that cannot finish does not start
     for (std::size_t i = 0; i < cfg.roads.size(); ++i) {
       std::map<std::string, double> params = cfg.scenario_params;
       if (!cfg.road_params.empty())

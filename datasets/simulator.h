@@ -68,6 +68,11 @@ struct SimulationConfig {
   std::string generator;                ///< provenance, e.g. the command line
 };
 
+/// Limits of what a simulation may ask for (docs/simulator.md): the output
+/// rate, the integration rate, and (with the scenarios' 24 h) the samples.
+inline constexpr double kMaxRateHz = 10000.0, kMaxInternalRateHz = 100000.0;
+inline constexpr double kMaxSamples = 4e7;
+
 /// Runs the simulation. Throws InputError for bad options.
 Dataset Simulate(const SimulationConfig& config);
 

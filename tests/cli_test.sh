@@ -225,6 +225,10 @@ expect 2 "major 2" -- "$MUBENCH" gate --baseline "$TMP/s1.json" --current "$TMP/
 expect 0 '"peak_utilisation"' -- "$MUBENCH" inspect --dataset "$TMP/a" --json
 expect 0 "unknown" -- "$MUBENCH" inspect --dataset "$DATA/valid/quirks"
 expect 0 "" -- "$MUBENCH" simulate --scenario circle --road 0.4 --continuous --set duration_s=3 --noise none --tire dugoff --out "$TMP/c"
+# What a simulation may ask for is limited (it would otherwise run for days or exhaust memory).
+expect 2 "sample rate in (0, 10000] Hz" -- "$MUBENCH" simulate --scenario chicane --rate 1e9 --out "$TMP/big"
+printf 'scenario: circle\nrate_hz: 10000\nparams: {duration_s: 86400}\n' >"$TMP/big.yaml"
+expect 2 "the limit is 4e+07" -- "$MUBENCH" simulate --scenario "$TMP/big.yaml" --out "$TMP/big"
 printf 'scenario: chicane\nroads: [wet, snow]\nparams: {duration_s: 1}\n' >"$TMP/s.yaml"
 expect 0 "" -- "$MUBENCH" simulate --scenario "$TMP/s.yaml" --out "$TMP/f"
 expect 0 "snow" -- "$MUBENCH" inspect --dataset "$TMP/f"
