@@ -113,17 +113,17 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
   v.force_ratio = QuantileOf(lateral, 0.5);
   v.lateral_share = QuantileOf(share, 0.5);
   // The tire's own initial slope: median Y/X of the samples whose slip demand
-  // X is 5-30 % of the top samples' (load, wear and pressure move it off
-  // nominal). Selected by X, not by the force (selecting on the response
+  // X is 5-30 % of the top samples' median force ratio (where a linear tire's
+  // force would be that share of the top force: small slip, whatever the top
+  // samples' own slip; load, wear and pressure move it off nominal).
+  // Selected by X, not by each sample's force (selecting on the response
   // biases the ratio), and clamped to [0.5, 1.1]: softer than nominal is
   // common, much stiffer is not, and a high k would fake a plateau.
-  std::vector<double> top_x(n_top);
-  for (std::size_t j = 0; j < n_top; ++j) top_x[j] = by_x[j].first;
-  const double x_top = QuantileOf(top_x, 0.5);
+  const double y_top = v.force_ratio;
   std::vector<double> low;
   for (const auto& t : terms) {
     const double x = t.lin / t.a;
-    if (t.lin > 0 && x >= 0.05 * x_top && x <= 0.3 * x_top) low.push_back(t.y / t.lin);
+    if (t.lin > 0 && x >= 0.05 * y_top && x <= 0.3 * y_top) low.push_back(t.y / t.lin);
   }
   const double k = std::clamp(low.size() >= 20 ? QuantileOf(low, 0.5) : k_hat, kMinInitialSlope, kMaxInitialSlope);
   v.stiffness_seen = k;

@@ -186,13 +186,13 @@ JobMetrics Score(const JobResult& r) {
       }
     } else if (x.status == MuStatus::kLowerBound) {
       // An abstention; a bound above the truth is a wrong claim too, and a
-      // bound far below what the data showed (the window's peak |F| / Fz,
-      // utilisation x truth) is an abstention that says little: it earns
-      // less, down to nothing at kAccuracyScale below (a missing bound is 0).
+      // bound below half of what the data showed (the window's peak |F| / Fz,
+      // utilisation x truth) says little: it earns proportionally less, and
+      // 0 (or no bound) nothing.
       const double lb = x.mu_lower && std::isfinite(*x.mu_lower) ? *x.mu_lower : 0.0;
       if (lb > truth) penalty = std::min(1.0, IntervalScore(lb, lb, truth) / C::kPenaltyScale);
       const double shown = std::isnan(x.utilisation) ? 0.0 : x.utilisation * truth;
-      const double slack = std::min(1.0, std::max(0.0, shown - lb) / C::kAccuracyScale);
+      const double slack = shown > 0 ? std::clamp(1.0 - lb / (C::kBoundShare * shown), 0.0, 1.0) : 0.0;
       if (observable) ++t.missed;
       else ++t.abstained_unobservable, credit = std::max(0.0, 1.0 - penalty - slack);
     } else {

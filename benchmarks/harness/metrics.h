@@ -31,6 +31,7 @@ struct ScoreConstants {
   static constexpr double kAlpha = 0.1;          ///< the intervals are nominal 1 - kAlpha = 90 %
   static constexpr double kPenaltyScale = 3.0;   ///< interval score at which the penalty is full (a point 0.15 off)
   static constexpr std::size_t kWindow = 2000;   ///< samples per window (utilisation, coverage)
+  static constexpr double kBoundShare = 0.5;     ///< a bound of at least this share of the window's peak |F| / Fz earns full credit
 };
 
 /// Counts and sums of one group of samples (a segment, or a whole job).
