@@ -79,9 +79,9 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
   const auto& terms = w.terms();
   const std::size_t n = terms.size();
   if (n < static_cast<std::size_t>(o.min_top_samples)) return v;
-  // Normalised coordinates: X = lin / Fz, Y = y / Fz (lateral, in the direction
-  // the tire pushes). The top samples are those of largest X: ranking by Y
-  // would select on the response and flatten the slope by itself.
+  // Normalised coordinates: X = lin / Fz (the linear tire's force ratio) and
+  // Y = |F| / Fz (combined). The top samples are those of largest X: ranking
+  // by Y would select on the response and flatten the slope by itself.
   std::vector<std::pair<double, std::size_t>> by_x(n);
   for (std::size_t i = 0; i < n; ++i) by_x[i] = {terms[i].lin / terms[i].a, i};
   std::size_t n_top = std::max<std::size_t>(static_cast<std::size_t>(o.min_top_samples),
