@@ -8,7 +8,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz
+# Only the fuzz targets (and the library they link): not the command line or the tests.
+cmake --build --preset fuzz --target fuzz_dataset fuzz_suite fuzz_scenario fuzz_results
 mode=${1:-600}
 status=0
 for target in dataset suite scenario results; do
