@@ -11,6 +11,7 @@
 
 #include "cli/commands.h"
 #include "core/output.h"
+#include "core/text_escape.h"
 #include "core/tire_presets.h"
 #include "datasets/simulator.h"
 
@@ -73,21 +74,6 @@ Stats Characterise(const TireModel& t) {
   s.at15 = Fy(t, fz0, kMaxDeg * kDeg) / s.peak[0];
   s.sliding = Fy(t, fz0, 89.9 * kDeg) / s.peak[0];
   return s;
-}
-
-std::string Xml(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '\'': out += "&apos;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
 }
 
 // Fy/Fz against the slip angle, one path per (tire, load).

@@ -9,7 +9,6 @@
 //   mu >= mu*:  y_model = lin                                          (lambda >= 1)
 // The two branches meet with equal value and zero slope at mu*, so the cost is
 // continuously differentiable and piecewise quartic in mu (DESIGN.md).
-#include <cmath>
 #include <vector>
 
 #include "core/mu_estimator.h"
@@ -23,8 +22,6 @@ struct DugoffTerm {
   double lin;         ///< C |tan alpha| (N)
   double breakpoint;  ///< 2 C |tan alpha| / Fz
   double fx = 0.0;    ///< |Fx| (N): grip already taken longitudinally
-  /// Combined force magnitude sqrt(y^2 + Fx^2) (N), signed as y.
-  double Combined() const { return fx == 0.0 ? y : std::copysign(std::hypot(y, fx), y); }
 };
 
 class DugoffWindow {

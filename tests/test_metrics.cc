@@ -2,8 +2,6 @@
 // through the same code as the real ones: their answers are built from the
 // truth of simulated datasets, so what the ranking rewards is known.
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <map>
 #include <string>
@@ -90,14 +88,7 @@ std::map<std::string, double> Scores(const std::vector<Dataset>& mix) {
     double sum = 0;
     int n = 0;
     for (const auto& ds : mix)
-      for (int w : {kFL, kRL}) {
-        const JobMetrics m = Score(RunSynthetic(ds, w, policy));
-        if (std::getenv("MUBENCH_SCORE_DEBUG"))
-          std::fprintf(stderr, "%s %s w%d score %.1f acc %.2f hon %.2f over %.2f cls %.2f obs %zu/%zu\n", ds.meta.name.c_str(), name.c_str(), w,
-                       m.score, m.accuracy.value_or(-1), m.honesty.value_or(-1), m.overconfident, m.classification.value_or(-1),
-                       m.segments.empty() ? 0 : m.segments[0].observable, m.segments.empty() ? 0 : m.segments[0].samples);
-        sum += m.score, ++n;
-      }
+      for (int w : {kFL, kRL}) sum += Score(RunSynthetic(ds, w, policy)).score, ++n;
     out[name] = sum / n;
   }
   return out;

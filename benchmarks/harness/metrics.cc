@@ -18,11 +18,6 @@ double Quantile(std::vector<double> v, double q) {
   return v[k];
 }
 
-std::optional<double> Opt(const nlohmann::ordered_json& j, const char* key) {
-  if (!j.contains(key) || !j[key].is_number()) return std::nullopt;
-  return j[key].get<double>();
-}
-
 std::optional<double> Share(double num, std::size_t den) {
   if (!den) return std::nullopt;
   return num / static_cast<double>(den);
@@ -129,18 +124,14 @@ JobMetrics Score(const JobResult& r) {
       close_window();
       cur_window = i / C::kWindow;
     }
-    if (x.fresh && x.force_error_n) {
-      // Force errors belong to the segment of the fit.
-      for (std::size_t k = 0; k < segs.size(); ++k)
-        if (x.t >= segs[k].start_s - 1e-9 && x.t <= segs[k].end_s + 1e-9) {
-          tally[k].force_error += *x.force_error_n;
-          ++tally[k].force_errors;
-          break;
-        }
-    }
     std::size_t k = 0;
     while (k < segs.size() && !(x.t >= segs[k].start_s - 1e-9 && x.t <= segs[k].end_s + 1e-9)) ++k;
     if (k == segs.size()) continue;
+    if (x.fresh && x.force_error_n) {
+      // Force errors belong to the segment of the fit (whether or not the truth is known).
+      tally[k].force_error += *x.force_error_n;
+      ++tally[k].force_errors;
+    }
     const double truth = std::isnan(x.true_mu) ? segs[k].mu : x.true_mu;
     if (std::isnan(truth)) continue;
     ScoreTally& t = tally[k];
@@ -335,81 +326,6 @@ nlohmann::ordered_json ToJson(const JobMetrics& m) {
   }
   j["segments"] = segs;
   return j;
-}
-
-JobMetrics JobMetricsFromJson(const nlohmann::ordered_json& j) {
-  // Tolerant of files without the newer keys (they read as absent).
-  auto num = [](const J& o, const char* key, double dflt) { return o.contains(key) && o[key].is_number() ? o[key].get<double>() : dflt; };
-  auto count = [](const J& o, const char* key) {
-    return o.contains(key) && o[key].is_number_unsigned() ? o[key].get<std::size_t>() : std::size_t{0};
-  };
-  auto str = [](const J& o, const char* key) { return o.contains(key) && o[key].is_string() ? o[key].get<std::string>() : std::string(); };
-  JobMetrics m;
-  m.dataset = str(j, "dataset");
-  m.force = str(j, "force");
-  m.estimator = str(j, "estimator");
-  m.wheel = str(j, "wheel");
-  m.score = num(j, "score", NAN);
-  m.mae = Opt(j, "mae");
-  m.rmse = Opt(j, "rmse");
-  m.convergence_time_s = Opt(j, "convergence_time_s");
-  m.availability = num(j, "availability", 0);
-  m.accuracy = Opt(j, "accuracy");
-  m.missed = Opt(j, "missed");
-  m.failed = num(j, "failed", 0);
-  m.honesty = Opt(j, "honesty");
-  m.correct_abstention = Opt(j, "correct_abstention");
-  m.overconfident = num(j, "overconfident", 0);
-  m.classification = Opt(j, "classification");
-  m.coverage = Opt(j, "coverage");
-  m.coverage_low = Opt(j, "coverage_low");
-  m.coverage_high = Opt(j, "coverage_high");
-  m.windows = count(j, "windows");
-  m.interval_width = Opt(j, "interval_width");
-  m.force_error_n = Opt(j, "force_error_n");
-  if (j.contains("conformance") && j["conformance"].is_object()) {
-    const auto& c = j["conformance"];
-    m.conformance.low_answers = count(c, "low_answers");
-    m.conformance.low_wrong = count(c, "low_wrong");
-    m.conformance.low_uncovered = count(c, "low_uncovered");
-    m.conformance.near_answers = count(c, "near_answers");
-    m.conformance.near_mae = Opt(c, "near_mae");
-  }
-  m.latency_median_ns = num(j, "latency_median_ns", 0);
-  m.latency_p99_ns = num(j, "latency_p99_ns", 0);
-  m.latency_max_ns = num(j, "latency_max_ns", 0);
-  if (j.contains("segments") && j["segments"].is_array())
-    for (const auto& o : j["segments"]) {
-      if (!o.is_object()) continue;
-      SegmentMetrics s;
-      s.road = str(o, "road");
-      s.true_mu = num(o, "true_mu", NAN);
-      s.score = num(o, "score", NAN);
-      s.final_estimate = Opt(o, "final_estimate");
-      s.mean_second_half = Opt(o, "mean_second_half");
-      s.abs_error = Opt(o, "abs_error");
-      s.rmse = Opt(o, "rmse");
-      s.bias = Opt(o, "bias");
-      s.convergence_time_s = Opt(o, "convergence_time_s");
-      s.availability = num(o, "availability", 0);
-      s.accuracy = Opt(o, "accuracy");
-      s.missed = Opt(o, "missed");
-      s.failed = num(o, "failed", 0);
-      s.honesty = Opt(o, "honesty");
-      s.correct_abstention = Opt(o, "correct_abstention");
-      s.overconfident = num(o, "overconfident", 0);
-      s.classification = Opt(o, "classification");
-      s.coverage = Opt(o, "coverage");
-      s.interval_width = Opt(o, "interval_width");
-      s.force_error_n = Opt(o, "force_error_n");
-      s.samples = count(o, "samples");
-      s.observable = count(o, "observable");
-      s.unobservable = count(o, "unobservable");
-      s.converged = count(o, "converged");
-      s.windows = count(o, "windows");
-      m.segments.push_back(s);
-    }
-  return m;
 }
 
 }  // namespace mubench

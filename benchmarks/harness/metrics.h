@@ -112,6 +112,5 @@ std::pair<double, double> WilsonInterval(std::size_t k, std::size_t n, double z 
 JobMetrics Score(const JobResult& r);
 
 nlohmann::ordered_json ToJson(const JobMetrics& m);
-JobMetrics JobMetricsFromJson(const nlohmann::ordered_json& j);
 
 }  // namespace mubench

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/text_escape.h"
 #include "estimators/dugoff_window.h"
 
 #ifndef MUBENCH_GIT_COMMIT
@@ -50,45 +51,6 @@ J Series(const JobResult& r) {
                  std::isnan(x.true_mu) ? J(nullptr) : J(x.true_mu), x.mu_upper ? J(*x.mu_upper) : J(nullptr)});
   }
   return s;
-}
-
-// Untrusted text (labels) where it lands: XML text and attributes, CSV fields.
-std::string Xml(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '\'': out += "&apos;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-// A markdown table cell: '|' escaped, line breaks and other control
-// characters as spaces, '<' '>' '&' as entities (a label stays a label).
-std::string MdCell(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '|': out += "\\|"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      default: out += static_cast<unsigned char>(c) < 0x20 ? ' ' : c;
-    }
-  }
-  return out;
-}
-
-std::string CsvField(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
 }
 
 std::string Key(const J& j) {

@@ -1,0 +1,54 @@
+#include "core/text_escape.h"
+
+namespace mubench {
+
+namespace {
+
+// Each character through `entity` (nullptr: kept as it is).
+template <class Entity>
+std::string Escape(const std::string& text, Entity entity) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    if (const char* e = entity(c)) out += e;
+    else out += c;
+  }
+  return out;
+}
+
+const char* Markup(char c) {
+  switch (c) {
+    case '<': return "&lt;";
+    case '>': return "&gt;";
+    case '&': return "&amp;";
+    default: return nullptr;
+  }
+}
+
+}  // namespace
+
+std::string Xml(const std::string& text) {
+  return Escape(text, [](char c) -> const char* {
+    if (c == '\'') return "&apos;";
+    if (c == '"') return "&quot;";
+    return Markup(c);
+  });
+}
+
+std::string MdCell(const std::string& text) {
+  return Escape(text, [](char c) -> const char* {
+    if (c == '|') return "\\|";
+    if (static_cast<unsigned char>(c) < 0x20) return " ";
+    return Markup(c);
+  });
+}
+
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  out += Escape(text, [](char c) -> const char* { return c == '"' ? "\"\"" : nullptr; });
+  out += '"';
+  return out;
+}
+
+}  // namespace mubench

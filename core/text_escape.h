@@ -1,0 +1,17 @@
+#pragma once
+// Untrusted text (labels, names, file contents) where it lands: XML/SVG text
+// and attributes, markdown table cells, CSV fields. A label `<script>`, `a|b`
+// or `a,b` stays a label.
+#include <string>
+
+namespace mubench {
+
+/// XML text or attribute value: < > & ' " as entities.
+std::string Xml(const std::string& text);
+/// A markdown table cell: '|' escaped, < > & as entities, control characters
+/// (line breaks included) as spaces.
+std::string MdCell(const std::string& text);
+/// A CSV field (RFC 4180): quoted, with '"' doubled, when it holds , " CR or LF.
+std::string CsvField(const std::string& text);
+
+}  // namespace mubench
