@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/dataset_io.h"
+#include "core/quantile.h"
 
 namespace mubench {
 
@@ -54,8 +55,7 @@ DatasetSummary Summarize(const Dataset& ds) {
   if (t.size() > 1) {
     std::vector<double> dts(t.size() - 1);
     for (std::size_t i = 1; i < t.size(); ++i) dts[i - 1] = t[i] - t[i - 1];
-    std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
-    s.sample_rate_hz = 1.0 / dts[dts.size() / 2];
+    s.sample_rate_hz = 1.0 / QuantileInPlace(dts, 0.5);
   }
   s.optional_present = OptionalGroups(ds, true);
   s.optional_absent = OptionalGroups(ds, false);

@@ -50,6 +50,13 @@ struct MuEstimate {
   std::size_t samples_used = 0;     ///< usable samples the last fit (or the run so far) used
   std::size_t samples_skipped = 0;  ///< samples rejected so far (alpha ~ 0, Fz <= 0, NaN, implausible)
   bool fresh = false;               ///< this update produced a new estimate (a window completed, an online step)
+  /// This update solved: it did the work a user waits for when an estimate
+  /// is due (a window's fit with its excitation test and bound, an online
+  /// estimator's excitation assessment), beyond taking the sample.
+  bool solved = false;
+  /// Wall time of that solve, and of the solver's fit alone within it (ns; 0
+  /// when none). Timings, not results: `estimate` does not write them.
+  double solve_ns = 0.0, fit_ns = 0.0;
 };
 
 class MuEstimator {

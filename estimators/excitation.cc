@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "core/quantile.h"
+
 namespace mubench {
 
 void ExcitationOptions::Bind(OptionBinder& b) {
@@ -54,22 +56,12 @@ double ExcitationVerdict::Clamp(double mu) const {
   return m;
 }
 
-namespace {
-
-double QuantileOf(std::vector<double>& u, double q) {
-  const auto k = static_cast<std::size_t>(std::floor(q * static_cast<double>(u.size() - 1)));
-  std::nth_element(u.begin(), u.begin() + static_cast<long>(k), u.end());
-  return u[k];
-}
-
-}  // namespace
-
 double WindowLowerBound(const DugoffWindow& w, double q, double noise_n) {
   if (w.empty()) return 0.0;
   std::vector<double> u;
   u.reserve(w.size());
   for (const auto& t : w.terms()) u.push_back((std::hypot(t.y, t.fx) - 2.0 * noise_n) / t.a);
-  return std::max(0.0, QuantileOf(u, q));
+  return std::max(0.0, QuantileInPlace(u, q));
 }
 
 ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_cost, const ExcitationOptions& o) {
@@ -110,8 +102,8 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
     sxy += (by_x[j].first - mx) * (ys[j] - my);
   }
   // The force test is lateral: braking on a straight road is no cornering.
-  v.force_ratio = QuantileOf(lateral, 0.5);
-  v.lateral_share = QuantileOf(share, 0.5);
+  v.force_ratio = QuantileInPlace(lateral, 0.5);
+  v.lateral_share = QuantileInPlace(share, 0.5);
   // The tire's own initial slope: median Y/X of the samples whose slip demand
   // X is 5-30 % of the top samples' median force ratio (where a linear tire's
   // force would be that share of the top force: small slip, whatever the top
@@ -125,7 +117,7 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
     const double x = t.lin / t.a;
     if (t.lin > 0 && x >= 0.05 * y_top && x <= 0.3 * y_top) low.push_back(t.y / t.lin);
   }
-  const double k = std::clamp(low.size() >= 20 ? QuantileOf(low, 0.5) : k_hat, kMinInitialSlope, kMaxInitialSlope);
+  const double k = std::clamp(low.size() >= 20 ? QuantileInPlace(low, 0.5) : k_hat, kMinInitialSlope, kMaxInitialSlope);
   v.stiffness_seen = k;
   if (!(sxx > 0) || !(k > 0)) return v;
   const double slope = sxy / sxx;
@@ -144,7 +136,7 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
   std::vector<double> comb;
   comb.reserve(n);
   for (const auto& t : terms) comb.push_back(std::hypot(t.y, t.fx) / t.a);
-  const double f_top = QuantileOf(comb, o.bound_quantile);
+  const double f_top = QuantileInPlace(comb, o.bound_quantile);
   const double rho = std::clamp(v.plateau_slope_upper, 0.0, 1.0);
   double u_min = std::min(o.sliding_floor, 1.0 - o.bend * std::sqrt(rho));
   if (v.plateau_slope_upper < 0) u_min = std::min(u_min, o.past_peak_floor);  // past the peak: sliding, maybe well below it

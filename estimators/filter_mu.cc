@@ -1,5 +1,6 @@
 #include "estimators/filter_mu.h"
 
+#include <chrono>
 #include <cmath>
 
 #include "estimators/observers/ekf.h"
@@ -58,7 +59,12 @@ std::array<MuEstimate, kNumWheels> FilterMuEstimator::Update(const SensorSample&
       ++skipped_;
     }
     e.samples_skipped = skipped_;
-    if (ex.Due() || !ex.has_verdict()) ex.Assess(mu);
+    if (ex.Due() || !ex.has_verdict()) {
+      const auto t0 = std::chrono::steady_clock::now();
+      ex.Assess(mu);
+      e.solved = true;
+      e.solve_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    }
     e.mu_lower = ex.verdict().mu_lower;
     if (!forces.ok) {
       e.status = MuStatus::kDiverged;

@@ -1,5 +1,6 @@
 #include "estimators/online_estimator.h"
 
+#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -64,7 +65,12 @@ MuEstimate OnlineMuEstimator::Update(const TireSample& s) {
     return e;
   }
   const double m = mu();
-  if (excitation_.Due() || !excitation_.has_verdict()) excitation_.Assess(m, stiffness_scale());
+  if (excitation_.Due() || !excitation_.has_verdict()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    excitation_.Assess(m, stiffness_scale());
+    e.solved = true;
+    e.solve_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+  }
   const ExcitationVerdict& v = excitation_.verdict();
   e.mu_lower = v.mu_lower;
   e.mean_force_error_n = mean_abs_error_;

@@ -1,5 +1,6 @@
 #include "estimators/sliding_window.h"
 
+#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -72,8 +73,14 @@ MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
   if (!ok) ++skipped_;
   ++count_;
   if (count_ >= wo_.window && (count_ - wo_.window) % wo_.step == 0) {
+    const auto t0 = std::chrono::steady_clock::now();
     last_ = FitWindow();
-    return last_;
+    last_.solved = true;
+    last_.solve_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    MuEstimate e = last_;
+    last_.solved = false;  // the repeats between fits did not solve
+    last_.solve_ns = last_.fit_ns = 0;
+    return e;
   }
   if (count_ < wo_.window && count_ % kWarmUpBoundEvery == 0) {
     // Before the first window is full: what the samples so far show, a bound.
@@ -127,7 +134,9 @@ MuEstimate SlidingWindowEstimator::FitWindow() {
     e.status = MuStatus::kNoData;
     return e;
   }
+  const auto t0 = std::chrono::steady_clock::now();
   last_fit_ = solver_->Fit(window_);
+  e.fit_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
   // The bound, with the fit's RMS force error taken as the noise to discount.
   const double rms = std::sqrt(2.0 * last_fit_.cost / static_cast<double>(window_.size()));
   e.mu_lower = WindowLowerBound(window_, eo_.bound_quantile, std::isfinite(rms) ? rms : 0.0);

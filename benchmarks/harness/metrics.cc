@@ -1,5 +1,7 @@
 #include "benchmarks/harness/metrics.h"
 
+#include "core/quantile.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -10,13 +12,6 @@ namespace {
 using C = ScoreConstants;
 
 bool WithinBand(double mu, double truth) { return std::abs(mu - truth) <= std::max(0.05, 0.1 * truth); }
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  const auto k = static_cast<std::size_t>(std::floor(q * static_cast<double>(v.size() - 1)));
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-  return v[k];
-}
 
 std::optional<double> Share(double num, std::size_t den) {
   if (!den) return std::nullopt;
