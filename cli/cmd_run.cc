@@ -1,6 +1,8 @@
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <mutex>
 #include <fstream>
 #include <iostream>
 
@@ -34,11 +36,15 @@ Action AddRun(CLI::App& app) {
   struct Args {
     std::string suite, out, shard;
     int jobs = 2;
+    int repetitions = 5;
     bool force = false;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--suite", a->suite, "paper, quick, tires, tires-quick, full or a suite FILE.yaml")->required();
   app.add_option("--jobs", a->jobs, "Worker threads")->capture_default_str();
+  app.add_option("--repetitions", a->repetitions,
+                 "Times each job's estimator is timed (the first run gives the results; the gate needs 5 to test a slowdown)")
+      ->capture_default_str();
   app.add_option("--out", a->out, "Results folder (default results/SUITE); replaced only if mubench wrote it");
   app.add_flag("--force", a->force, "Replace --out even if it is a file or a non-empty folder mubench did not write");
   app.add_option("--shard", a->shard, "I/N: run every N-th job starting at I (merge the shards with mubench merge)");
@@ -47,6 +53,9 @@ Action AddRun(CLI::App& app) {
     RunOptions ro;
     if (a->jobs < 1 || a->jobs > 1024) throw InputError(fmt::format("--jobs: expected 1 to 1024 threads, found {}", a->jobs));
     ro.jobs = a->jobs;
+    if (a->repetitions < 1 || a->repetitions > 100)
+      throw InputError(fmt::format("--repetitions: expected 1 to 100, found {}", a->repetitions));
+    ro.repetitions = a->repetitions;
     ro.progress = isatty(2);
     if (!a->shard.empty()) {
       const auto slash = a->shard.find('/');
@@ -63,12 +72,25 @@ Action AddRun(CLI::App& app) {
       throw InputError(fmt::format("suite name '{}' is not a plain folder name; give --out", suite.name));
     const std::string out = a->out.empty() ? "results/" + suite.name : a->out;
     OutputFolder folder(out, a->force);  // checked before the run, not after it
-    const auto jobs = RunSuite(suite, ro);
-    if (jobs.empty()) throw InputError(fmt::format("--shard {}: this shard of suite '{}' has no jobs", a->shard, suite.name));
-    const auto results = BuildResults(suite, jobs, ro.shard_index, ro.shard_count);
+    // Each job is reduced to its metrics, series and timings as it finishes:
+    // memory holds the jobs in flight, not the suite's samples.
+    std::mutex mu;
+    std::vector<std::pair<std::size_t, nlohmann::ordered_json>> reduced;
+    const std::size_t count = RunSuite(suite, ro, [&](std::size_t i, JobResult&& job) {
+      nlohmann::ordered_json j = JobJson(job);
+      job = JobResult{};
+      std::lock_guard<std::mutex> lock(mu);
+      reduced.emplace_back(i, std::move(j));
+    });
+    if (count == 0) throw InputError(fmt::format("--shard {}: this shard of suite '{}' has no jobs", a->shard, suite.name));
+    std::sort(reduced.begin(), reduced.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    nlohmann::ordered_json jobs = nlohmann::ordered_json::array();
+    for (auto& [i, j] : reduced) jobs.push_back(std::move(j));
+    reduced.clear();
+    const auto results = BuildResults(suite, std::move(jobs), ro.shard_index, ro.shard_count);
     WriteRunFolder(results, folder);
     std::cout << LeaderboardMarkdown(results);
-    std::cerr << fmt::format("wrote {}/results.json, leaderboard.md, leaderboard.csv and plots/ ({} jobs)\n", out, jobs.size());
+    std::cerr << fmt::format("wrote {}/results.json, leaderboard.md, leaderboard.csv and plots/ ({} jobs)\n", out, count);
     return 0;
   };
 }
@@ -103,16 +125,17 @@ Action AddGate(CLI::App& app) {
   struct Args {
     std::string baseline, current;
     bool update = false;
-    double latency_ratio = GateTolerances{}.latency_ratio;
+    double per_sample_ratio = GateTolerances{}.per_sample_ratio, solve_ratio = GateTolerances{}.solve_ratio;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--baseline", a->baseline, "Baseline results.json")->required();
   app.add_option("--current", a->current, "Current results.json")->required();
   app.add_flag("--update-baseline", a->update, "Write the current results as the new baseline (deliberately) and exit 0");
-  app.add_option("--latency-ratio", a->latency_ratio,
-                 "Allowed factor on a job's median latency relative to the reference workload before it is a regression")
+  app.add_option("--per-sample-ratio", a->per_sample_ratio,
+                 "Slowdown of an estimator's per-sample cost (relative to the reference workload) that is a regression when significant")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--solve-ratio", a->solve_ratio, "The same for the pooled solve p99")->capture_default_str()->check(CLI::PositiveNumber);
   return [a] {
     const auto current = ReadJson(a->current);
     ValidateResults(current, a->current);  // fail closed: empty, partial or foreign results are not compared
@@ -124,7 +147,8 @@ Action AddGate(CLI::App& app) {
     const auto baseline = ReadJson(a->baseline);
     ValidateResults(baseline, a->baseline);
     GateTolerances tol;
-    tol.latency_ratio = a->latency_ratio;
+    tol.per_sample_ratio = a->per_sample_ratio;
+    tol.solve_ratio = a->solve_ratio;
     const GateResult g = Gate(baseline, current, tol);
     if (g.exit_code == 2) {
       std::cerr << "mubench: error: gate: " << g.table;

@@ -204,7 +204,7 @@ mkdir -p "$TMP/suitedir/logs" && cp "$TMP/s.csv" "$TMP/suitedir/logs/s.csv" && c
 printf 'name: t\nforces: [truth]\nestimators:\n  - {name: rls}\ndatasets:\n  - {label: log, file: logs/s}\n' >"$TMP/suitedir/rel.yaml"
 expect 0 "" -- "$MUBENCH" run --suite "$TMP/suitedir/rel.yaml" --out "$TMP/rel-out"   # file: relative to the suite file
 # The gate and merge fail closed.
-echo '{"schema": "mubench.results/2.0", "score_version": "2.0", "suite": "tiny", "reference_workload_ns": 1, "jobs": []}' >"$TMP/empty.json"
+echo '{"schema": "mubench.results/3.0", "score_version": "2.0", "suite": "tiny", "reference_workload_ns": 1, "jobs": []}' >"$TMP/empty.json"
 expect 2 "no jobs" -- "$MUBENCH" gate --baseline "$TMP/res/results.json" --current "$TMP/empty.json"
 expect 2 "no jobs" -- "$MUBENCH" gate --baseline "$TMP/empty.json" --current "$TMP/res/results.json"
 echo '[1, 2]' >"$TMP/list.json"
@@ -220,8 +220,8 @@ sed 's/"score_version": "2\.[0-9]*"/"score_version": "1.0"/' "$TMP/res/results.j
 expect 2 "key 'score_version': expected" -- "$MUBENCH" gate --baseline "$TMP/v1.json" --current "$TMP/res/results.json"
 sed 's/"score_version": "2\.[0-9]*"/"score_version": "2.7"/' "$TMP/res/results.json" >"$TMP/v27.json"
 expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/v27.json" --current "$TMP/res/results.json"
-sed 's#"schema": "mubench.results/2\.[0-9]*"#"schema": "mubench.results/1"#' "$TMP/res/results.json" >"$TMP/s1.json"
-expect 2 "major 2" -- "$MUBENCH" gate --baseline "$TMP/s1.json" --current "$TMP/res/results.json"
+sed 's#"schema": "mubench.results/3\.[0-9]*"#"schema": "mubench.results/2.0"#' "$TMP/res/results.json" >"$TMP/s1.json"
+expect 2 "major 3" -- "$MUBENCH" gate --baseline "$TMP/s1.json" --current "$TMP/res/results.json"
 expect 0 '"peak_utilisation"' -- "$MUBENCH" inspect --dataset "$TMP/a" --json
 expect 0 "unknown" -- "$MUBENCH" inspect --dataset "$DATA/valid/quirks"
 expect 0 "" -- "$MUBENCH" simulate --scenario circle --road 0.4 --continuous --set duration_s=3 --noise none --tire dugoff --out "$TMP/c"
@@ -270,8 +270,9 @@ expect 0 "" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 0/2 --out "$TMP/
 expect 0 "" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 1/2 --out "$TMP/s1"
 expect 0 "| rank | estimator" -- "$MUBENCH" merge "$TMP/s0" "$TMP/s1" --out "$TMP/merged"
 # Separately timed runs (sanitizers, a busy machine): accuracy is compared, timing only loosely
-# (timing regressions are tested in test_harness.cc with controlled inputs).
-expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/merged/results.json" --latency-ratio 1000
+# (timing regressions are tested in test_timing_gate.cc with controlled inputs).
+expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/merged/results.json" --per-sample-ratio 1000 --solve-ratio 1000
+expect 2 "--repetitions" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --repetitions 0 --out "$TMP/x"
 expect 2 "merge the shards first" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/s0/results.json"
 expect 2 "cannot open file" -- "$MUBENCH" gate --baseline "$TMP/none.json" --current "$TMP/run/results.json"
 printf 'name: bad\ndatasets: [{scenario: chicane}]\nestimators: [{name: magic}]\n' >"$TMP/bad.yaml"

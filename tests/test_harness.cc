@@ -38,11 +38,11 @@ Suite Tiny() {
 J Accuracy(J r) {
   r.erase("provenance");
   r.erase("reference_workload_ns");
-  for (auto& j : r["jobs"]) {
-    j.erase("latency_median_ns");
-    j.erase("latency_p99_ns");
-    j.erase("latency_max_ns");
-  }
+  r.erase("timing");
+  for (auto& j : r["jobs"])
+    for (const char* k : {"per_sample_ns", "observer_ns_per_sample", "end_to_end_ns_per_sample", "solve_p50_ns", "solve_p99_ns", "solve_max_ns",
+                          "fit_p50_ns", "fit_p99_ns", "fit_max_ns", "timing"})
+      j.erase(k);
   return r;
 }
 
@@ -117,17 +117,6 @@ TEST(Harness, GateFailsOnAnAccuracyRegression) {
   J less_honest = TinyResults();
   less_honest["jobs"][0]["overconfident"] = less_honest["jobs"][0]["overconfident"].get<double>() + 0.2;
   EXPECT_EQ(Gate(TinyResults(), less_honest).exit_code, 1);
-}
-
-TEST(Harness, GateFailsOnALargeSlowdownButNotOnASlowerMachine) {
-  J slow = TinyResults();
-  slow["jobs"][1]["latency_median_ns"] = slow["jobs"][1]["latency_median_ns"].get<double>() * 10 + 100;
-  EXPECT_EQ(Gate(TinyResults(), slow).exit_code, 1);
-  // Everything 5x slower, the reference workload too: a slower machine, not a regression.
-  J machine = TinyResults();
-  machine["reference_workload_ns"] = machine["reference_workload_ns"].get<double>() * 5;
-  for (auto& j : machine["jobs"]) j["latency_median_ns"] = j["latency_median_ns"].get<double>() * 5;
-  EXPECT_EQ(Gate(TinyResults(), machine).exit_code, 0);
 }
 
 TEST(Harness, GateFailsClosedOnMissingEntries) {

@@ -5,7 +5,9 @@
 
 #include <fmt/format.h>
 
+#include "benchmarks/harness/mann_whitney.h"
 #include "benchmarks/harness/report.h"
+#include "core/quantile.h"
 
 namespace mubench {
 
@@ -47,7 +49,7 @@ GateResult Gate(const J& base, const J& cur, const GateTolerances& tol) {
   auto row = [&](const std::string& key, const char* metric, const J& vb, const J& vc, bool worse) {
     const std::string sb = vb.is_null() ? "-" : fmt::format("{:.4g}", vb.get<double>());
     const std::string sc = vc.is_null() ? "-" : fmt::format("{:.4g}", vc.get<double>());
-    if (!worse && (sb == sc || std::string(metric) == "latency / reference")) return;  // timings vary; show only regressions
+    if (!worse && sb == sc) return;
     ++changes;
     regressions += worse;
     rows += fmt::format("| {} | {} | {} | {} | {} |\n", key, metric, sb, sc, worse ? "REGRESSION" : "ok");
@@ -63,12 +65,50 @@ GateResult Gate(const J& base, const J& cur, const GateTolerances& tol) {
     row(k, "correct_abstention", x["correct_abstention"], y["correct_abstention"],
         num(y["correct_abstention"], 1) < num(x["correct_abstention"], 1) - tol.correct_abstention);
     row(k, "score", x["score"], y["score"], num(y["score"], 0) < num(x["score"], 0) - tol.score);
-    const double lb = num(x["latency_median_ns"], 0) / ref_b, lc = num(y["latency_median_ns"], 0) / ref_c;
-    row(k, "latency / reference", J(lb), J(lc), lc > tol.latency_ratio * lb && lc - lb > 1e-6);
   }
+  // Timing, per estimator and force source: repetitions as ratios to the reference workload.
+  std::map<std::string, const J*> tb, tc;
+  for (const auto& t : base["timing"]) tb[t.value("estimator", "?") + " | " + t.value("force", "?")] = &t;
+  for (const auto& t : cur["timing"]) tc[t.value("estimator", "?") + " | " + t.value("force", "?")] = &t;
+  std::string timing_rows;
+  int timing_compared = 0, timing_skipped = 0, timing_regressions = 0;
+  for (const auto& [k, x] : tb) {
+    if (!tc.count(k)) continue;  // the jobs matched, so the pools do too; a pool without timings is not compared
+    const J& y = *tc[k];
+    auto ratios = [](const J& t, const char* metric, double ref) {
+      std::vector<double> v;
+      for (const auto& e : t["by_repetition"][metric]) v.push_back(e.get<double>() / ref);
+      return v;
+    };
+    for (const auto& [metric, threshold] : {std::pair<const char*, double>{"per_sample_ns", tol.per_sample_ratio}, {"solve_p99_ns", tol.solve_ratio}}) {
+      const auto rb = ratios(*x, metric, ref_b), rc = ratios(y, metric, ref_c);
+      if (rb.empty() && rc.empty()) continue;  // no solves on either side
+      if (static_cast<int>(rb.size()) < tol.min_repetitions || static_cast<int>(rc.size()) < tol.min_repetitions) {
+        ++timing_skipped;
+        timing_rows += fmt::format("| {} | {} / reference | {} repetitions | {} repetitions | not compared (fewer than {}) |\n", k, metric,
+                                   rb.size(), rc.size(), tol.min_repetitions);
+        continue;
+      }
+      ++timing_compared;
+      const double mb = Quantile(rb, 0.5), mc = Quantile(rc, 0.5);
+      const double effect = mb > 0 ? mc / mb : (mc > 0 ? INFINITY : 1.0);
+      const double p = MannWhitneyGreaterP(rb, rc);
+      const bool worse = effect > threshold && p < tol.timing_alpha;
+      if (!worse) continue;  // timings vary: only regressions are shown
+      ++timing_regressions;
+      timing_rows += fmt::format("| {} | {} / reference | {:.4g} | {:.4g} | REGRESSION (x{:.2f} > x{:.2f}, p = {:.3g}) |\n", k, metric, mb, mc,
+                                 effect, threshold, p);
+    }
+  }
+  regressions += timing_regressions;
   g.table = fmt::format("| job (estimator, forces, dataset, wheel) | metric | baseline | current | verdict |\n|---|---|---|---|---|\n{}", rows);
   g.table += fmt::format("\n{} jobs compared, {} values changed, {} regressions (reference workload: baseline {:.0f} ns, current {:.0f} ns)\n",
-                         b.size(), changes, regressions, ref_b, ref_c);
+                         b.size(), changes, regressions - timing_regressions, ref_b, ref_c);
+  if (!timing_rows.empty())
+    g.table += fmt::format("\n| pool (estimator, forces) | timing | baseline (median) | current (median) | verdict |\n|---|---|---|---|---|\n{}", timing_rows);
+  g.table += fmt::format("\ntiming: {} comparisons, {} regressions, {} not compared (slowdown counts above x{} per sample or x{} solve p99 "
+                         "with one-sided Mann-Whitney p < {})\n",
+                         timing_compared, timing_regressions, timing_skipped, tol.per_sample_ratio, tol.solve_ratio, tol.timing_alpha);
   g.exit_code = regressions ? 1 : 0;
   return g;
 }

@@ -1,9 +1,14 @@
 #pragma once
 // The regression gate: a run against a committed baseline. Accuracy and
-// honesty metrics may not worsen beyond their tolerance; latency is compared
-// as a ratio to the reference workload timed in the same run (so a slower
-// machine does not fail it), with a generous tolerance. Missing or extra jobs
-// or another suite are a mismatch, never a pass.
+// honesty metrics may not worsen beyond their tolerance, per job. Timing is
+// compared per estimator and force source (benchmarks/harness/timing.h): the
+// per-sample cost and the pooled solve p99 of each repetition, as ratios to
+// the reference workload timed in the same run (so a slower machine does not
+// fail it); a slowdown is a regression only when it is both larger than its
+// effect threshold (median over median) and significant (one-sided
+// Mann-Whitney U, p < timing_alpha), so noise does not flake and a real
+// slowdown does not pass. Missing or extra jobs or another suite are a
+// mismatch, never a pass.
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -21,7 +26,10 @@ struct GateTolerances {
   double availability = 0.05;        ///< absolute decrease allowed
   double correct_abstention = 0.05;  ///< absolute decrease allowed
   double score = 2.0;                ///< decrease allowed (points)
-  double latency_ratio = 3.0;        ///< allowed factor on (median latency / reference workload)
+  double per_sample_ratio = 1.5;     ///< slowdown factor of the per-sample cost that counts (median / median)
+  double solve_ratio = 2.0;          ///< slowdown factor of the pooled solve p99 that counts
+  double timing_alpha = 0.01;        ///< significance level of the Mann-Whitney U test
+  int min_repetitions = 5;           ///< fewer repetitions on either side: timing not compared (said so)
 };
 
 GateResult Gate(const nlohmann::ordered_json& baseline, const nlohmann::ordered_json& current, const GateTolerances& tol = {});

@@ -1,7 +1,5 @@
 #include "benchmarks/harness/metrics.h"
 
-#include "core/quantile.h"
-
 #include <algorithm>
 #include <cmath>
 
@@ -246,9 +244,6 @@ JobMetrics Score(const JobResult& r) {
     m.coverage_low = lo;
     m.coverage_high = hi;
   }
-  m.latency_median_ns = Quantile(r.latency_ns, 0.5);
-  m.latency_p99_ns = Quantile(r.latency_ns, 0.99);
-  m.latency_max_ns = r.latency_ns.empty() ? 0 : *std::max_element(r.latency_ns.begin(), r.latency_ns.end());
   return m;
 }
 
@@ -286,9 +281,6 @@ nlohmann::ordered_json ToJson(const JobMetrics& m) {
   j["conformance"] = {{"low_answers", m.conformance.low_answers}, {"low_wrong", m.conformance.low_wrong},
                       {"low_uncovered", m.conformance.low_uncovered}, {"near_answers", m.conformance.near_answers},
                       {"near_mae", OptJ(m.conformance.near_mae)}};
-  j["latency_median_ns"] = m.latency_median_ns;
-  j["latency_p99_ns"] = m.latency_p99_ns;
-  j["latency_max_ns"] = m.latency_max_ns;
   J segs = J::array();
   for (const auto& s : m.segments) {
     J o;

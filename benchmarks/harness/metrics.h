@@ -90,7 +90,6 @@ struct JobMetrics {
   std::optional<double> coverage, coverage_low, coverage_high, interval_width;  ///< coverage with its 95 % Wilson interval
   std::size_t windows = 0;
   Conformance conformance;
-  double latency_median_ns = 0, latency_p99_ns = 0, latency_max_ns = 0;
   double score = 0;  ///< composite, 0-100
 };
 

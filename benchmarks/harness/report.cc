@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "benchmarks/harness/timing.h"
 #include "core/error.h"
 #include "core/text_escape.h"
 #include "estimators/dugoff_window.h"
@@ -183,7 +184,20 @@ double ReferenceWorkloadNs() {
   return times[2];
 }
 
+J JobJson(const JobResult& job) {
+  J j = ToJson(Score(job));
+  AddJobTiming(job.timing, j);
+  j["series"] = Series(job);
+  return j;
+}
+
 J BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard_index, int shard_count) {
+  J arr = J::array();
+  for (const auto& job : jobs) arr.push_back(JobJson(job));
+  return BuildResults(suite, std::move(arr), shard_index, shard_count);
+}
+
+J BuildResults(const Suite& suite, J jobs, int shard_index, int shard_count) {
   J r;
   r["schema"] = kResultsSchema;
   r["score_version"] = kScoreVersion;
@@ -213,13 +227,8 @@ J BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard
     datasets.push_back(o);
   }
   r["datasets"] = datasets;
-  J arr = J::array();
-  for (const auto& job : jobs) {
-    J j = ToJson(Score(job));
-    j["series"] = Series(job);
-    arr.push_back(j);
-  }
-  r["jobs"] = arr;
+  r["timing"] = PooledTiming(jobs);
+  r["jobs"] = std::move(jobs);
   return r;
 }
 
@@ -239,6 +248,22 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
   if (!r.contains("jobs") || !r["jobs"].is_array()) fail("key 'jobs': expected a list of jobs");
   if (r["jobs"].empty()) fail("key 'jobs': no jobs (an empty run proves nothing)");
   if (!r.contains("provenance") || !r["provenance"].is_object()) fail("key 'provenance': expected an object");
+  if (!r.contains("timing") || !r["timing"].is_array()) fail("key 'timing': expected the pooled timings (a list)");
+  for (std::size_t i = 0; i < r["timing"].size(); ++i) {
+    const J& t = r["timing"][i];
+    if (!t.is_object()) fail(fmt::format("timing[{}]: expected an object", i));
+    for (const char* k : {"estimator", "force"})
+      if (!t.contains(k) || !t[k].is_string()) fail(fmt::format("timing[{}].{}: expected a string", i, k));
+    for (const char* k : {"per_sample_ns", "end_to_end_ns_per_sample", "solves", "repetitions"})
+      if (!t.contains(k) || !t[k].is_number()) fail(fmt::format("timing[{}].{}: expected a number", i, k));
+    if (!t.contains("by_repetition") || !t["by_repetition"].is_object()) fail(fmt::format("timing[{}].by_repetition: expected an object", i));
+    for (const char* k : {"per_sample_ns", "solve_p99_ns"}) {
+      const J& a = t["by_repetition"].contains(k) ? t["by_repetition"][k] : J();
+      if (!a.is_array()) fail(fmt::format("timing[{}].by_repetition.{}: expected a list of numbers", i, k));
+      for (const auto& x : a)
+        if (!x.is_number() || !(x.get<double>() >= 0)) fail(fmt::format("timing[{}].by_repetition.{}: expected non-negative numbers", i, k));
+    }
+  }
   for (const char* k : {"suite_hash", "git_commit"})
     if (r["provenance"].contains(k) && !r["provenance"][k].is_string()) fail(fmt::format("provenance.{}: expected a string", k));
   if (r["provenance"].contains("shard") && !r["provenance"]["shard"].is_string()) fail("provenance.shard: expected a string");
@@ -249,12 +274,12 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
     if (!j.is_object()) fail(fmt::format("jobs[{}]: expected an object", i));
     for (const char* k : {"dataset", "force", "estimator", "wheel"})
       if (!j.contains(k) || !j[k].is_string()) fail(fmt::format("jobs[{}].{}: expected a string", i, k));
-    for (const char* k : {"availability", "overconfident", "failed", "latency_median_ns", "windows"})
+    for (const char* k : {"availability", "overconfident", "failed", "per_sample_ns", "end_to_end_ns_per_sample", "windows"})
       if (!j.contains(k) || !j[k].is_number()) fail(fmt::format("jobs[{}].{}: expected a number", i, k));
     if (!j.contains("score") || !number_or_null(j["score"])) fail(fmt::format("jobs[{}].score: expected a number or null (nothing scored)", i));
     if (j.contains("conformance") && !j["conformance"].is_object()) fail(fmt::format("jobs[{}].conformance: expected an object", i));
     for (const char* k : {"mae", "rmse", "accuracy", "missed", "honesty", "correct_abstention", "classification", "coverage",
-                          "interval_width", "convergence_time_s", "force_error_n", "latency_p99_ns", "latency_max_ns"})
+                          "interval_width", "convergence_time_s", "force_error_n", "solve_p99_ns", "solve_max_ns"})
       if (!j.contains(k) || !number_or_null(j[k])) fail(fmt::format("jobs[{}].{}: expected a number or null", i, k));
     if (!j.contains("segments") || !j["segments"].is_array()) fail(fmt::format("jobs[{}].segments: expected a list", i));
     for (std::size_t k = 0; k < j["segments"].size(); ++k) {
@@ -313,6 +338,7 @@ J MergeResults(const std::vector<J>& shards) {
       jobs.push_back(j);
     }
   }
+  out["timing"] = PooledTiming(jobs);
   out["jobs"] = jobs;
   out["reference_workload_ns"] = ref;
   out["provenance"]["shard"] = "merged";
@@ -386,7 +412,7 @@ std::string LeaderboardMarkdown(const J& results) {
   };
   struct Row {
     std::string est, force;
-    Mean score, mae, acc, missed, failed, honesty, over, coverage, width, cls, lat;
+    Mean score, mae, acc, missed, failed, honesty, over, coverage, width, cls;
     std::size_t windows = 0, covered = 0;
   };
   std::map<std::pair<std::string, std::string>, Row> rows;
@@ -403,7 +429,6 @@ std::string LeaderboardMarkdown(const J& results) {
     r.over.Add(j["overconfident"]);
     r.width.Add(j.value("interval_width", J()));
     r.cls.Add(j["classification"]);
-    r.lat.Add(j["latency_median_ns"]);
     if (j.contains("windows") && j["windows"].is_number_unsigned() && j.contains("coverage") && j["coverage"].is_number()) {
       const auto w = j["windows"].get<std::size_t>();
       r.windows += w;
@@ -418,14 +443,48 @@ std::string LeaderboardMarkdown(const J& results) {
   });
   std::string md = fmt::format("# Leaderboard: suite `{}`\n\n{}\n\nScore version {} (docs/metrics.md).\n\n", MdCell(results["suite"].get<std::string>()),
                                MdCell(results["suite_description"].get<std::string>()), MdCell(results.value("score_version", "?")));
-  md += "| rank | estimator | forces | score | MAE | accuracy | missed | failed | honesty | overconfident | 90 % coverage (windows) | interval width | road class | median latency (ns) |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  // Timing pooled per estimator and force source (benchmarks/harness/timing.h).
+  std::map<std::pair<std::string, std::string>, const J*> timing;
+  if (results.contains("timing") && results["timing"].is_array())
+    for (const auto& t : results["timing"])
+      if (t.is_object() && t.contains("estimator") && t["estimator"].is_string() && t.contains("force") && t["force"].is_string())
+        timing[{t["estimator"].get<std::string>(), t["force"].get<std::string>()}] = &t;
+  auto tcell = [&](const Row& r, const char* key, double scale, const char* spec) -> std::string {
+    const auto it = timing.find({r.est, r.force});
+    if (it == timing.end() || !it->second->contains(key) || !(*it->second)[key].is_number()) return "-";
+    return fmt::format(fmt::runtime(spec), (*it->second)[key].get<double>() / scale);
+  };
+  md += "Per sample: the whole job's compute (every update, solves included, and for two-stage jobs the observer) divided by its samples. "
+        "Solve p99: the 99th percentile of the updates that solved (a window's fit, excitation test and bound, or an online estimator's "
+        "assessment: what a user waits for when an estimate is due), pooled over the suite's jobs; n solves per repetition. Timing: "
+        "this machine, this run; details in the timing table below.\n\n";
+  md += "| rank | estimator | forces | score | MAE | accuracy | missed | failed | honesty | overconfident | 90 % coverage (windows) | interval width | road class | per sample (ns) | solve p99 (us, n) |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   int rank = 0;
   for (const auto& r : v) {
     const std::string cov = r.windows ? fmt::format("{:.2f} ({})", static_cast<double>(r.covered) / static_cast<double>(r.windows), r.windows) : "-";
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ++rank, MdCell(r.est), MdCell(r.force), r.score.Str("{:.1f}"),
+    const std::string solve = tcell(r, "solve_p99_ns", 1000.0, "{:.1f}");
+    const std::string solves = tcell(r, "solves", 1.0, "{:.0f}");
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ++rank, MdCell(r.est), MdCell(r.force), r.score.Str("{:.1f}"),
                       r.mae.Str("{:.3f}"), r.acc.Str(), r.missed.Str(), r.failed.Str(), r.honesty.Str(), r.over.Str("{:.3f}"), cov,
-                      r.width.Str("{:.3f}"), r.cls.Str(), r.lat.Str("{:.0f}"));
+                      r.width.Str("{:.3f}"), r.cls.Str(), tcell(r, "end_to_end_ns_per_sample", 1.0, "{:.0f}"),
+                      solve == "-" ? "-" : fmt::format("{} ({})", solve, solves));
+  }
+  if (!timing.empty()) {
+    md += "\n## Timing (pooled per estimator and force source; medians over the repetitions)\n\n";
+    md += "Estimator: the estimator's own updates per sample; observer: the force source's share per sample (0 where the estimator "
+          "runs its own filters); solve and fit (the solver alone) percentiles in microseconds over n solves per repetition.\n\n";
+    md += "| estimator | forces | estimator (ns/sample) | observer (ns/sample) | end to end (ns/sample) | solve p50 | solve p99 | solve max | fit p50 | fit p99 | fit max | n | repetitions |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& r : v) {
+      if (!timing.count({r.est, r.force})) continue;
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", MdCell(r.est), MdCell(r.force),
+                        tcell(r, "per_sample_ns", 1.0, "{:.0f}"), tcell(r, "observer_ns_per_sample", 1.0, "{:.0f}"),
+                        tcell(r, "end_to_end_ns_per_sample", 1.0, "{:.0f}"), tcell(r, "solve_p50_ns", 1000.0, "{:.1f}"),
+                        tcell(r, "solve_p99_ns", 1000.0, "{:.1f}"), tcell(r, "solve_max_ns", 1000.0, "{:.1f}"),
+                        tcell(r, "fit_p50_ns", 1000.0, "{:.1f}"), tcell(r, "fit_p99_ns", 1000.0, "{:.1f}"),
+                        tcell(r, "fit_max_ns", 1000.0, "{:.1f}"), tcell(r, "solves", 1.0, "{:.0f}"), tcell(r, "repetitions", 1.0, "{:.0f}"));
+    }
   }
   // Per road state: mean estimate over the segment's second half and its error.
   md += "\n## Per road state (mean estimate over each segment's second half, and the mean |error| over its converged samples; `-`: no estimate, the data gave only a bound)\n\n";
@@ -501,15 +560,15 @@ std::string LeaderboardMarkdown(const J& results) {
 void WriteRunFolder(const J& results, OutputFolder& out) {
   out.Write("results.json", results.dump(1) + "\n");
   out.Write("leaderboard.md", LeaderboardMarkdown(results));
-  std::string csv = "dataset,force,estimator,wheel,score,mae,rmse,convergence_time_s,availability,correct_abstention,overconfident,classification,force_error_n,latency_median_ns,latency_p99_ns,latency_max_ns,accuracy,missed,failed,honesty,coverage,windows,interval_width\n";
+  std::string csv = "dataset,force,estimator,wheel,score,mae,rmse,convergence_time_s,availability,correct_abstention,overconfident,classification,force_error_n,per_sample_ns,end_to_end_ns_per_sample,solve_p99_ns,accuracy,missed,failed,honesty,coverage,windows,interval_width\n";
   auto c = [](const J& v) { return v.is_null() ? std::string() : fmt::format("{}", v.get<double>()); };
   for (const auto& j : results["jobs"])
     csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", CsvField(j["dataset"].get<std::string>()),
                        CsvField(j["force"].get<std::string>()), CsvField(j["estimator"].get<std::string>()),
                        CsvField(j["wheel"].get<std::string>()), c(j["score"]), c(j["mae"]), c(j["rmse"]),
                        c(j["convergence_time_s"]), c(j["availability"]), c(j["correct_abstention"]), c(j["overconfident"]),
-                       c(j["classification"]), c(j["force_error_n"]), c(j["latency_median_ns"]), c(j["latency_p99_ns"]),
-                       c(j["latency_max_ns"]), c(j.value("accuracy", J())), c(j.value("missed", J())), c(j.value("failed", J())),
+                       c(j["classification"]), c(j["force_error_n"]), c(j["per_sample_ns"]), c(j["end_to_end_ns_per_sample"]),
+                       c(j["solve_p99_ns"]), c(j.value("accuracy", J())), c(j.value("missed", J())), c(j.value("failed", J())),
                        c(j.value("honesty", J())), c(j.value("coverage", J())), c(j.value("windows", J())), c(j.value("interval_width", J())));
   out.Write("leaderboard.csv", csv);
   std::set<std::tuple<std::string, std::string, std::string>> plots;

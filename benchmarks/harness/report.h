@@ -18,11 +18,17 @@ namespace mubench {
 
 /// Schema of results.json (MAJOR.MINOR): the major changes when a reader of
 /// the old one would misread the new one; files of other majors are refused.
-inline constexpr const char* kResultsSchema = "mubench.results/2.0";
+inline constexpr const char* kResultsSchema = "mubench.results/3.0";
 /// The major part of a "NAME/MAJOR.MINOR" or "MAJOR.MINOR" version ("" if none).
 std::string VersionMajor(const std::string& version);
 
-/// results.json content for a run (or one shard of it).
+/// One job reduced to what results.json keeps of it: its metrics, a
+/// downsampled series and its timings (the samples can then be dropped).
+nlohmann::ordered_json JobJson(const JobResult& job);
+/// results.json content for a run (or one shard of it) from its reduced jobs,
+/// in the shard's job order.
+nlohmann::ordered_json BuildResults(const Suite& suite, nlohmann::ordered_json jobs, int shard_index, int shard_count);
+/// The same from whole jobs.
 nlohmann::ordered_json BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard_index, int shard_count);
 /// Checks that `r` is a complete results file a gate or a merge can trust:
 /// the schema, a suite, a positive reference workload, at least one job, each

@@ -1,15 +1,17 @@
 #include "benchmarks/harness/runner.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <mutex>
-#include <thread>
+#include <memory>
 
 #include <fmt/format.h>
 
+#include "benchmarks/harness/job_pool.h"
 #include "core/dataset_io.h"
 #include "core/error.h"
 #include "core/force_source.h"
@@ -96,13 +98,78 @@ namespace {
 struct Prepared {
   Dataset ds;
   std::map<std::string, std::vector<TireStates>> forces;
+  std::map<std::string, double> observer_ns;  ///< per force source, over the whole dataset
   std::vector<SensorSample> sensors;
 };
 
+// A dataset with its observers' outputs, built by the first job that needs it
+// (the others wait for it) and freed when its last job is done.
+struct DatasetSlot {
+  std::mutex mu;
+  std::shared_ptr<const Prepared> data;
+  std::size_t remaining = 0;  ///< jobs of this shard still to finish with it
+};
+
+std::shared_ptr<const Prepared> Acquire(DatasetSlot& slot, const SuiteDataset& d, const std::vector<std::string>& forces) {
+  std::lock_guard<std::mutex> lock(slot.mu);
+  if (!slot.data) {
+    auto p = std::make_shared<Prepared>();
+    p->ds = Build(d);
+    p->sensors = SensorSamples(p->ds);
+    for (const auto& f : forces) {
+      auto obs = CreateObserver(f);
+      const auto t0 = std::chrono::steady_clock::now();
+      p->forces[f] = RunObserver(*obs, p->ds);
+      p->observer_ns[f] = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    }
+    slot.data = std::move(p);
+  }
+  return slot.data;
+}
+
+void Release(DatasetSlot& slot) {
+  std::lock_guard<std::mutex> lock(slot.mu);
+  if (--slot.remaining == 0) slot.data.reset();
+}
+
+// Updates are timed in blocks of this many (two clock reads per block, not per
+// update), their estimates kept in a buffer that stays in cache.
+constexpr std::size_t kBlock = 256;
+
+// Runs one estimator over a job's inputs `repetitions` times; `record` sees
+// every estimate of the first run, in order.
+template <class Estimator, class Input, class Pick>
+void TimeRuns(const std::function<std::unique_ptr<Estimator>()>& make, const std::vector<Input>& inputs, Pick pick, int repetitions,
+              JobTiming& timing, const std::function<void(std::size_t, const MuEstimate&)>& record) {
+  using Clock = std::chrono::steady_clock;
+  using Out = decltype(std::declval<Estimator&>().Update(inputs.front()));
+  std::vector<Out> buffer(kBlock);
+  for (int rep = 0; rep < repetitions; ++rep) {
+    auto est = make();
+    TimingRun run;
+    for (std::size_t i0 = 0; i0 < inputs.size(); i0 += kBlock) {
+      const std::size_t m = std::min(kBlock, inputs.size() - i0);
+      const auto t0 = Clock::now();
+      for (std::size_t k = 0; k < m; ++k) buffer[k] = est->Update(inputs[i0 + k]);
+      run.compute_ns += std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
+      for (std::size_t k = 0; k < m; ++k) {
+        const MuEstimate& e = pick(buffer[k]);
+        if (e.solved) {
+          run.solve_ns.push_back(e.solve_ns);
+          if (e.fit_ns > 0) run.fit_ns.push_back(e.fit_ns);
+        }
+        if (rep == 0) record(i0 + k, e);
+      }
+    }
+    timing.runs.push_back(std::move(run));
+  }
+}
+
 }  // namespace
 
-std::vector<JobResult> RunSuite(const Suite& suite, const RunOptions& ro) {
+std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::function<void(std::size_t, JobResult&&)>& sink) {
   if (ro.jobs < 1) throw InputError("--jobs: expected at least 1");
+  if (ro.repetitions < 1) throw InputError("--repetitions: expected at least 1");
   if (ro.shard_count < 1 || ro.shard_index < 0 || ro.shard_index >= ro.shard_count)
     throw InputError(fmt::format("--shard: expected I/N with 0 <= I < N, found {}/{}", ro.shard_index, ro.shard_count));
   struct Job {
@@ -127,93 +194,64 @@ std::vector<JobResult> RunSuite(const Suite& suite, const RunOptions& ro) {
   for (std::size_t j = 0; j < all.size(); ++j)
     if (static_cast<int>(j % ro.shard_count) == ro.shard_index) jobs.push_back(all[j]);
 
-  // Datasets and observer outputs, once each (in parallel over datasets).
-  std::vector<Prepared> prep(suite.datasets.size());
-  {
-    std::vector<char> needed(suite.datasets.size(), 0);
-    for (const auto& j : jobs) needed[j.d] = 1;
-    std::atomic<std::size_t> next{0};
-    std::mutex err_mu;
-    std::string error;
-    auto work = [&] {
-      for (std::size_t d; (d = next++) < prep.size();) {
-        if (!needed[d]) continue;
-        try {
-          prep[d].ds = Build(suite.datasets[d]);
-          prep[d].sensors = SensorSamples(prep[d].ds);
-          for (const auto& f : suite.forces) {
-            auto obs = CreateObserver(f);
-            prep[d].forces[f] = RunObserver(*obs, prep[d].ds);
-          }
-        } catch (const std::exception& e) {
-          std::lock_guard<std::mutex> lock(err_mu);
-          error = e.what();
-        }
-      }
-    };
-    std::vector<std::thread> threads;
-    for (int t = 0; t < ro.jobs; ++t) threads.emplace_back(work);
-    for (auto& t : threads) t.join();
-    if (!error.empty()) throw InputError(error);
-  }
-
-  std::vector<JobResult> results(jobs.size());
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex err_mu;
-  std::string error;
-  auto work = [&] {
-    for (std::size_t j; (j = next++) < jobs.size();) try {
-      const Job& job = jobs[j];
-      const Prepared& p = prep[job.d];
-      JobResult& r = results[j];
+  std::vector<DatasetSlot> slots(suite.datasets.size());
+  for (const auto& j : jobs) ++slots[j.d].remaining;
+  std::atomic<std::size_t> done{0};
+  ParallelFor(jobs.size(), ro.jobs, [&](std::size_t j) {
+    const Job& job = jobs[j];
+    DatasetSlot& slot = slots[job.d];
+    {
+      const auto p = Acquire(slot, suite.datasets[job.d], suite.forces);
+      JobResult r;
       r.dataset = suite.datasets[job.d].label;
       r.force = job.force;
       r.estimator = job.est->label;
       r.wheel = std::string(kWheelNames[job.wheel]);
-      r.segments = p.ds.meta.segments;
-      const auto truth = TrueMu(p.ds, job.wheel);
-      const auto util = TrueUtilisation(p.ds, job.wheel);
-      const auto near = TrueNearLimitShare(p.ds, job.wheel);
-      const std::size_t n = p.ds.rows();
-      r.samples.reserve(n);
-      r.latency_ns.reserve(n);
-      const auto& t = p.ds.Get("t");
-      auto record = [&](std::size_t i, const MuEstimate& e, double ns) {
-        r.samples.push_back({t[i], e.mu, e.mu_lower, e.mu_upper, e.status, truth[i], util[i], e.fresh, e.mean_force_error_n, near[i]});
-        r.latency_ns.push_back(ns);
+      r.segments = p->ds.meta.segments;
+      const auto truth = TrueMu(p->ds, job.wheel);
+      const auto util = TrueUtilisation(p->ds, job.wheel);
+      const auto near = TrueNearLimitShare(p->ds, job.wheel);
+      const std::size_t n = p->ds.rows();
+      r.samples.resize(n);
+      r.timing.samples = n;
+      const auto& t = p->ds.Get("t");
+      auto record = [&](std::size_t i, const MuEstimate& e) {
+        r.samples[i] = {t[i], e.mu, e.mu_lower, e.mu_upper, e.status, truth[i], util[i], e.fresh, e.mean_force_error_n, near[i]};
       };
-      using Clock = std::chrono::steady_clock;
       if (job.force == "sensors") {
-        auto est = CreateVehicleEstimator(job.est->name, job.est->options);
-        est->Reset(p.ds.meta.vehicle);
-        for (std::size_t i = 0; i < n; ++i) {
-          const auto t0 = Clock::now();
-          const auto all4 = est->Update(p.sensors[i]);
-          const auto t1 = Clock::now();
-          record(i, all4[job.wheel], std::chrono::duration<double, std::nano>(t1 - t0).count());
-        }
+        const int wheel = job.wheel;
+        const std::function<std::unique_ptr<FilterMuEstimator>()> make = [&] {
+          auto est = CreateVehicleEstimator(job.est->name, job.est->options);
+          est->Reset(p->ds.meta.vehicle);
+          return est;
+        };
+        TimeRuns(make, p->sensors, [wheel](const auto& all4) -> const MuEstimate& { return all4[wheel]; }, ro.repetitions, r.timing, record);
       } else {
-        auto est = CreateEstimator(job.est->name, job.est->options);
-        const auto samples = TireSamplesFromStates(p.ds, p.forces.at(job.force), job.wheel);
-        for (std::size_t i = 0; i < n; ++i) {
-          const auto t0 = Clock::now();
-          const MuEstimate e = est->Update(samples[i]);
-          const auto t1 = Clock::now();
-          record(i, e, std::chrono::duration<double, std::nano>(t1 - t0).count());
-        }
+        const auto samples = TireSamplesFromStates(p->ds, p->forces.at(job.force), job.wheel);
+        r.timing.observer_ns = p->observer_ns.at(job.force);
+        const std::function<std::unique_ptr<MuEstimator>()> make = [&] { return CreateEstimator(job.est->name, job.est->options); };
+        TimeRuns(make, samples, [](const MuEstimate& e) -> const MuEstimate& { return e; }, ro.repetitions, r.timing, record);
       }
-      const std::size_t k = ++done;
-      if (ro.progress) std::fprintf(stderr, "\r[%zu/%zu] %s", k, jobs.size(), k == jobs.size() ? "\n" : "");
-    } catch (const std::exception& e) {
-      std::lock_guard<std::mutex> lock(err_mu);
-      error = e.what();
+      sink(j, std::move(r));
     }
-  };
-  std::vector<std::thread> threads;
-  for (int th = 0; th < ro.jobs; ++th) threads.emplace_back(work);
-  for (auto& th : threads) th.join();
-  if (!error.empty()) throw InputError(error);
-  return results;
+    Release(slot);
+    const std::size_t k = ++done;
+    if (ro.progress) std::fprintf(stderr, "\r[%zu/%zu] %s", k, jobs.size(), k == jobs.size() ? "\n" : "");
+  });
+  return jobs.size();
+}
+
+std::vector<JobResult> RunSuite(const Suite& suite, const RunOptions& ro) {
+  std::vector<JobResult> out;
+  std::mutex mu;
+  std::vector<std::pair<std::size_t, JobResult>> got;
+  RunSuite(suite, ro, [&](std::size_t i, JobResult&& r) {
+    std::lock_guard<std::mutex> lock(mu);
+    got.emplace_back(i, std::move(r));
+  });
+  std::sort(got.begin(), got.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [i, r] : got) out.push_back(std::move(r));
+  return out;
 }
 
 }  // namespace mubench

@@ -1,14 +1,20 @@
 #pragma once
 // Runs a suite: every dataset x force source x estimator x wheel is a job;
 // jobs run on `jobs` threads and each job's result depends only on its inputs,
-// so a parallel run equals a serial one (latencies aside, which are timings).
+// so a parallel run equals a serial one (timings aside). Results stream: each
+// finished job goes to a sink (which reduces it to its metrics), and a
+// dataset with its observers' outputs is built when its first job starts and
+// freed after its last, so memory is bounded by the jobs in flight, not by the
+// suite's size.
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "benchmarks/harness/suite.h"
+#include "benchmarks/harness/timing.h"
 #include "core/dataset.h"
 #include "core/mu_estimator.h"
 
@@ -29,15 +35,21 @@ struct JobResult {
   std::string dataset, force, estimator, wheel;
   std::vector<Segment> segments;
   std::vector<SampleRecord> samples;
-  std::vector<double> latency_ns;  ///< per update
+  JobTiming timing;
 };
 
 struct RunOptions {
   int jobs = 1;
   int shard_index = 0, shard_count = 1;  ///< run every shard_count-th job from shard_index
   bool progress = false;                 ///< progress bar on stderr
+  int repetitions = 1;                   ///< times each job's estimator is timed (the first run gives the results)
 };
 
+/// Runs the suite's jobs (of this shard) and hands each finished one to
+/// `sink` with its index in the shard's job order; the sink runs on the worker
+/// threads, for different indices concurrently. Returns the number of jobs.
+std::size_t RunSuite(const Suite& suite, const RunOptions& options, const std::function<void(std::size_t, JobResult&&)>& sink);
+/// The same, every job kept with its samples (tests and small suites).
 std::vector<JobResult> RunSuite(const Suite& suite, const RunOptions& options);
 
 /// Peak true combined utilisation sqrt(Fx^2 + Fy^2) / (mu Fz) of a wheel over

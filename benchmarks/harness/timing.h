@@ -1,0 +1,40 @@
+#pragma once
+// What an estimate costs (docs/metrics.md, "Timing"): per job, the compute of
+// every update (per_sample_ns), the observer's share of two-stage jobs, and
+// each solve (a window's fit with its excitation test and bound, or an online
+// estimator's assessment: the updates a user waits on) with the fit alone
+// apart; pooled per estimator and force source across a suite's jobs, since
+// one job has only a few solves. Every job is timed `repetitions` times (the
+// first run's estimates are the results; the repetitions only time), so that
+// the gate can test a slowdown for significance (benchmarks/harness/gate.h).
+#include <cstddef>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace mubench {
+
+struct TimingRun {
+  double compute_ns = 0;  ///< every Update of the job
+  std::vector<double> solve_ns, fit_ns;  ///< per solve (fit_ns: solves that fit)
+};
+
+struct JobTiming {
+  std::size_t samples = 0;
+  /// The observer's time over the whole dataset for this job's force source
+  /// (ns); 0 for vehicle-level estimators, whose filters are in compute_ns.
+  double observer_ns = 0;
+  std::vector<TimingRun> runs;  ///< one per repetition
+};
+
+/// The raw timings of a job as stored in results.json (`timing`), and the
+/// job's summary fields (per_sample_ns, observer_ns_per_sample,
+/// end_to_end_ns_per_sample, solves, solve_p50/p99/max_ns, fit_p50/p99/max_ns)
+/// added to `job`.
+void AddJobTiming(const JobTiming& t, nlohmann::ordered_json& job);
+/// Timing pooled per (estimator, force) over the jobs of a results file: the
+/// statistics of each repetition (its solves pooled across jobs) and their
+/// medians. Recomputed from the jobs' raw timings, so merged shards pool too.
+nlohmann::ordered_json PooledTiming(const nlohmann::ordered_json& jobs);
+
+}  // namespace mubench

@@ -1,0 +1,152 @@
+// Timing: pooling per estimator (benchmarks/harness/timing.h) and the gate's
+// slowdown test on synthetic timings (no timed assertion anywhere: the
+// numbers are made up, the decisions are checked).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "benchmarks/harness/gate.h"
+#include "benchmarks/harness/report.h"
+#include "benchmarks/harness/timing.h"
+
+namespace mubench {
+namespace {
+
+using J = nlohmann::ordered_json;
+
+// A job of estimator `est` whose repetitions cost `compute_ns` each over
+// 1000 samples, with the solves of each repetition.
+J Job(const std::string& est, const std::vector<double>& compute_ns, const std::vector<std::vector<double>>& solves) {
+  JobTiming t;
+  t.samples = 1000;
+  t.observer_ns = 5000;
+  for (std::size_t r = 0; r < compute_ns.size(); ++r) t.runs.push_back({compute_ns[r], solves[r], solves[r]});
+  J j = {{"dataset", "d"}, {"force", "truth"}, {"estimator", est}, {"wheel", "fl"}, {"mae", 0.1}, {"overconfident", 0.0}, {"availability", 1.0},
+         {"correct_abstention", 1.0}, {"score", 50.0}};
+  AddJobTiming(t, j);
+  return j;
+}
+
+J Results(const J& jobs, double reference_ns = 1000) {
+  return {{"schema", kResultsSchema}, {"score_version", "2.0"}, {"suite", "s"}, {"reference_workload_ns", reference_ns},
+          {"timing", PooledTiming(jobs)}, {"jobs", jobs}};
+}
+
+// Five repetitions of a job whose per-sample cost is `ns` and whose 20
+// solves cost about `solve_ns`, each value with multiplicative noise.
+J NoisyJob(const std::string& est, double ns, double solve_ns, double noise, std::mt19937& rng) {
+  std::lognormal_distribution<double> f(0.0, noise);
+  std::vector<double> compute;
+  std::vector<std::vector<double>> solves(5);
+  for (int r = 0; r < 5; ++r) {
+    compute.push_back(ns * 1000 * f(rng));
+    for (int k = 0; k < 20; ++k) solves[r].push_back(solve_ns * f(rng));
+  }
+  return Job(est, compute, solves);
+}
+
+TEST(Timing, PoolsPerEstimatorAcrossJobs) {
+  J jobs = J::array();
+  jobs.push_back(Job("a", {1000, 3000}, {{10, 20}, {30, 40}}));
+  J second = Job("a", {2000, 1000}, {{50}, {60}});
+  second["dataset"] = "e";
+  jobs.push_back(second);
+  jobs.push_back(Job("b", {500}, {{}}));
+  const J pooled = PooledTiming(jobs);
+  ASSERT_EQ(pooled.size(), 2u);
+  const J& a = pooled[0];
+  EXPECT_EQ(a["estimator"], "a");
+  EXPECT_EQ(a["jobs"], 2);
+  EXPECT_EQ(a["repetitions"], 2);
+  EXPECT_EQ(a["solves"], 3);  // per repetition: 2 + 1
+  // Repetition 1: (1000 + 2000) / 2000 samples = 1.5; repetition 2: 4000 / 2000 = 2.
+  EXPECT_EQ(a["by_repetition"]["per_sample_ns"], J({1.5, 2.0}));
+  // The observer: 2 x 5000 ns over 2000 samples.
+  EXPECT_DOUBLE_EQ(a["observer_ns_per_sample"].get<double>(), 5.0);
+  // Solve p99 of repetition 1 over {10, 20, 50} (the order statistic at floor(0.99 x 2) = 1): 20; of repetition 2 over {30, 40, 60}: 40.
+  EXPECT_EQ(a["by_repetition"]["solve_p99_ns"], J({20, 40}));
+  EXPECT_EQ(a["solve_max_ns"], 50);  // the median of 50 and 60 (the lower middle)
+  const J& b = pooled[1];
+  EXPECT_TRUE(b["solve_p99_ns"].is_null());
+  EXPECT_EQ(b["by_repetition"]["solve_p99_ns"], J::array());
+  // Each job keeps its raw timings, so merged shards pool the same way.
+  EXPECT_EQ(jobs[0]["timing"]["compute_ns"], J({1000, 3000}));
+  // The job's per-sample cost: the median of its repetitions, 1 and 3 ns (the lower middle of two).
+  EXPECT_DOUBLE_EQ(jobs[0]["per_sample_ns"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(a["per_sample_ns"].get<double>(), 1.5);
+}
+
+TEST(TimingGate, AThreeTimesSlowerSolveFails) {
+  std::mt19937 rng(1);
+  J base = J::array(), cur = J::array();
+  base.push_back(NoisyJob("lm", 50, 20000, 0.1, rng));
+  cur.push_back(NoisyJob("lm", 50, 60000, 0.1, rng));
+  const GateResult g = Gate(Results(base), Results(cur));
+  EXPECT_EQ(g.exit_code, 1) << g.table;
+  EXPECT_NE(g.table.find("solve_p99_ns / reference"), std::string::npos);
+  EXPECT_NE(g.table.find("REGRESSION"), std::string::npos);
+}
+
+TEST(TimingGate, AThreeTimesSlowerPerSampleCostFails) {
+  std::mt19937 rng(2);
+  J base = J::array(), cur = J::array();
+  base.push_back(NoisyJob("rls", 40, 5000, 0.1, rng));
+  cur.push_back(NoisyJob("rls", 120, 5000, 0.1, rng));
+  const GateResult g = Gate(Results(base), Results(cur));
+  EXPECT_EQ(g.exit_code, 1) << g.table;
+  EXPECT_NE(g.table.find("per_sample_ns / reference"), std::string::npos);
+}
+
+TEST(TimingGate, NoisyButUnchangedTimingsPass) {
+  // 200 pairs of runs with 30 % noise on every value (more than this machine
+  // shows between runs): none may fail.
+  std::mt19937 rng(3);
+  int failures = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    J base = J::array(), cur = J::array();
+    base.push_back(NoisyJob("lm", 50, 20000, 0.3, rng));
+    cur.push_back(NoisyJob("lm", 50, 20000, 0.3, rng));
+    failures += Gate(Results(base), Results(cur)).exit_code != 0;
+  }
+  EXPECT_EQ(failures, 0);
+}
+
+TEST(TimingGate, ASmallSlowdownOrASingleSlowRepetitionPasses) {
+  std::mt19937 rng(4);
+  // 1.2x slower, consistently: significant but below the effect threshold.
+  J base = J::array(), cur = J::array();
+  base.push_back(NoisyJob("lm", 50, 20000, 0.02, rng));
+  cur.push_back(NoisyJob("lm", 60, 24000, 0.02, rng));
+  EXPECT_EQ(Gate(Results(base), Results(cur)).exit_code, 0);
+  // One repetition of five 10x slower (a busy moment): large but not significant, and the median is unmoved.
+  J spike = J::array();
+  spike.push_back(Job("lm", {50000, 50000, 500000, 50000, 50000}, std::vector<std::vector<double>>(5, std::vector<double>(20, 20000))));
+  spike[0]["timing"]["solve_ns"][2] = J(std::vector<double>(20, 200000));
+  J steady = J::array();
+  steady.push_back(Job("lm", {50000, 50000, 50000, 50000, 50000}, std::vector<std::vector<double>>(5, std::vector<double>(20, 20000))));
+  J spiky = Results(steady);
+  spiky["timing"] = PooledTiming(spike);
+  spiky["jobs"] = spike;
+  EXPECT_EQ(Gate(Results(steady), spiky).exit_code, 0);
+}
+
+TEST(TimingGate, ASlowerMachineIsNotARegression) {
+  // Everything 3x slower, the reference workload too.
+  std::mt19937 rng(5);
+  J base = J::array(), cur = J::array();
+  base.push_back(NoisyJob("lm", 50, 20000, 0.05, rng));
+  cur.push_back(NoisyJob("lm", 150, 60000, 0.05, rng));
+  EXPECT_EQ(Gate(Results(base, 1000), Results(cur, 3000)).exit_code, 0);
+}
+
+TEST(TimingGate, TooFewRepetitionsAreNotComparedAndSaySo) {
+  J base = J::array(), cur = J::array();
+  base.push_back(Job("lm", {50000}, {{20000}}));
+  cur.push_back(Job("lm", {500000}, {{200000}}));
+  const GateResult g = Gate(Results(base), Results(cur));
+  EXPECT_EQ(g.exit_code, 0);
+  EXPECT_NE(g.table.find("not compared (fewer than 5)"), std::string::npos) << g.table;
+}
+
+}  // namespace
+}  // namespace mubench
