@@ -72,24 +72,16 @@ Action AddRun(CLI::App& app) {
       throw InputError(fmt::format("suite name '{}' is not a plain folder name; give --out", suite.name));
     const std::string out = a->out.empty() ? "results/" + suite.name : a->out;
     OutputFolder folder(out, a->force);  // checked before the run, not after it
-    // Each job is reduced to its metrics, series and timings as it finishes:
-    // memory holds the jobs in flight, not the suite's samples.
-    std::mutex mu;
-    std::vector<std::pair<std::size_t, nlohmann::ordered_json>> reduced;
+    // Each job is reduced as it finishes and written in job order (RunWriter):
+    // memory holds the jobs in flight and the metrics, not the suite's samples.
+    RunWriter writer(suite, folder, ro.shard_index, ro.shard_count);
     const std::size_t count = RunSuite(suite, ro, [&](std::size_t i, JobResult&& job) {
-      nlohmann::ordered_json j = JobJson(job);
+      writer.Add(i, job);
       job = JobResult{};
-      std::lock_guard<std::mutex> lock(mu);
-      reduced.emplace_back(i, std::move(j));
     });
     if (count == 0) throw InputError(fmt::format("--shard {}: this shard of suite '{}' has no jobs", a->shard, suite.name));
-    std::sort(reduced.begin(), reduced.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-    nlohmann::ordered_json jobs = nlohmann::ordered_json::array();
-    for (auto& [i, j] : reduced) jobs.push_back(std::move(j));
-    reduced.clear();
-    const auto results = BuildResults(suite, std::move(jobs), ro.shard_index, ro.shard_count);
-    WriteRunFolder(results, folder);
-    std::cout << LeaderboardMarkdown(results);
+    writer.Finish();
+    std::cout << writer.leaderboard();
     std::cerr << fmt::format("wrote {}/results.json, leaderboard.md, leaderboard.csv and plots/ ({} jobs)\n", out, count);
     return 0;
   };

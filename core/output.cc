@@ -289,7 +289,11 @@ OutputFolder::~OutputFolder() {
   }
 }
 
-void OutputFolder::Write(const std::string& relative, std::string_view bytes) {
+void OutputFolder::Write(const std::string& relative, std::string_view bytes) { Put(relative, bytes, "wbx"); }
+
+void OutputFolder::Append(const std::string& relative, std::string_view bytes) { Put(relative, bytes, "ab"); }
+
+void OutputFolder::Put(const std::string& relative, std::string_view bytes, const char* mode) {
   const fs::path rel(relative);
   for (const auto& part : rel)
     if (part.empty() || part == "." || part == ".." || rel.is_absolute() || SafeFileName(part.string()) != part.string())
@@ -298,7 +302,7 @@ void OutputFolder::Write(const std::string& relative, std::string_view bytes) {
   std::error_code ec;
   if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
   if (ec) Throw((target_ / rel).string(), "cannot create folder", ec.value());
-  std::FILE* f = std::fopen(file.c_str(), "wbx");
+  std::FILE* f = std::fopen(file.c_str(), mode);
   if (!f) Throw((target_ / rel).string(), "cannot write file", errno);
   const bool ok = bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
   const int err = errno;

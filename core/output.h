@@ -59,11 +59,15 @@ class OutputFolder {
 
   /// Writes a file at `relative` (a path of safe components) inside the new folder.
   void Write(const std::string& relative, std::string_view bytes);
+  /// Appends `bytes` to a file inside the new folder, creating it when
+  /// absent (a large file written in pieces, never held whole).
+  void Append(const std::string& relative, std::string_view bytes);
   /// Writes the marker and swaps the new folder into place.
   void Commit(const std::string& marker_text);
   const std::filesystem::path& target() const { return target_; }
 
  private:
+  void Put(const std::string& relative, std::string_view bytes, const char* mode);
   std::filesystem::path target_, tmp_, lock_path_;
   int lock_fd_ = -1;
   bool committed_ = false;

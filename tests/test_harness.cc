@@ -160,6 +160,37 @@ TEST(Harness, RunFolderHasEveryOutput) {
   const std::string md = testing::ReadText(dir / "run/leaderboard.md");
   EXPECT_NE(md.find("| rank | estimator"), std::string::npos);
   EXPECT_EQ(TinyResults()["schema"], kResultsSchema);
+  // results.json is written job by job, yet reads as the whole object dumped.
+  EXPECT_EQ(testing::ReadText(dir / "run/results.json"), TinyResults().dump(1) + "\n");
+}
+
+TEST(Harness, SeriesKeptApartWriteTheSameFolder) {
+  // A run keeps each job's series apart (compact) and drops its samples; the
+  // folder it writes equals the one from whole jobs.
+  const Suite s = Tiny();
+  const auto whole = RunSuite(s, {.jobs = 2});
+  J jobs = J::array();
+  std::vector<JobSeries> series;
+  for (const auto& job : whole) {
+    jobs.push_back(JobJson(job, false));
+    series.push_back(SeriesOf(job));
+  }
+  const J apart = BuildResults(s, jobs, 0, 1);
+  const J inside = BuildResults(s, whole, 0, 1);
+  testing::TempDir dir;
+  {
+    OutputFolder a(dir / "apart", false);
+    WriteRunFolder(apart, SeriesSource(apart, &series), a);
+  }
+  // Same jobs and series; timings and dates differ between the two builds, so compare what does not vary.
+  const J read_back = J::parse(testing::ReadText(dir / "apart/results.json"));
+  ASSERT_EQ(read_back["jobs"].size(), inside["jobs"].size());
+  for (std::size_t i = 0; i < inside["jobs"].size(); ++i) {
+    EXPECT_EQ(read_back["jobs"][i]["series"], inside["jobs"][i]["series"]) << i;
+    EXPECT_EQ(read_back["jobs"][i]["score"], inside["jobs"][i]["score"]) << i;
+  }
+  // The leaderboard from the series kept apart equals the one from the file (the paper table reads series).
+  EXPECT_EQ(LeaderboardMarkdown(apart, SeriesSource(apart, &series)), LeaderboardMarkdown(read_back));
 }
 
 }  // namespace

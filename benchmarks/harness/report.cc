@@ -8,7 +8,9 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <mutex>
 #include <set>
 
 #include <fmt/format.h>
@@ -42,17 +44,7 @@ std::string Fmt(const J& v, const char* spec = "{:.3f}") {
   return fmt::format(fmt::runtime(spec), v.get<double>());
 }
 
-// Downsampled series of a job for the plots (at most ~600 points).
-J Series(const JobResult& r) {
-  J s = J::array();
-  const std::size_t stride = std::max<std::size_t>(1, r.samples.size() / 600);
-  for (std::size_t i = 0; i < r.samples.size(); i += stride) {
-    const auto& x = r.samples[i];
-    s.push_back({x.t, x.mu ? J(*x.mu) : J(nullptr), x.mu_lower ? J(*x.mu_lower) : J(nullptr),
-                 std::isnan(x.true_mu) ? J(nullptr) : J(x.true_mu), x.mu_upper ? J(*x.mu_upper) : J(nullptr)});
-  }
-  return s;
-}
+J Num(double v) { return std::isnan(v) ? J(nullptr) : J(v); }
 
 std::string Key(const J& j) {
   return fmt::format("{}|{}|{}|{}", j["dataset"].get<std::string>(), j["force"].get<std::string>(),
@@ -60,15 +52,42 @@ std::string Key(const J& j) {
 }
 
 
-std::string Svg(const J& results, const std::string& dataset, const std::string& force, const std::string& wheel) {
-  // mu estimate vs time for every estimator of this dataset x force x wheel, with the truth.
+// results.json as results.dump(1) lays it out, in three parts: the keys
+// before "jobs" with the list's opening, one job at a time, the keys after.
+std::string ResultsJsonHead(const J& before, bool no_jobs) {
+  std::string text = "{\n";
+  if (!before.empty()) {
+    text = before.dump(1);
+    text.resize(text.size() - 2);  // the closing "\n}"
+    text += ",\n";
+  }
+  return text + (no_jobs ? " \"jobs\": []" : " \"jobs\": [\n");
+}
+
+std::string ResultsJsonJob(const J& job, bool last) {
+  const std::string one = job.dump(1);
+  std::string piece = "  ";
+  piece.reserve(one.size() + one.size() / 8);
+  for (char c : one) {
+    piece += c;
+    if (c == '\n') piece += "  ";
+  }
+  return piece + (last ? "\n ]" : ",\n");
+}
+
+std::string ResultsJsonTail(const J& after) { return after.empty() ? "\n}\n" : ",\n" + after.dump(1).substr(2) + "\n"; }
+
+// mu estimate vs time for every estimator of one dataset x force x wheel
+// (`jobs`, non-empty, with their series), with the truth.
+std::string Svg(const std::vector<const J*>& jobs, const std::vector<JobSeries>& data) {
   const double W = 900, H = 420, L = 60, R = 180, T = 30, B = 50;
   double tmax = 1, mumax = 1.0;
-  std::vector<const J*> jobs;
-  for (const auto& j : results["jobs"])
-    if (j["dataset"] == dataset && (j["force"] == force || j["force"] == "sensors") && j["wheel"] == wheel) jobs.push_back(&j);
+  const std::string dataset = jobs.front()->at("dataset"), wheel = jobs.front()->at("wheel");
+  std::string force = "sensors";
   for (const auto* j : jobs)
-    for (const auto& p : (*j)["series"]) tmax = std::max(tmax, p[0].get<double>());
+    if (j->at("force") != "sensors") force = j->at("force");
+  for (const auto& d : data)
+    for (const auto& p : d) tmax = std::max(tmax, p[0]);
   auto X = [&](double t) { return L + (W - L - R) * t / tmax; };
   auto Y = [&](double mu) { return T + (H - T - B) * (1 - std::min(mu, mumax) / mumax); };
   std::string s = fmt::format("<svg xmlns='http://www.w3.org/2000/svg' width='{}' height='{}' font-family='sans-serif' font-size='12'>\n", W, H);
@@ -83,8 +102,8 @@ std::string Svg(const J& results, const std::string& dataset, const std::string&
   // Truth (from the first job).
   if (!jobs.empty()) {
     std::string d;
-    for (const auto& p : (*jobs[0])["series"])
-      if (!p[3].is_null()) d += fmt::format("{}{:.1f},{:.1f} ", d.empty() ? "M" : "L", X(p[0].get<double>()), Y(p[3].get<double>()));
+    for (const auto& p : data[0])
+      if (!std::isnan(p[3])) d += fmt::format("{}{:.1f},{:.1f} ", d.empty() ? "M" : "L", X(p[0]), Y(p[3]));
     s += fmt::format("<path d='{}' fill='none' stroke='black' stroke-width='2'/>\n", d);
     s += fmt::format("<text x='{}' y='{}'>truth</text>\n", W - R + 10, T + 10);
   }
@@ -92,12 +111,12 @@ std::string Svg(const J& results, const std::string& dataset, const std::string&
     const char* c = colors[k % 11];
     std::string d;
     bool pen = false;
-    for (const auto& p : (*jobs[k])["series"]) {
-      if (p[1].is_null()) {
+    for (const auto& p : data[k]) {
+      if (std::isnan(p[1])) {
         pen = false;
         continue;
       }
-      d += fmt::format("{}{:.1f},{:.1f} ", pen ? "L" : "M", X(p[0].get<double>()), Y(p[1].get<double>()));
+      d += fmt::format("{}{:.1f},{:.1f} ", pen ? "L" : "M", X(p[0]), Y(p[1]));
       pen = true;
     }
     s += fmt::format("<path d='{}' fill='none' stroke='{}' stroke-width='1.3'/>\n", d, c);
@@ -105,6 +124,50 @@ std::string Svg(const J& results, const std::string& dataset, const std::string&
   }
   s += "</svg>\n";
   return s;
+}
+
+// One plot per dataset x force x wheel of the jobs `idx` (in job order), with
+// the vehicle-level jobs of that dataset and wheel, found in one pass.
+void WritePlots(const J& jobs, const std::vector<std::size_t>& idx, const std::function<JobSeries(std::size_t)>& series_of, OutputFolder& out) {
+  std::map<std::tuple<std::string, std::string, std::string>, std::vector<std::size_t>> plots;
+  std::map<std::pair<std::string, std::string>, std::vector<std::size_t>> vehicle_level;
+  for (std::size_t i : idx) {
+    const J& j = jobs[i];
+    if (j["force"] != "sensors")
+      plots[{j["dataset"].get<std::string>(), j["force"].get<std::string>(), j["wheel"].get<std::string>()}].push_back(i);
+    else
+      vehicle_level[{j["dataset"].get<std::string>(), j["wheel"].get<std::string>()}].push_back(i);
+  }
+  // Labels are untrusted text: each becomes one safe file-name component.
+  for (auto& [k, members] : plots) {
+    const auto& [d, f, w] = k;
+    const auto it = vehicle_level.find({d, w});
+    if (it != vehicle_level.end()) {
+      members.insert(members.end(), it->second.begin(), it->second.end());
+      std::sort(members.begin(), members.end());  // in job order
+    }
+    std::vector<const J*> group;
+    std::vector<JobSeries> data;
+    for (std::size_t i : members) {
+      group.push_back(&jobs[i]);
+      data.push_back(series_of(i));
+    }
+    out.Write("plots/" + SafeFileName(fmt::format("mu-{}-{}-{}.svg", d, f, w)), Svg(group, data));
+  }
+}
+
+std::string LeaderboardCsv(const J& results) {
+  std::string csv = "dataset,force,estimator,wheel,score,mae,rmse,convergence_time_s,availability,correct_abstention,overconfident,classification,force_error_n,per_sample_ns,end_to_end_ns_per_sample,solve_p99_ns,accuracy,missed,failed,honesty,coverage,windows,interval_width\n";
+  auto c = [](const J& v) { return v.is_null() ? std::string() : fmt::format("{}", v.get<double>()); };
+  for (const auto& j : results["jobs"])
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", CsvField(j["dataset"].get<std::string>()),
+                       CsvField(j["force"].get<std::string>()), CsvField(j["estimator"].get<std::string>()),
+                       CsvField(j["wheel"].get<std::string>()), c(j["score"]), c(j["mae"]), c(j["rmse"]),
+                       c(j["convergence_time_s"]), c(j["availability"]), c(j["correct_abstention"]), c(j["overconfident"]),
+                       c(j["classification"]), c(j["force_error_n"]), c(j["per_sample_ns"]), c(j["end_to_end_ns_per_sample"]),
+                       c(j["solve_p99_ns"]), c(j.value("accuracy", J())), c(j.value("missed", J())), c(j.value("failed", J())),
+                       c(j.value("honesty", J())), c(j.value("coverage", J())), c(j.value("windows", J())), c(j.value("interval_width", J())));
+  return csv;
 }
 
 std::string ErrorBars(const J& results) {
@@ -184,10 +247,44 @@ double ReferenceWorkloadNs() {
   return times[2];
 }
 
-J JobJson(const JobResult& job) {
+JobSeries SeriesOf(const JobResult& r) {
+  JobSeries s;
+  const std::size_t stride = std::max<std::size_t>(1, r.samples.size() / 600);
+  for (std::size_t i = 0; i < r.samples.size(); i += stride) {
+    const auto& x = r.samples[i];
+    s.push_back({x.t, x.mu.value_or(kNaN), x.mu_lower.value_or(kNaN), x.true_mu, x.mu_upper.value_or(kNaN)});
+  }
+  return s;
+}
+
+J SeriesJson(const JobSeries& s) {
+  J a = J::array();
+  for (const auto& p : s) a.push_back({p[0], Num(p[1]), Num(p[2]), Num(p[3]), Num(p[4])});
+  return a;
+}
+
+JobSeries SeriesFromJson(const J& a) {
+  JobSeries s;
+  if (!a.is_array()) return s;
+  for (const auto& p : a) {
+    SeriesPoint x{kNaN, kNaN, kNaN, kNaN, kNaN};
+    for (std::size_t k = 0; k < 5 && p.is_array() && k < p.size(); ++k)
+      if (p[k].is_number()) x[k] = p[k].get<double>();
+    s.push_back(x);
+  }
+  return s;
+}
+
+JobSeries SeriesSource::Get(std::size_t i) const {
+  if (apart_) return (*apart_)[i];
+  const J& j = results_["jobs"][i];
+  return SeriesFromJson(j.contains("series") ? j["series"] : J());
+}
+
+J JobJson(const JobResult& job, bool with_series) {
   J j = ToJson(Score(job));
   AddJobTiming(job.timing, j);
-  j["series"] = Series(job);
+  if (with_series) j["series"] = SeriesJson(SeriesOf(job));
   return j;
 }
 
@@ -198,6 +295,14 @@ J BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard
 }
 
 J BuildResults(const Suite& suite, J jobs, int shard_index, int shard_count) {
+  J r = ResultsHeader(suite, shard_index, shard_count);
+  const J timing = PooledTiming(jobs);
+  r["jobs"] = std::move(jobs);
+  r["timing"] = timing;
+  return r;
+}
+
+J ResultsHeader(const Suite& suite, int shard_index, int shard_count) {
   J r;
   r["schema"] = kResultsSchema;
   r["score_version"] = kScoreVersion;
@@ -227,8 +332,6 @@ J BuildResults(const Suite& suite, J jobs, int shard_index, int shard_count) {
     datasets.push_back(o);
   }
   r["datasets"] = datasets;
-  r["timing"] = PooledTiming(jobs);
-  r["jobs"] = std::move(jobs);
   return r;
 }
 
@@ -400,7 +503,9 @@ std::string CrossTireTable(const J& results) {
   return md;
 }
 
-std::string LeaderboardMarkdown(const J& results) {
+std::string LeaderboardMarkdown(const J& results) { return LeaderboardMarkdown(results, SeriesSource(results)); }
+
+std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_source) {
   // Overall: mean per estimator x force over datasets and wheels, ranked by score.
   struct Mean {
     double sum = 0;
@@ -520,18 +625,19 @@ std::string LeaderboardMarkdown(const J& results) {
     // The estimate a window fit produced: held from the window's last sample
     // (2000 and 4000 samples into each road's run) until the next fit.
     auto windows = [&](const std::string& est, const std::string& road, bool force_err) -> std::string {
-      for (const auto& j : results["jobs"]) {
+      for (std::size_t ji = 0; ji < results["jobs"].size(); ++ji) {
+        const J& j = results["jobs"][ji];
         if (j["estimator"] != est || j["force"] != "ukf" || j["wheel"] != "fl") continue;
         if (force_err) {
           for (const auto& seg : j["segments"])
             if (seg["road"] == road) return Fmt(seg["force_error_n"], "{:.0f}");
           return "-";
         }
-        const auto& series = j["series"];
+        const JobSeries series = series_source.Get(ji);
         double first = -1;
         for (const auto& p : series)
-          if (!p[3].is_null() && RoadClass(p[3].get<double>()) == road) {
-            first = p[0].get<double>();
+          if (!std::isnan(p[3]) && RoadClass(p[3]) == road) {
+            first = p[0];
             break;
           }
         std::string out;
@@ -539,9 +645,8 @@ std::string LeaderboardMarkdown(const J& results) {
           const double target = first + (2000.0 * w - 1) / 426.0;
           std::string v = "-";
           for (const auto& p : series)
-            if (p[0].get<double>() >= target - 1e-9) {
-              v = !p[1].is_null() ? fmt::format("{:.4f}", p[1].get<double>())
-                  : !p[2].is_null() ? fmt::format("bound {:.3f}", p[2].get<double>()) : "-";
+            if (p[0] >= target - 1e-9) {
+              v = !std::isnan(p[1]) ? fmt::format("{:.4f}", p[1]) : !std::isnan(p[2]) ? fmt::format("bound {:.3f}", p[2]) : "-";
               break;
             }
           out += (w == 1 ? "" : ", ") + v;
@@ -557,32 +662,134 @@ std::string LeaderboardMarkdown(const J& results) {
   return md;
 }
 
-void WriteRunFolder(const J& results, OutputFolder& out) {
-  out.Write("results.json", results.dump(1) + "\n");
-  out.Write("leaderboard.md", LeaderboardMarkdown(results));
-  std::string csv = "dataset,force,estimator,wheel,score,mae,rmse,convergence_time_s,availability,correct_abstention,overconfident,classification,force_error_n,per_sample_ns,end_to_end_ns_per_sample,solve_p99_ns,accuracy,missed,failed,honesty,coverage,windows,interval_width\n";
-  auto c = [](const J& v) { return v.is_null() ? std::string() : fmt::format("{}", v.get<double>()); };
-  for (const auto& j : results["jobs"])
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", CsvField(j["dataset"].get<std::string>()),
-                       CsvField(j["force"].get<std::string>()), CsvField(j["estimator"].get<std::string>()),
-                       CsvField(j["wheel"].get<std::string>()), c(j["score"]), c(j["mae"]), c(j["rmse"]),
-                       c(j["convergence_time_s"]), c(j["availability"]), c(j["correct_abstention"]), c(j["overconfident"]),
-                       c(j["classification"]), c(j["force_error_n"]), c(j["per_sample_ns"]), c(j["end_to_end_ns_per_sample"]),
-                       c(j["solve_p99_ns"]), c(j.value("accuracy", J())), c(j.value("missed", J())), c(j.value("failed", J())),
-                       c(j.value("honesty", J())), c(j.value("coverage", J())), c(j.value("windows", J())), c(j.value("interval_width", J())));
-  out.Write("leaderboard.csv", csv);
-  std::set<std::tuple<std::string, std::string, std::string>> plots;
-  for (const auto& j : results["jobs"])
-    if (j["force"] != "sensors") plots.insert({j["dataset"].get<std::string>(), j["force"].get<std::string>(), j["wheel"].get<std::string>()});
-  // Labels are untrusted text: each becomes one safe file-name component.
-  for (const auto& [d, f, w] : plots)
-    out.Write("plots/" + SafeFileName(fmt::format("mu-{}-{}-{}.svg", d, f, w)), Svg(results, d, f, w));
+void WriteRunFolder(const J& results, OutputFolder& out) { WriteRunFolder(results, SeriesSource(results), out); }
+
+void WriteRunFolder(const J& results, const SeriesSource& series, OutputFolder& out) {
+  // results.json in pieces, one job at a time with its series: never held whole.
+  {
+    J before, after;
+    bool past = false;
+    for (const auto& [k, v] : results.items()) {
+      if (k == "jobs") past = true;
+      else (past ? after : before)[k] = v;
+    }
+    const J& jobs = results["jobs"];
+    out.Write("results.json", ResultsJsonHead(before, jobs.empty()));
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      if (jobs[i].contains("series")) {
+        out.Append("results.json", ResultsJsonJob(jobs[i], i + 1 == jobs.size()));
+      } else {
+        J j = jobs[i];
+        j["series"] = SeriesJson(series.Get(i));
+        out.Append("results.json", ResultsJsonJob(j, i + 1 == jobs.size()));
+      }
+    }
+    out.Append("results.json", ResultsJsonTail(after));
+  }
+  out.Write("leaderboard.md", LeaderboardMarkdown(results, series));
+  out.Write("leaderboard.csv", LeaderboardCsv(results));
+  std::vector<std::size_t> all(results["jobs"].size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  WritePlots(results["jobs"], all, [&](std::size_t i) { return series.Get(i); }, out);
   out.Write("plots/error-per-road.svg", ErrorBars(results));
   nlohmann::ordered_json marker;
   marker["written_by"] = "mubench";
   marker["schema"] = results.contains("schema") ? results["schema"] : J();
   out.Commit(marker.dump() + "\n");
 }
+
+struct RunWriter::State {
+  OutputFolder& out;
+  std::mutex mu;
+  J head;
+  bool paper = false;
+  std::map<std::size_t, std::pair<J, JobSeries>> pending;  // finished, waiting for the jobs before them
+  std::size_t next = 0;
+  J jobs = J::array();  // metrics only
+  std::vector<JobSeries> kept;  // series the leaderboard reads (paper table), by job index
+  TimingPools timing;
+  std::string group_dataset;
+  std::vector<std::size_t> group;  // this dataset's jobs, for its plots
+  std::map<std::size_t, JobSeries> group_series;
+  std::string leaderboard;
+  explicit State(OutputFolder& o) : out(o) {}
+
+  void FlushGroup() {
+    if (group.empty()) return;
+    WritePlots(jobs, group, [&](std::size_t i) { return group_series.at(i); }, out);
+    group.clear();
+    group_series.clear();
+  }
+};
+
+RunWriter::RunWriter(const Suite& suite, OutputFolder& out, int shard_index, int shard_count) : s_(std::make_unique<State>(out)) {
+  s_->head = ResultsHeader(suite, shard_index, shard_count);
+  s_->paper = suite.name == "paper";
+}
+
+RunWriter::~RunWriter() = default;
+
+void RunWriter::Add(std::size_t index, const JobResult& job) {
+  J j = JobJson(job, false);
+  JobSeries series = SeriesOf(job);
+  std::lock_guard<std::mutex> lock(s_->mu);
+  State& st = *s_;
+  st.pending.emplace(index, std::make_pair(std::move(j), std::move(series)));
+  for (auto it = st.pending.find(st.next); it != st.pending.end(); it = st.pending.find(st.next)) {
+    auto [jj, ser] = std::move(it->second);
+    st.pending.erase(it);
+    if (st.next == 0) st.out.Write("results.json", ResultsJsonHead(st.head, false));
+    else st.out.Append("results.json", ",\n");
+    J full = jj;
+    full["series"] = SeriesJson(ser);
+    std::string piece = ResultsJsonJob(full, true);
+    piece.resize(piece.size() - 3);  // without the list's closing "\n ]": more jobs may follow
+    st.out.Append("results.json", piece);
+    st.timing.Add(jj);
+    jj.erase("timing");  // the raw timings are pooled; the leaderboard needs the summary only
+    const std::string dataset = jj["dataset"].get<std::string>();
+    if (dataset != st.group_dataset) {
+      st.FlushGroup();
+      st.group_dataset = dataset;
+    }
+    st.group.push_back(st.next);
+    if (st.paper && jj["force"] == "ukf" && jj["wheel"] == "fl" && (jj["estimator"] == "lm" || jj["estimator"] == "lm-seed")) {
+      st.kept.resize(st.next + 1);
+      st.kept[st.next] = ser;
+    }
+    st.group_series.emplace(st.next, std::move(ser));
+    st.jobs.push_back(std::move(jj));
+    ++st.next;
+  }
+}
+
+J RunWriter::Finish() {
+  State& st = *s_;
+  std::lock_guard<std::mutex> lock(st.mu);
+  if (!st.pending.empty()) throw InputError(fmt::format("internal: job {} never finished", st.next));
+  if (st.next == 0) st.out.Write("results.json", ResultsJsonHead(st.head, true));
+  else st.out.Append("results.json", "\n ]");
+  J after;
+  after["timing"] = st.timing.Rows();
+  st.out.Append("results.json", ResultsJsonTail(after));
+  st.FlushGroup();
+  J results = st.head;
+  results["jobs"] = std::move(st.jobs);
+  results["timing"] = after["timing"];
+  st.kept.resize(results["jobs"].size());
+  const SeriesSource series(results, &st.kept);
+  st.leaderboard = LeaderboardMarkdown(results, series);
+  st.out.Write("leaderboard.md", st.leaderboard);
+  st.out.Write("leaderboard.csv", LeaderboardCsv(results));
+  st.out.Write("plots/error-per-road.svg", ErrorBars(results));
+  nlohmann::ordered_json marker;
+  marker["written_by"] = "mubench";
+  marker["schema"] = results["schema"];
+  st.out.Commit(marker.dump() + "\n");
+  return results;
+}
+
+const std::string& RunWriter::leaderboard() const { return s_->leaderboard; }
 
 void WriteRunFolder(const J& results, const std::string& dir, bool force) {
   OutputFolder out(dir, force);

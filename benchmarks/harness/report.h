@@ -3,6 +3,8 @@
 // provenance), leaderboard.md and .csv (ranked, overall and per road), SVG
 // plots, and for the paper suite a table next to the seed's Tables I and II.
 // Everything is rendered from the results JSON, so shards merge exactly.
+#include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,12 +24,34 @@ inline constexpr const char* kResultsSchema = "mubench.results/3.0";
 /// The major part of a "NAME/MAJOR.MINOR" or "MAJOR.MINOR" version ("" if none).
 std::string VersionMajor(const std::string& version);
 
-/// One job reduced to what results.json keeps of it: its metrics, a
-/// downsampled series and its timings (the samples can then be dropped).
-nlohmann::ordered_json JobJson(const JobResult& job);
+/// A job's downsampled series for the plots (at most ~600 points):
+/// [t, mu, mu_lower, true_mu, mu_upper], NaN where absent (null in JSON).
+using SeriesPoint = std::array<double, 5>;
+using JobSeries = std::vector<SeriesPoint>;
+JobSeries SeriesOf(const JobResult& job);
+
+/// The series of a results file's jobs: inside it (read back from a file),
+/// or kept apart by a run, compactly, until its results are written.
+class SeriesSource {
+ public:
+  explicit SeriesSource(const nlohmann::ordered_json& results, const std::vector<JobSeries>* apart = nullptr)
+      : results_(results), apart_(apart) {}
+  JobSeries Get(std::size_t job_index) const;
+
+ private:
+  const nlohmann::ordered_json& results_;
+  const std::vector<JobSeries>* apart_;
+};
+
+/// One job reduced to what results.json keeps of it: its metrics, its
+/// timings and (with_series) its series; the samples can then be dropped.
+nlohmann::ordered_json JobJson(const JobResult& job, bool with_series = true);
 /// results.json content for a run (or one shard of it) from its reduced jobs,
 /// in the shard's job order.
 nlohmann::ordered_json BuildResults(const Suite& suite, nlohmann::ordered_json jobs, int shard_index, int shard_count);
+/// results.json's keys before the jobs: schema, versions, suite, provenance,
+/// the reference workload (timed now) and the datasets.
+nlohmann::ordered_json ResultsHeader(const Suite& suite, int shard_index, int shard_count);
 /// The same from whole jobs.
 nlohmann::ordered_json BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard_index, int shard_count);
 /// Checks that `r` is a complete results file a gate or a merge can trust:
@@ -39,12 +63,38 @@ void ValidateResults(const nlohmann::ordered_json& r, const std::string& where, 
 nlohmann::ordered_json MergeResults(const std::vector<nlohmann::ordered_json>& shards);
 /// The leaderboard as markdown (what `mubench run` prints).
 std::string LeaderboardMarkdown(const nlohmann::ordered_json& results);
+std::string LeaderboardMarkdown(const nlohmann::ordered_json& results, const SeriesSource& series);
 /// Writes results.json, leaderboard.md, leaderboard.csv and plots/ into the
 /// output folder and swaps it into place (core/output.h: the folder is checked
 /// when `out` is made, before any work, and replaced only if mubench wrote it).
 void WriteRunFolder(const nlohmann::ordered_json& results, OutputFolder& out);
+/// The same with the jobs' series kept apart (results' jobs without "series").
+void WriteRunFolder(const nlohmann::ordered_json& results, const SeriesSource& series, OutputFolder& out);
 /// The same into `dir` (refused unless empty, absent or a results folder, or `force`).
 void WriteRunFolder(const nlohmann::ordered_json& results, const std::string& dir, bool force = false);
+
+/// Writes a run's folder while its jobs finish, holding only what the
+/// leaderboard needs of each (its metrics): results.json job by job in job
+/// order (a job that finishes early waits for the ones before it), a
+/// dataset's plots once its last job is written (jobs are grouped by dataset),
+/// the pooled timing, leaderboards, error bars and marker at the end. Memory
+/// is the metrics of the jobs, not their series or samples.
+class RunWriter {
+ public:
+  RunWriter(const Suite& suite, OutputFolder& out, int shard_index, int shard_count);
+  ~RunWriter();
+  /// Thread-safe; each index of 0 .. N-1 once.
+  void Add(std::size_t index, const JobResult& job);
+  /// After the last job: writes the rest and commits the folder. Returns the
+  /// results (jobs without series or raw timings) for printing.
+  nlohmann::ordered_json Finish();
+  /// The leaderboard Finish wrote (leaderboard.md).
+  const std::string& leaderboard() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
 
 /// Time of the reference workload (ns), measured in the same run as the
 /// estimators so the gate can compare latencies as ratios across machines.

@@ -58,42 +58,35 @@ void AddJobTiming(const JobTiming& t, J& job) {
   job["timing"] = {{"samples", t.samples}, {"observer_ns", Ns(t.observer_ns)}, {"compute_ns", compute}, {"solve_ns", solve}, {"fit_ns", fit}};
 }
 
-J PooledTiming(const J& jobs) {
-  struct Pool {
-    std::size_t jobs = 0, samples = 0, solves = 0;
-    double observer_ns = 0;
-    std::vector<double> compute;                   // per repetition
-    std::vector<std::vector<double>> solve, fit;  // per repetition
-  };
-  std::map<std::pair<std::string, std::string>, Pool> pools;
-  std::vector<std::pair<std::string, std::string>> order;
-  for (const auto& j : jobs) {
-    if (!j.contains("timing") || !j["timing"].is_object()) continue;
-    const J& t = j["timing"];
-    const auto key = std::make_pair(j.value("estimator", ""), j.value("force", ""));
-    if (!pools.count(key)) order.push_back(key);
-    Pool& p = pools[key];
-    const auto compute = Numbers(t.value("compute_ns", J()));
-    // Repetitions pool index by index; a job with fewer limits the pool to them.
-    const std::size_t reps = p.jobs == 0 ? compute.size() : std::min(p.compute.size(), compute.size());
-    p.compute.resize(reps, 0.0);
-    p.solve.resize(reps);
-    p.fit.resize(reps);
-    for (std::size_t r = 0; r < reps; ++r) {
-      p.compute[r] += compute[r];
-      const auto s = Numbers(t["solve_ns"].is_array() && r < t["solve_ns"].size() ? t["solve_ns"][r] : J());
-      const auto f = Numbers(t["fit_ns"].is_array() && r < t["fit_ns"].size() ? t["fit_ns"][r] : J());
-      p.solve[r].insert(p.solve[r].end(), s.begin(), s.end());
-      p.fit[r].insert(p.fit[r].end(), f.begin(), f.end());
-      if (r == 0) p.solves += s.size();
-    }
-    ++p.jobs;
-    p.samples += t.value("samples", std::size_t{0});
-    p.observer_ns += t.value("observer_ns", 0.0);
+void TimingPools::Add(const J& j) {
+  if (!j.contains("timing") || !j["timing"].is_object()) return;
+  const J& t = j["timing"];
+  const auto key = std::make_pair(j.value("estimator", ""), j.value("force", ""));
+  if (!pools_.count(key)) order_.push_back(key);
+  Pool& p = pools_[key];
+  const auto compute = Numbers(t.value("compute_ns", J()));
+  // Repetitions pool index by index; a job with fewer limits the pool to them.
+  const std::size_t reps = p.jobs == 0 ? compute.size() : std::min(p.compute.size(), compute.size());
+  p.compute.resize(reps, 0.0);
+  p.solve.resize(reps);
+  p.fit.resize(reps);
+  for (std::size_t r = 0; r < reps; ++r) {
+    p.compute[r] += compute[r];
+    const auto s = Numbers(t["solve_ns"].is_array() && r < t["solve_ns"].size() ? t["solve_ns"][r] : J());
+    const auto f = Numbers(t["fit_ns"].is_array() && r < t["fit_ns"].size() ? t["fit_ns"][r] : J());
+    p.solve[r].insert(p.solve[r].end(), s.begin(), s.end());
+    p.fit[r].insert(p.fit[r].end(), f.begin(), f.end());
+    if (r == 0) p.solves += s.size();
   }
+  ++p.jobs;
+  p.samples += t.value("samples", std::size_t{0});
+  p.observer_ns += t.value("observer_ns", 0.0);
+}
+
+J TimingPools::Rows() const {
   J out = J::array();
-  for (const auto& key : order) {
-    const Pool& p = pools[key];
+  for (const auto& key : order_) {
+    const Pool& p = pools_.at(key);
     const double n = static_cast<double>(std::max<std::size_t>(p.samples, 1));
     std::vector<double> per_sample, s50, s99, smax, f50, f99, fmax;
     for (std::size_t r = 0; r < p.compute.size(); ++r) {
@@ -133,6 +126,12 @@ J PooledTiming(const J& jobs) {
     out.push_back(row);
   }
   return out;
+}
+
+J PooledTiming(const J& jobs) {
+  TimingPools pools;
+  for (const auto& j : jobs) pools.Add(j);
+  return pools.Rows();
 }
 
 }  // namespace mubench

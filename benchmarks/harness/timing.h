@@ -8,6 +8,9 @@
 // first run's estimates are the results; the repetitions only time), so that
 // the gate can test a slowdown for significance (benchmarks/harness/gate.h).
 #include <cstddef>
+#include <map>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -36,5 +39,22 @@ void AddJobTiming(const JobTiming& t, nlohmann::ordered_json& job);
 /// statistics of each repetition (its solves pooled across jobs) and their
 /// medians. Recomputed from the jobs' raw timings, so merged shards pool too.
 nlohmann::ordered_json PooledTiming(const nlohmann::ordered_json& jobs);
+
+/// The same, one job at a time (a run that streams its jobs).
+class TimingPools {
+ public:
+  void Add(const nlohmann::ordered_json& job);
+  nlohmann::ordered_json Rows() const;
+
+ private:
+  struct Pool {
+    std::size_t jobs = 0, samples = 0, solves = 0;
+    double observer_ns = 0;
+    std::vector<double> compute;                   // per repetition
+    std::vector<std::vector<double>> solve, fit;  // per repetition
+  };
+  std::map<std::pair<std::string, std::string>, Pool> pools_;
+  std::vector<std::pair<std::string, std::string>> order_;
+};
 
 }  // namespace mubench
