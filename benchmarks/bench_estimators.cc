@@ -1,8 +1,18 @@
-// Estimator latency: window solvers per 2000-sample window (the fit alone, and
-// the whole sliding-window update that builds the window and runs the
-// excitation test), online estimators per sample. Data: the seed's chicane on
-// a wet road, Magic-Formula truth with sensor noise, front-left hub forces.
+// Estimator latency: window solvers per 2000-sample window (the fit alone,
+// cold and warm, and the whole sliding-window update that builds the window,
+// fits, bounds and runs the excitation test), the excitation test alone,
+// online estimators per sample. Data: the seed's chicane on a wet road,
+// Magic-Formula truth with sensor noise, front-left hub forces.
+//
+// Goals on a 2-core x86-64 (portable build), measured numbers in
+// docs/performance.md: lm fit <= 10 us per 2000-sample window cold and
+// <= 3 us warm (step 50); the whole window update <= 2 x the fit; exact cold
+// <= 2 x lm; online updates <= 30 ns per sample, the excitation assessment
+// (every online_assess_every samples) reported apart.
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
 
 #include "core/force_source.h"
 #include "datasets/simulator.h"
@@ -54,6 +64,53 @@ NloptOptions Nlopt(const char* algorithm) {
 }
 
 BENCHMARK_CAPTURE(BM_Fit, lm, std::make_shared<LmSolver>(LmOptions{}))->Unit(benchmark::kMicrosecond);
+
+// The windows of a run with window 2000, step 50, in order.
+const std::vector<DugoffWindow>& Windows50() {
+  static const std::vector<DugoffWindow> ws = [] {
+    std::vector<DugoffWindow> out;
+    const auto& s = Samples();
+    for (std::size_t start = 0; start + 2000 <= s.size(); start += 50) {
+      DugoffWindow w;
+      for (std::size_t i = start; i < start + 2000; ++i)
+        if (IsUsable(s[i], 1e-3)) w.Add(s[i]);
+      out.push_back(std::move(w));
+    }
+    return out;
+  }();
+  return ws;
+}
+
+// lm with warm_start over consecutive windows (step 50): each fit starts from
+// the one before. At the end of the run the solver restarts (untimed, cold).
+void BM_FitWarm(benchmark::State& state) {
+  LmOptions o;
+  o.warm_start = true;
+  LmSolver solver(o);
+  const auto& ws = Windows50();
+  solver.Fit(ws[0]);
+  std::size_t k = 1;
+  long long fits = 0, iterations = 0;
+  int max_iterations = 0;
+  for (auto _ : state) {
+    if (k == ws.size()) {
+      state.PauseTiming();
+      solver.Reset();
+      solver.Fit(ws[0]);
+      k = 1;
+      state.ResumeTiming();
+    }
+    const WindowFit f = solver.Fit(ws[k++]);
+    benchmark::DoNotOptimize(f.mu);
+    ++fits;
+    iterations += f.iterations;
+    max_iterations = std::max(max_iterations, f.iterations);
+  }
+  state.counters["samples"] = static_cast<double>(Window().size());
+  state.counters["solver_iterations"] = fits ? static_cast<double>(iterations) / static_cast<double>(fits) : 0.0;
+  state.counters["max_iterations"] = max_iterations;
+}
+BENCHMARK(BM_FitWarm)->Name("BM_Fit/lm_warm_step50")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Fit, exact, std::make_shared<ExactSolver>(ExactOptions{}))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Fit, ceres_lm, std::make_shared<CeresLmSolver>(CeresLmOptions{}))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Fit, nlopt_LD_MMA, std::make_shared<NloptSolver>(Nlopt("LD_MMA")))->Unit(benchmark::kMicrosecond);
@@ -74,6 +131,67 @@ void BM_WindowEstimator(benchmark::State& state, const char* name) {
 BENCHMARK_CAPTURE(BM_WindowEstimator, lm, "lm")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowEstimator, exact, "exact")->Unit(benchmark::kMicrosecond);
 
+// The whole window update: the one Update that completes a window (builds it
+// from the ring, fits, bounds, runs the excitation test), timed alone while
+// the estimator runs through the data; `fit_us` is the solver's share.
+void BM_WindowUpdate(benchmark::State& state, const char* name, OptionMap options) {
+  auto est = CreateEstimator(name, options);
+  const auto& s = Samples();
+  std::size_t i = 0;
+  double fit_ns = 0, updates = 0;
+  for (auto _ : state) {
+    for (;;) {
+      if (i == s.size()) {
+        est->Reset();
+        i = 0;
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      const MuEstimate e = est->Update(s[i++]);
+      const auto t1 = std::chrono::steady_clock::now();
+      if (e.solved && e.fit_ns > 0) {
+        state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+        fit_ns += e.fit_ns;
+        ++updates;
+        break;
+      }
+    }
+  }
+  state.counters["fit_us"] = updates ? fit_ns / updates / 1e3 : 0.0;
+}
+BENCHMARK_CAPTURE(BM_WindowUpdate, lm, "lm", {})->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_WindowUpdate, lm_warm_step50, "lm", {{"step", "50"}, {"warm_start", "true"}})
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_WindowUpdate, exact, "exact", {})->UseManualTime()->Unit(benchmark::kMicrosecond);
+
+// The excitation test alone on one window (the bound given), and the bound.
+void BM_ExcitationTest(benchmark::State& state) {
+  const DugoffWindow& w = Window();
+  const ExcitationOptions o;
+  ExcitationWorkspace ws;
+  const double bound = LowerBoundOf(w.terms().data(), w.size(), o.bound_quantile, 40.0, ws);
+  for (auto _ : state) {
+    const ExcitationVerdict v = AssessTerms(w.terms().data(), w.size(), 1.0, bound, o, ws);
+    benchmark::DoNotOptimize(v.determined);
+  }
+}
+BENCHMARK(BM_ExcitationTest)->Unit(benchmark::kMicrosecond);
+
+void BM_LowerBound(benchmark::State& state) {
+  const DugoffWindow& w = Window();
+  const ExcitationOptions o;
+  ExcitationWorkspace ws;
+  for (auto _ : state) benchmark::DoNotOptimize(LowerBoundOf(w.terms().data(), w.size(), o.bound_quantile, 40.0, ws));
+}
+BENCHMARK(BM_LowerBound)->Unit(benchmark::kMicrosecond);
+
+// The compatibility entry (allocates its buffers, computes the bound itself).
+void BM_AssessWindow(benchmark::State& state) {
+  const ExcitationOptions o;
+  for (auto _ : state) benchmark::DoNotOptimize(AssessWindow(Window(), 1.0, 1e6, o).determined);
+}
+BENCHMARK(BM_AssessWindow)->Unit(benchmark::kMicrosecond);
+
 // Online estimators: time per sample, with and without the excitation test.
 void BM_OnlinePerSample(benchmark::State& state, const char* name, bool excitation) {
   auto est = CreateEstimator(name, {{"excitation", excitation ? "true" : "false"}});
@@ -89,6 +207,43 @@ BENCHMARK_CAPTURE(BM_OnlinePerSample, gradient_descent, "gradient_descent", true
 BENCHMARK_CAPTURE(BM_OnlinePerSample, rls, "rls", true);
 BENCHMARK_CAPTURE(BM_OnlinePerSample, gradient_descent_no_excitation_test, "gradient_descent", false);
 BENCHMARK_CAPTURE(BM_OnlinePerSample, rls_no_excitation_test, "rls", false);
+
+// The per-sample update alone: the assessment (every online_assess_every
+// samples) pushed out of the run, so only the update law and the bookkeeping
+// of the excitation memory remain.
+void BM_OnlineStep(benchmark::State& state, const char* name) {
+  auto est = CreateEstimator(name, {{"online_assess_every", "1000000000"}});
+  const auto& s = Samples();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const MuEstimate e = est->Update(s[i]);
+    benchmark::DoNotOptimize(e.status);
+    if (++i == s.size()) i = 0;
+  }
+}
+BENCHMARK_CAPTURE(BM_OnlineStep, gradient_descent, "gradient_descent");
+BENCHMARK_CAPTURE(BM_OnlineStep, rls, "rls");
+
+// One assessment of the online excitation test over a full memory (2000
+// samples); amortised over online_assess_every = 426 samples it is
+// `per_sample_ns` per sample.
+void BM_OnlineAssess(benchmark::State& state) {
+  const ExcitationOptions o;
+  OnlineExcitation ex(o);
+  const auto& s = Samples();
+  for (std::size_t i = 0, n = 0; n < static_cast<std::size_t>(o.online_memory); ++i)
+    if (IsUsable(s[i], 1e-3)) {
+      ex.Add(DugoffWindow::TermOf(s[i]));
+      ++n;
+    }
+  for (auto _ : state) {
+    ex.Assess(0.6);
+    benchmark::DoNotOptimize(ex.verdict().determined);
+  }
+  state.counters["per_sample_ns"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * o.online_assess_every, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_OnlineAssess)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace mubench

@@ -22,6 +22,11 @@ struct DugoffTerm {
   double lin;         ///< C |tan alpha| (N)
   double breakpoint;  ///< 2 C |tan alpha| / Fz
   double fx = 0.0;    ///< |Fx| (N): grip already taken longitudinally
+  // Made once per sample (TermOf), so that the excitation test and the bound
+  // do not recompute them at every window that holds the sample.
+  double f = 0.0;        ///< |F| = hypot(y, fx) (N): the combined force
+  double x = 0.0;        ///< lin / Fz: the linear tire's force ratio (slip demand)
+  double f_ratio = 0.0;  ///< |F| / Fz: the combined force ratio
 };
 
 class DugoffWindow {
@@ -30,6 +35,8 @@ class DugoffWindow {
   /// Adds a sample; the caller has checked IsUsable().
   void Add(const TireSample& s);
   void AddTerm(const DugoffTerm& t) { terms_.push_back(t); }
+  /// Appends the terms [first, last) (a block of a ring of terms, in time order).
+  void Append(const DugoffTerm* first, const DugoffTerm* last) { terms_.insert(terms_.end(), first, last); }
   /// The term of one sample (the caller has checked IsUsable()).
   static DugoffTerm TermOf(const TireSample& s);
   std::size_t size() const { return terms_.size(); }
@@ -45,13 +52,20 @@ class DugoffWindow {
   double Cost(double mu, double k = 1.0) const;
   /// dL/dmu and the Gauss-Newton curvature sum (dy/dmu)^2, in one pass.
   void GradientAndCurvature(double mu, double* gradient, double* curvature) const;
-  /// Cost, gradient and curvature in one pass (k = 1).
+  /// Cost, gradient and curvature in one pass (k = 1): what one LM trial needs.
   double CostGradientCurvature(double mu, double* gradient, double* curvature) const;
   /// Cost of the linear tire (every sample on the lambda >= 1 branch), stiffness k C.
   double LinearCost(double k = 1.0) const;
   double MeanAbsError(double mu, double k = 1.0) const;
   /// Largest breakpoint: above it no sample depends on mu.
   double MaxBreakpoint() const;
+
+  /// MeanAbsError(mu, k), LinearCost(k) and MaxBreakpoint() in one pass, each
+  /// summed in the same order as those functions (equal to them exactly).
+  struct FitSummary {
+    double mean_abs_error = 0.0, linear_cost = 0.0, max_breakpoint = 0.0;
+  };
+  FitSummary Summarise(double mu, double k = 1.0) const;
 
  private:
   std::vector<DugoffTerm> terms_;

@@ -56,41 +56,58 @@ double ExcitationVerdict::Clamp(double mu) const {
   return m;
 }
 
+double FitNoise(double fit_cost, std::size_t n) {
+  const double rms = n == 0 ? 0.0 : std::sqrt(2.0 * fit_cost / static_cast<double>(n));
+  return std::isfinite(rms) ? rms : 0.0;
+}
+
+double LowerBoundOf(const DugoffTerm* terms, std::size_t n, double q, double noise_n, ExcitationWorkspace& ws) {
+  if (n == 0) return 0.0;
+  ws.quantile.Start(n, q);
+  const double noise2 = 2.0 * noise_n;
+  for (std::size_t i = 0; i < n; ++i) ws.quantile.Push((terms[i].f - noise2) / terms[i].a);
+  return std::max(0.0, ws.quantile.Value());
+}
+
 double WindowLowerBound(const DugoffWindow& w, double q, double noise_n) {
-  if (w.empty()) return 0.0;
-  std::vector<double> u;
-  u.reserve(w.size());
-  for (const auto& t : w.terms()) u.push_back((std::hypot(t.y, t.fx) - 2.0 * noise_n) / t.a);
-  return std::max(0.0, QuantileInPlace(u, q));
+  ExcitationWorkspace ws;
+  return LowerBoundOf(w.terms().data(), w.size(), q, noise_n, ws);
 }
 
 ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_cost, const ExcitationOptions& o) {
+  ExcitationWorkspace ws;
+  const double mu_lower = LowerBoundOf(w.terms().data(), w.size(), o.bound_quantile, FitNoise(fit_cost, w.size()), ws);
+  return AssessTerms(w.terms().data(), w.size(), k_hat, mu_lower, o, ws);
+}
+
+ExcitationVerdict AssessTerms(const DugoffTerm* terms, std::size_t n, double k_hat, double mu_lower, const ExcitationOptions& o,
+                              ExcitationWorkspace& ws) {
   ExcitationVerdict v;
-  const double rms = w.empty() ? 0.0 : std::sqrt(2.0 * fit_cost / static_cast<double>(w.size()));
-  v.mu_lower = WindowLowerBound(w, o.bound_quantile, std::isfinite(rms) ? rms : 0.0);
-  const auto& terms = w.terms();
-  const std::size_t n = terms.size();
+  v.mu_lower = mu_lower;
   if (n < static_cast<std::size_t>(o.min_top_samples)) return v;
   // Normalised coordinates: X = lin / Fz (the linear tire's force ratio) and
   // Y = |F| / Fz (combined). The top samples are those of largest X: ranking
   // by Y would select on the response and flatten the slope by itself.
-  std::vector<std::pair<double, std::size_t>> by_x(n);
-  for (std::size_t i = 0; i < n; ++i) by_x[i] = {terms[i].lin / terms[i].a, i};
+  auto& by_x = ws.by_x;
+  by_x.resize(n);
+  for (std::size_t i = 0; i < n; ++i) by_x[i] = {terms[i].x, static_cast<std::uint32_t>(i)};
   std::size_t n_top = std::max<std::size_t>(static_cast<std::size_t>(o.min_top_samples),
                                             static_cast<std::size_t>(std::ceil(o.top_fraction * static_cast<double>(n))));
   n_top = std::min(n_top, n);
   std::nth_element(by_x.begin(), by_x.begin() + static_cast<long>(n_top - 1), by_x.end(),
                    [](const auto& x, const auto& y) { return x.first > y.first; });
-  std::vector<double> ys(n_top), lateral(n_top), share(n_top);
+  auto &ys = ws.ys, &lateral = ws.lateral, &share = ws.share;
+  ys.resize(n_top);
+  lateral.resize(n_top);
+  share.resize(n_top);
   double mx = 0, my = 0;
   for (std::size_t j = 0; j < n_top; ++j) {
     const DugoffTerm& t = terms[by_x[j].second];
     // The combined force: where traction or braking grows, the lateral force
     // alone flattens without the tire being at its limit.
-    const double f = std::hypot(t.y, t.fx);
-    ys[j] = f / t.a;
+    ys[j] = t.f_ratio;
     lateral[j] = t.y / t.a;
-    share[j] = f > 0 ? t.y / f : 0.0;
+    share[j] = t.f > 0 ? t.y / t.f : 0.0;
     mx += by_x[j].first;
     my += ys[j];
   }
@@ -112,10 +129,12 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
   // biases the ratio), and clamped to [0.5, 1.1]: softer than nominal is
   // common, much stiffer is not, and a high k would fake a plateau.
   const double y_top = v.force_ratio;
-  std::vector<double> low;
-  for (const auto& t : terms) {
-    const double x = t.lin / t.a;
-    if (t.lin > 0 && x >= 0.05 * y_top && x <= 0.3 * y_top) low.push_back(t.y / t.lin);
+  const double x_lo = 0.05 * y_top, x_hi = 0.3 * y_top;
+  auto& low = ws.low;
+  low.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const DugoffTerm& t = terms[i];
+    if (t.lin > 0 && t.x >= x_lo && t.x <= x_hi) low.push_back(t.y / t.lin);
   }
   const double k = std::clamp(low.size() >= 20 ? QuantileInPlace(low, 0.5) : k_hat, kMinInitialSlope, kMaxInitialSlope);
   v.stiffness_seen = k;
@@ -133,10 +152,9 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
   v.plateau_slope_lower = (slope - o.confidence_z * se) / k;
   // Upper end of the interval from the top combined force ratio: at slope
   // ratio rho a tire uses at least 1 - bend sqrt(rho) of its grip.
-  std::vector<double> comb;
-  comb.reserve(n);
-  for (const auto& t : terms) comb.push_back(std::hypot(t.y, t.fx) / t.a);
-  const double f_top = QuantileInPlace(comb, o.bound_quantile);
+  ws.quantile.Start(n, o.bound_quantile);
+  for (std::size_t i = 0; i < n; ++i) ws.quantile.Push(terms[i].f_ratio);
+  const double f_top = ws.quantile.Value();
   const double rho = std::clamp(v.plateau_slope_upper, 0.0, 1.0);
   double u_min = std::min(o.sliding_floor, 1.0 - o.bend * std::sqrt(rho));
   if (v.plateau_slope_upper < 0) u_min = std::min(u_min, o.past_peak_floor);  // past the peak: sliding, maybe well below it
@@ -147,7 +165,8 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
   return v;
 }
 
-OnlineExcitation::OnlineExcitation(const ExcitationOptions& o) : o_(o), ring_(static_cast<std::size_t>(o.online_memory)) {}
+OnlineExcitation::OnlineExcitation(const ExcitationOptions& o)
+    : o_(o), memory_(static_cast<std::size_t>(o.online_memory)), ring_(2 * memory_) {}
 
 void OnlineExcitation::Reset() {
   next_ = size_ = 0;
@@ -156,19 +175,18 @@ void OnlineExcitation::Reset() {
   verdict_ = ExcitationVerdict{};
 }
 
-void OnlineExcitation::Add(const DugoffTerm& t) {
-  ring_[next_] = t;
-  next_ = (next_ + 1) % ring_.size();
-  size_ = std::min(size_ + 1, ring_.size());
-  ++since_;
-}
-
 void OnlineExcitation::Assess(double mu_hat, double k_hat) {
   since_ = 0;
-  window_.Clear();
-  for (std::size_t i = 0; i < size_; ++i) window_.AddTerm(ring_[(next_ + ring_.size() - size_ + i) % ring_.size()]);
   has_verdict_ = true;
-  verdict_ = AssessWindow(window_, k_hat, window_.Cost(mu_hat, k_hat), o_);
+  // The last size_ terms, oldest first, contiguous in the mirrored ring.
+  const DugoffTerm* terms = ring_.data() + next_ + memory_ - size_;
+  double cost = 0.0;  // the window's cost at the estimate, summed in time order (DugoffWindow::Cost)
+  for (std::size_t i = 0; i < size_; ++i) {
+    const double r = DugoffWindow::Model(terms[i], mu_hat, k_hat) - terms[i].y;
+    cost += r * r;
+  }
+  const double mu_lower = LowerBoundOf(terms, size_, o_.bound_quantile, FitNoise(0.5 * cost, size_), ws_);
+  verdict_ = AssessTerms(terms, size_, k_hat, mu_lower, o_, ws_);
 }
 
 }  // namespace mubench

@@ -35,10 +35,13 @@
 // negative, the tire is past its peak and may slide lower: past_peak_floor).
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/options.h"
+#include "core/quantile.h"
 #include "estimators/dugoff_window.h"
 
 namespace mubench {
@@ -92,14 +95,47 @@ ExcitationVerdict AssessWindow(const DugoffWindow& w, double k_hat, double fit_c
 /// as on ice, does not lift the bound above the truth).
 double WindowLowerBound(const DugoffWindow& w, double q, double noise_n = 0.0);
 
+/// The noise the bound discounts: the RMS force error of a fit with cost
+/// `fit_cost` over n samples (0 when there is none or it is not finite).
+double FitNoise(double fit_cost, std::size_t n);
+
+/// Buffers the test reuses: an estimator keeps one, so that once they have
+/// grown a test allocates nothing.
+struct ExcitationWorkspace {
+  std::vector<std::pair<double, std::uint32_t>> by_x;
+  std::vector<double> ys, lateral, share, low;
+  StreamQuantile quantile;
+};
+
+/// The two above over the terms [terms, terms + n) (time order), with the
+/// workspace's buffers. AssessTerms takes the bound already computed
+/// (LowerBoundOf with noise FitNoise(fit_cost, n)), so that a caller that
+/// needs the bound anyway computes it once; the verdict is AssessWindow's.
+double LowerBoundOf(const DugoffTerm* terms, std::size_t n, double q, double noise_n, ExcitationWorkspace& ws);
+ExcitationVerdict AssessTerms(const DugoffTerm* terms, std::size_t n, double k_hat, double mu_lower, const ExcitationOptions& o,
+                              ExcitationWorkspace& ws);
+
 /// The same test for online estimators: the last `online_memory` usable
-/// samples are kept, and every `online_assess_every` samples AssessWindow runs
+/// samples are kept, and every `online_assess_every` samples the test runs
 /// over them with the current estimate; the verdict holds until the next run.
+/// The terms stay where Add wrote them: a mirrored ring (each term written
+/// twice, `online_memory` apart) holds the last `online_memory` of them
+/// contiguous and in time order, so an assessment copies nothing. The
+/// assessment itself is recomputed, not kept incrementally: its order
+/// statistics (the top slip demands, the bound's quantile at the current
+/// noise) are cheaper by selection once per assessment than a sorted
+/// structure updated at every sample.
 class OnlineExcitation {
  public:
   explicit OnlineExcitation(const ExcitationOptions& o);
   void Reset();
-  void Add(const DugoffTerm& t);
+  void Add(const DugoffTerm& t) {
+    ring_[next_] = t;
+    ring_[next_ + memory_] = t;
+    if (++next_ == memory_) next_ = 0;
+    if (size_ < memory_) ++size_;
+    ++since_;
+  }
   /// True when enough samples arrived since the last assessment.
   bool Due() const { return since_ >= o_.online_assess_every; }
   /// Runs the test (or, when the options disable it, only the lower bound).
@@ -109,10 +145,11 @@ class OnlineExcitation {
 
  private:
   ExcitationOptions o_;
-  std::vector<DugoffTerm> ring_;
+  std::size_t memory_;
+  std::vector<DugoffTerm> ring_;  ///< 2 x memory_: term i at i % memory_ and at that + memory_
   std::size_t next_ = 0, size_ = 0;
   int since_ = 0;
-  DugoffWindow window_;
+  ExcitationWorkspace ws_;
   bool has_verdict_ = false;
   ExcitationVerdict verdict_;
 };

@@ -19,6 +19,7 @@ void LmOptions::Bind(OptionBinder& b) {
   b.Add("initial_damping", &initial_damping, "Marquardt damping lambda at the start");
   b.Add("damping_up", &damping_up, "factor on lambda after a rejected step");
   b.Add("damping_down", &damping_down, "divisor of lambda after an accepted step");
+  b.Add("warm_start", &warm_start, "start from the previous window's solution instead of mu_init (may find another local minimum)");
 }
 
 bool LmOptions::IsValid(std::string* error) const {
@@ -36,7 +37,17 @@ WindowFit LmSolver::Fit(const DugoffWindow& w) {
   double mu = o_.bounds.mu_init;
   double lambda = o_.initial_damping;
   double g = 0, h = 0;  // J' eps and J'J at mu
-  double cost = w.CostGradientCurvature(mu, &g, &h);
+  double cost = 0;
+  bool started = false;
+  if (o_.warm_start && has_previous_) {
+    // From the last solution, unless no sample of this window depends on mu
+    // there (a flat start would end at once): then from mu_init, as cold.
+    const double mu_warm = std::clamp(previous_mu_, o_.bounds.mu_min, o_.bounds.mu_max);
+    cost = w.CostGradientCurvature(mu_warm, &g, &h);
+    started = h != 0.0;
+    if (started) mu = mu_warm;
+  }
+  if (!started) cost = w.CostGradientCurvature(mu, &g, &h);
   const double n = static_cast<double>(w.size());
   for (int it = 1; it <= o_.max_iterations; ++it) {
     fit.iterations = it;
@@ -82,6 +93,8 @@ WindowFit LmSolver::Fit(const DugoffWindow& w) {
   }
   fit.mu = mu;
   fit.cost = cost;
+  has_previous_ = fit.ok && std::isfinite(mu);
+  previous_mu_ = mu;
   return fit;
 }
 

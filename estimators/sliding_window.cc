@@ -1,5 +1,6 @@
 #include "estimators/sliding_window.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -45,14 +46,30 @@ bool SlidingWindowOptions::IsValid(std::string* error) const {
 SlidingWindowEstimator::SlidingWindowEstimator(std::unique_ptr<WindowSolver> solver, const SlidingWindowOptions& window,
                                                const ExcitationOptions& excitation)
     : solver_(std::move(solver)), wo_(window), eo_(excitation),
-      ring_(static_cast<std::size_t>(window.window)), usable_(static_cast<std::size_t>(window.window), 0) {
+      terms_(static_cast<std::size_t>(window.window)), usable_(static_cast<std::size_t>(window.window), 0) {
   Reset();
 }
 
-void SlidingWindowEstimator::Reset() {
+void SlidingWindowEstimator::ClearWindow() {
   count_ = 0;
-  skipped_ = 0;
+  term_count_ = 0;
+  in_window_ = 0;
   std::fill(usable_.begin(), usable_.end(), 0);
+  solver_->Reset();
+}
+
+void SlidingWindowEstimator::BuildWindow() {
+  window_.Clear();
+  const std::size_t cap = terms_.size();
+  const std::size_t first = static_cast<std::size_t>((term_count_ - static_cast<long long>(in_window_)) % static_cast<long long>(cap));
+  const std::size_t head = std::min(in_window_, cap - first);  // up to the ring's end, then from its start
+  window_.Append(terms_.data() + first, terms_.data() + first + head);
+  window_.Append(terms_.data(), terms_.data() + (in_window_ - head));
+}
+
+void SlidingWindowEstimator::Reset() {
+  ClearWindow();
+  skipped_ = 0;
   last_ = MuEstimate{};
   last_fit_ = WindowFit{};
   last_verdict_ = ExcitationVerdict{};
@@ -61,16 +78,22 @@ void SlidingWindowEstimator::Reset() {
 MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
   if (s.discontinuity && count_ > 0) {
     // The source restarted: the window begins again with this sample, and
-    // the estimate from before it is withdrawn (no_data until the window fills).
-    count_ = 0;
-    std::fill(usable_.begin(), usable_.end(), 0);
+    // the estimate from before it is withdrawn (no_data until the window
+    // fills), and so is the solver's warm start.
+    ClearWindow();
     last_ = MuEstimate{};
   }
   const std::size_t slot = static_cast<std::size_t>(count_ % wo_.window);
   const bool ok = IsUsable(s, wo_.alpha_min_rad);
-  ring_[slot] = s;
+  if (count_ >= wo_.window) in_window_ -= static_cast<std::size_t>(usable_[slot]);  // the sample leaving the window
   usable_[slot] = ok;
-  if (!ok) ++skipped_;
+  if (ok) {
+    terms_[static_cast<std::size_t>(term_count_ % wo_.window)] = DugoffWindow::TermOf(s);
+    ++term_count_;
+    ++in_window_;
+  } else {
+    ++skipped_;
+  }
   ++count_;
   if (count_ >= wo_.window && (count_ - wo_.window) % wo_.step == 0) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -84,13 +107,11 @@ MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
   }
   if (count_ < wo_.window && count_ % kWarmUpBoundEvery == 0) {
     // Before the first window is full: what the samples so far show, a bound.
-    window_.Clear();
-    for (long long i = 0; i < count_; ++i)
-      if (usable_[static_cast<std::size_t>(i)]) window_.Add(ring_[static_cast<std::size_t>(i)]);
-    if (window_.size() >= static_cast<std::size_t>(wo_.min_samples)) {
+    if (in_window_ >= static_cast<std::size_t>(wo_.min_samples)) {
+      BuildWindow();
       last_ = MuEstimate{};
       last_.status = MuStatus::kLowerBound;
-      last_.mu_lower = WindowLowerBound(window_, eo_.bound_quantile, WarmUpNoise());
+      last_.mu_lower = LowerBoundOf(window_.terms().data(), window_.size(), eo_.bound_quantile, WarmUpNoise(), ws_);
       last_.fresh = true;
       last_.samples_used = window_.size();
       last_.samples_skipped = skipped_;
@@ -112,46 +133,46 @@ double SlidingWindowEstimator::WarmUpNoise() const {
   if (t.size() < 2) return 0.0;
   double s = 0;
   for (std::size_t i = 1; i < t.size(); ++i) {
-    const double d = std::hypot(t[i].y, t[i].fx) - std::hypot(t[i - 1].y, t[i - 1].fx);
+    const double d = t[i].f - t[i - 1].f;
     s += d * d;
   }
   return std::sqrt(s / (2.0 * static_cast<double>(t.size() - 1)));
 }
 
 MuEstimate SlidingWindowEstimator::FitWindow() {
-  window_.Clear();
   // Oldest first, so solvers see the samples in time order.
-  for (long long i = count_ - wo_.window; i < count_; ++i) {
-    const std::size_t slot = static_cast<std::size_t>(i % wo_.window);
-    if (usable_[slot]) window_.Add(ring_[slot]);
-  }
+  BuildWindow();
+  const DugoffTerm* terms = window_.terms().data();
+  const std::size_t n = window_.size();
   MuEstimate e;
   e.fresh = true;
-  e.samples_used = window_.size();
+  e.samples_used = n;
   e.samples_skipped = skipped_;
-  if (window_.size() < static_cast<std::size_t>(wo_.min_samples)) {
-    if (!window_.empty()) e.mu_lower = WindowLowerBound(window_, eo_.bound_quantile);
+  if (n < static_cast<std::size_t>(wo_.min_samples)) {
+    if (n > 0) e.mu_lower = LowerBoundOf(terms, n, eo_.bound_quantile, 0.0, ws_);
     e.status = MuStatus::kNoData;
     return e;
   }
   const auto t0 = std::chrono::steady_clock::now();
   last_fit_ = solver_->Fit(window_);
   e.fit_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-  // The bound, with the fit's RMS force error taken as the noise to discount.
-  const double rms = std::sqrt(2.0 * last_fit_.cost / static_cast<double>(window_.size()));
-  e.mu_lower = WindowLowerBound(window_, eo_.bound_quantile, std::isfinite(rms) ? rms : 0.0);
+  // The bound, with the fit's RMS force error taken as the noise to discount
+  // (computed once: the excitation test below takes it as it is).
+  e.mu_lower = LowerBoundOf(terms, n, eo_.bound_quantile, FitNoise(last_fit_.cost, n), ws_);
   e.iterations = last_fit_.iterations;
   e.final_cost = last_fit_.cost;
   if (!last_fit_.ok || !std::isfinite(last_fit_.mu)) {
     e.status = MuStatus::kDiverged;
     return e;
   }
-  e.mean_force_error_n = window_.MeanAbsError(last_fit_.mu, last_fit_.stiffness_scale);
-  // The linear tire (every sample on the lambda >= 1 branch), with the fitted stiffness.
-  const double linear = window_.LinearCost(last_fit_.stiffness_scale);
+  // Mean force error, the linear tire's cost (every sample on the lambda >= 1
+  // branch, with the fitted stiffness) and the top breakpoint, in one pass.
+  const DugoffWindow::FitSummary summary = window_.Summarise(last_fit_.mu, last_fit_.stiffness_scale);
+  e.mean_force_error_n = summary.mean_abs_error;
+  const double linear = summary.linear_cost;
   // No sample depends on mu at the solution (zero Jacobian), or mu explains
   // nothing the linear tire does not: the window shows only a bound.
-  if (last_fit_.mu >= last_fit_.stiffness_scale * window_.MaxBreakpoint() ||
+  if (last_fit_.mu >= last_fit_.stiffness_scale * summary.max_breakpoint ||
       linear - last_fit_.cost <= 1e-9 * linear + 1e-12) {
     e.status = MuStatus::kLowerBound;
     return e;
@@ -163,7 +184,7 @@ MuEstimate SlidingWindowEstimator::FitWindow() {
     e.status = MuStatus::kDiverged;
     return e;
   }
-  last_verdict_ = AssessWindow(window_, last_fit_.stiffness_scale, last_fit_.cost, eo_);
+  last_verdict_ = AssessTerms(terms, n, last_fit_.stiffness_scale, *e.mu_lower, eo_, ws_);
   if (eo_.enabled) {
     if (!last_verdict_.determined) {
       e.status = MuStatus::kLowerBound;

@@ -48,17 +48,26 @@ class SlidingWindowEstimator : public MuEstimator {
  private:
   MuEstimate FitWindow();
   double WarmUpNoise() const;
+  /// window_ = the usable terms of the last `samples` samples, oldest first.
+  void BuildWindow();
+  void ClearWindow();
   /// Before the first window is full, a bound is reported every this many samples.
   static constexpr long long kWarmUpBoundEvery = 213;
 
   std::unique_ptr<WindowSolver> solver_;
   SlidingWindowOptions wo_;
   ExcitationOptions eo_;
-  std::vector<TireSample> ring_;
+  // Each usable sample's term is made once, when it arrives (TermOf: a tan,
+  // divisions), into a ring of the usable terms; usable_ flags the samples,
+  // so that in_window_ counts the usable ones among the last `window`.
+  std::vector<DugoffTerm> terms_;  ///< ring of the last `window` usable terms
+  long long term_count_ = 0;       ///< usable terms since the window restarted
+  std::size_t in_window_ = 0;      ///< usable samples among the last min(count_, window)
   std::vector<char> usable_;
   long long count_ = 0;
   std::size_t skipped_ = 0;
   DugoffWindow window_;
+  ExcitationWorkspace ws_;
   MuEstimate last_;
   WindowFit last_fit_;
   ExcitationVerdict last_verdict_;

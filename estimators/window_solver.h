@@ -33,6 +33,10 @@ class WindowSolver {
  public:
   virtual ~WindowSolver() = default;
   virtual WindowFit Fit(const DugoffWindow& w) = 0;
+  /// Forgets what earlier windows left (a warm start): the estimator resets,
+  /// or its source restarted (a `discontinuity` sample). Stateless solvers
+  /// need nothing.
+  virtual void Reset() {}
   /// The range of mu the solver searches; an answer at either end is `diverged`.
   virtual std::pair<double, double> Range() const = 0;
 };
