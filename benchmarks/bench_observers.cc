@@ -2,6 +2,7 @@
 // seed's chicane (dry, default noise). One iteration is one sensor sample.
 #include <benchmark/benchmark.h>
 
+#include "core/force_source.h"
 #include "core/sensor_sample.h"
 #include "datasets/simulator.h"
 #include "estimators/observers/observer_registry.h"
@@ -45,6 +46,19 @@ void BM_JointStep(benchmark::State& state, const char* name) {
     if (++i == samples.size()) i = 0;
   }
 }
+// What the harness times as a job's observer share: RunObserver over the
+// whole dataset (sensor samples built, every step, the outputs kept), per sample.
+void BM_RunObserver(benchmark::State& state, const char* name) {
+  auto obs = CreateObserver(name);
+  for (auto _ : state) benchmark::DoNotOptimize(RunObserver(*obs, Data()).size());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * Data().rows()));
+  state.counters["ns_per_sample"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * Data().rows()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_RunObserver, truth, "truth")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RunObserver, linear_kf, "linear_kf")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RunObserver, ukf, "ukf")->Unit(benchmark::kMillisecond);
+
 BENCHMARK_CAPTURE(BM_JointStep, ekf_mu, "ekf_mu");
 BENCHMARK_CAPTURE(BM_JointStep, ukf_mu, "ukf_mu");
 
