@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "estimators/ceres_lm.h"
 #include "estimators/exact.h"
+#include "estimators/exact_incremental.h"
 #include "estimators/gradient_descent.h"
 #include "estimators/lm.h"
 #include "estimators/lm_joint.h"
@@ -42,6 +43,8 @@ const std::vector<EstimatorInfo>& Estimators() {
        CreateNlopt, nullptr},
       {"exact", "global minimum of the seed's window cost, piecewise quartic in mu, without iterations", "window",
        Describe<ExactOptions>(), CreateExact, nullptr},
+      {"exact_incremental", "exact's global minimum after every sample of a sliding window: a treap over breakpoints, branch and bound over its pieces",
+       "window", Describe<ExactIncrementalOptions>(), CreateExactIncremental, nullptr},
       {"lm_joint", "two-parameter Levenberg-Marquardt on mu and a cornering-stiffness scale (avoids the stiffness trap)", "window",
        Describe<LmJointOptions>(), CreateLmJoint, nullptr},
       {"gradient_descent", "online normalised gradient descent on the Dugoff force error (Haffner, Kozek, Shi 2008)", "online",

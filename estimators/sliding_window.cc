@@ -90,7 +90,7 @@ MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
     if (window_.size() >= static_cast<std::size_t>(wo_.min_samples)) {
       last_ = MuEstimate{};
       last_.status = MuStatus::kLowerBound;
-      last_.mu_lower = WindowLowerBound(window_, eo_.bound_quantile, WarmUpNoise());
+      last_.mu_lower = WindowLowerBound(window_, eo_.bound_quantile, WarmUpNoise(window_));
       last_.fresh = true;
       last_.samples_used = window_.size();
       last_.samples_skipped = skipped_;
@@ -103,12 +103,12 @@ MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
   return e;
 }
 
-double SlidingWindowEstimator::WarmUpNoise() const {
+double WarmUpNoise(const DugoffWindow& w) {
   // No fit yet to tell the noise: the RMS deviation of the force from the
   // linear tire's over the samples that are still linear (below a tenth of
   // the top force ratio) would be one; the RMS difference of consecutive
   // forces, / sqrt(2), is simpler and does not depend on a tire model.
-  const auto& t = window_.terms();
+  const auto& t = w.terms();
   if (t.size() < 2) return 0.0;
   double s = 0;
   for (std::size_t i = 1; i < t.size(); ++i) {

@@ -34,6 +34,13 @@ struct SlidingWindowOptions {
   bool IsValid(std::string* error) const;
 };
 
+/// Before the first window is full, a bound is reported every this many samples.
+inline constexpr long long kWarmUpBoundEvery = 213;
+
+/// The noise a warm-up bound discounts when no fit tells it: the RMS
+/// step-to-step change of the combined force over sqrt 2 (samples in time order).
+double WarmUpNoise(const DugoffWindow& w);
+
 class SlidingWindowEstimator : public MuEstimator {
  public:
   SlidingWindowEstimator(std::unique_ptr<WindowSolver> solver, const SlidingWindowOptions& window,
@@ -47,9 +54,6 @@ class SlidingWindowEstimator : public MuEstimator {
 
  private:
   MuEstimate FitWindow();
-  double WarmUpNoise() const;
-  /// Before the first window is full, a bound is reported every this many samples.
-  static constexpr long long kWarmUpBoundEvery = 213;
 
   std::unique_ptr<WindowSolver> solver_;
   SlidingWindowOptions wo_;
