@@ -4,10 +4,15 @@
 // a wet road, Magic-Formula truth with sensor noise, front-left hub forces.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+
 #include "core/force_source.h"
+#include "core/rng.h"
 #include "datasets/simulator.h"
 #include "estimators/ceres_lm.h"
 #include "estimators/exact.h"
+#include "estimators/exact_incremental.h"
 #include "estimators/lm.h"
 #include "estimators/lm_joint.h"
 #include "estimators/nlopt_fit.h"
@@ -73,6 +78,90 @@ void BM_WindowEstimator(benchmark::State& state, const char* name) {
 }
 BENCHMARK_CAPTURE(BM_WindowEstimator, lm, "lm")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowEstimator, exact, "exact")->Unit(benchmark::kMicrosecond);
+
+// exact_incremental: the amortised cost of one update at window 2000 (drop
+// the oldest sample, add the new one, search, and the excitation test every
+// 426 updates), cycling through the wet chicane (measured) or a circle ramp
+// to the limit (truth forces). Counters: the slowest single update (its own
+// steady_clock timing, so it includes the clock's ~20 ns) with the median and
+// the 99.9th percentile, pieces solved and
+// subtrees bounded per search. Compare with BM_Fit/exact (one cold window).
+const std::vector<TireSample>& CircleTruth() {
+  static const std::vector<TireSample> s = [] {
+    SimulationConfig cfg;
+    cfg.scenario = "circle";
+    cfg.roads = {{"wet", 0.6}};
+    cfg.scenario_params["duration_s"] = 30.0;
+    return TireSamplesFromColumns(Simulate(cfg), "true_", kFL);
+  }();
+  return s;
+}
+
+void BM_ExactIncrementalPerSample(benchmark::State& state, const std::vector<TireSample>& (*data)(), int assess_every) {
+  ExactIncrementalOptions o;
+  o.assess_every = assess_every;
+  ExactIncrementalEstimator est(o);
+  const auto& s = data();
+  std::size_t i = 0;
+  for (; i < 2000; ++i) est.Update(s[i]);  // a full window before timing
+  std::vector<double> times;
+  times.reserve(1 << 20);
+  double pieces = 0, nodes = 0, updates = 0;
+  int max_pieces = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const MuEstimate e = est.Update(s[i]);
+    const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    benchmark::DoNotOptimize(e.status);
+    times.push_back(ns);
+    pieces += est.last_minimum().pieces;
+    nodes += est.last_minimum().nodes;
+    max_pieces = std::max(max_pieces, est.last_minimum().pieces);
+    ++updates;
+    if (++i == s.size()) i = 0;
+  }
+  // Percentiles of the single updates: on a shared machine the maximum is
+  // often a preemption, so the 99.9th percentile is reported with it.
+  std::sort(times.begin(), times.end());
+  auto at = [&](double q) { return times.empty() ? 0.0 : times[static_cast<std::size_t>(q * static_cast<double>(times.size() - 1))]; };
+  state.counters["p50_update_ns"] = at(0.5);
+  state.counters["p999_update_ns"] = at(0.999);
+  state.counters["worst_update_ns"] = at(1.0);
+  state.counters["pieces_per_search"] = pieces / std::max(1.0, updates);
+  state.counters["max_pieces"] = max_pieces;
+  state.counters["subtrees_per_search"] = nodes / std::max(1.0, updates);
+}
+BENCHMARK_CAPTURE(BM_ExactIncrementalPerSample, wet_chicane_measured, Samples, 426);
+BENCHMARK_CAPTURE(BM_ExactIncrementalPerSample, circle_truth, CircleTruth, 426);
+BENCHMARK_CAPTURE(BM_ExactIncrementalPerSample, wet_chicane_measured_no_assessment, Samples, 1000000000);
+
+// The search alone on one fixed window (no bookkeeping, no excitation test):
+// the wet chicane's first window, and two built to defeat the bound: every
+// force at the linear tire's plus 0.1 % noise (the cost is nearly flat near
+// and above the breakpoints), and forces that are pure noise (uniform in
+// [0, lin]: no minimum stands out, many pieces have similar costs).
+void BM_ExactIncrementalSearch(benchmark::State& state, int mode) {
+  IncrementalDugoffCost cost(2000);
+  Rng rng(5);
+  std::uint32_t id = 0;
+  for (const auto& t : Window().terms()) {
+    DugoffTerm x = t;
+    if (mode == 1) x.y = x.lin + 1e-3 * x.lin * rng.Gaussian();
+    if (mode == 2) x.y = x.lin * rng.Uniform();
+    cost.Insert(id++, x);
+  }
+  IncrementalDugoffCost::Minimum m;
+  for (auto _ : state) {
+    m = cost.Minimise(0.01, 2.0);
+    benchmark::DoNotOptimize(m.mu);
+  }
+  state.counters["pieces"] = m.pieces;
+  state.counters["subtrees"] = m.nodes;
+  state.counters["samples"] = static_cast<double>(cost.size());
+}
+BENCHMARK_CAPTURE(BM_ExactIncrementalSearch, wet_chicane_window, 0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ExactIncrementalSearch, adversarial_linear_forces, 1)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ExactIncrementalSearch, adversarial_noise_forces, 2)->Unit(benchmark::kMicrosecond);
 
 // Online estimators: time per sample, with and without the excitation test.
 void BM_OnlinePerSample(benchmark::State& state, const char* name, bool excitation) {

@@ -208,9 +208,9 @@ void IncrementalDugoffCost::Consider(double f, const Quartic& q, double mu) {
   }
 }
 
-void IncrementalDugoffCost::Piece(double f, const Quartic& q, double lo, double hi) {
+void IncrementalDugoffCost::Piece(double f, const Quartic& q, double lo, double hi, double bound) {
   if (lo > hi) return;
-  if (f + PolyLowerBound(q, lo, hi) > best2_ + slack_) {
+  if (bound > best2_ + slack_) {
     ++stats_.pruned;
     return;
   }
@@ -223,58 +223,58 @@ void IncrementalDugoffCost::Piece(double f, const Quartic& q, double lo, double 
 // Subtree t holds consecutive breakpoints; its pieces span [kmin, next], where
 // next is the breakpoint after the subtree (infinite for the last). fl is the
 // constant cost of the samples before the subtree (insensitive there), qr the
-// quartic of those after it (sensitive there).
-void IncrementalDugoffCost::Visit(int t, double fl, const Quartic& qr, double next) {
+// quartic of those after it (sensitive there). Returns a lower bound of 2 L
+// over those pieces (infinite when none is in [lo_, hi_]).
+double IncrementalDugoffCost::Bound(int t, double fl, const Quartic& qr, double next) {
   const Node& n = nodes_[static_cast<std::size_t>(t)];
   const double lo = std::max(n.kmin, lo_), hi = std::min(next, hi_);
-  if (lo > hi) return;
+  if (lo > hi) return kInf;
   ++stats_.nodes;
   // The subtree's own samples: g_k >= f_k - min(e+^2, 2 e+ b D^2) with
   // D >= m_k - mu for every mu in [lo, hi] (docs/estimators.md).
   const double d = std::max(0.0, n.kmax - lo);
-  const double own = n.sub.f - std::min(n.sub.ep2, 2 * d * d * n.sub.eb);
-  if (fl + PolyLowerBound(qr, lo, hi) + own > best2_ + slack_) {
+  return fl + PolyLowerBound(qr, lo, hi) + n.sub.f - std::min(n.sub.ep2, 2 * d * d * n.sub.eb);
+}
+
+void IncrementalDugoffCost::Visit(int t, double fl, const Quartic& qr, double next, double bound) {
+  if (bound > best2_ + slack_) {
     ++stats_.pruned;
     return;
   }
+  const Node& n = nodes_[static_cast<std::size_t>(t)];
   const Node* l = n.left >= 0 ? &nodes_[static_cast<std::size_t>(n.left)] : nullptr;
   const Node* r = n.right >= 0 ? &nodes_[static_cast<std::size_t>(n.right)] : nullptr;
-  // The piece [key, successor): this node and those before it insensitive.
+  // Three parts: the left subtree, the piece [key, successor) (this node and
+  // those before it insensitive), the right subtree.
+  Quartic q_left = qr;
+  if (r) q_left += r->sub.q;
+  const Quartic q_piece = q_left;
+  q_left += n.own.q;
   const double f_piece = fl + (l ? l->sub.f : 0.0) + n.own.f;
-  Quartic q_piece = qr;
-  if (r) q_piece += r->sub.q;
-  const double piece_hi = r ? r->kmin : next;
-  auto left = [&] {
-    if (!l) return;
-    Quartic q = q_piece;
-    q += n.own.q;
-    Visit(n.left, fl, q, n.key);
-  };
-  auto piece = [&] {
-    if (piece_hi < kInf) Piece(f_piece, q_piece, std::max(n.key, lo_), std::min(piece_hi, hi_));  // else: the flat region
-  };
-  auto right = [&] {
-    if (r) Visit(n.right, f_piece, qr, next);
-  };
-  // The side of the hint first: a good best early prunes the rest.
-  if (hint_ < n.key) {
-    left();
-    piece();
-    right();
-  } else {
-    right();
-    piece();
-    left();
+  const double piece_hi = std::min(r ? r->kmin : next, hi_), piece_lo = std::max(n.key, lo_);
+  double b[3];
+  b[0] = l ? Bound(n.left, fl, q_left, n.key) : kInf;
+  // The piece above the largest breakpoint is the flat region, already a candidate.
+  b[1] = (r || next < kInf) && piece_lo <= piece_hi ? f_piece + PolyLowerBound(q_piece, piece_lo, piece_hi) : kInf;
+  b[2] = r ? Bound(n.right, f_piece, qr, next) : kInf;
+  // Lowest bound first: a good best early prunes the rest.
+  int order[3] = {0, 1, 2};
+  for (int i = 1; i < 3; ++i)
+    for (int j = i; j > 0 && b[order[j]] < b[order[j - 1]]; --j) std::swap(order[j], order[j - 1]);
+  for (int k : order) {
+    if (!(b[k] < kInf)) break;
+    if (k == 0) Visit(n.left, fl, q_left, n.key, b[0]);
+    if (k == 1) Piece(f_piece, q_piece, piece_lo, piece_hi, b[1]);
+    if (k == 2) Visit(n.right, f_piece, qr, next, b[2]);
   }
 }
 
-IncrementalDugoffCost::Minimum IncrementalDugoffCost::Minimise(double mu_min, double mu_max, double hint) {
+IncrementalDugoffCost::Minimum IncrementalDugoffCost::Minimise(double mu_min, double mu_max) {
   stats_ = Minimum{};
   if (root_ < 0) return stats_;
   const Node& root = nodes_[static_cast<std::size_t>(root_)];
   lo_ = mu_min;
   hi_ = mu_max;
-  hint_ = std::isnan(hint) ? kInf : hint;  // no hint: from the top, as the sweep
   // The flat region above the largest breakpoint first, when in range (as ExactSolver).
   const double top = root.kmax;
   best2_ = top <= mu_max ? root.sub.f : kInf;
@@ -284,9 +284,13 @@ IncrementalDugoffCost::Minimum IncrementalDugoffCost::Minimise(double mu_min, do
   // samples, mu < m_k, enter a quartic), so its error is far below 1e-11 of
   // sum (y^2 + (lin - y)^2). Pruning only beyond that slack keeps the search exact.
   slack_ = 1e-11 * (root.sub.f + root.sub.q.c0);
-  Visit(root_, 0.0, Quartic{}, kInf);
   // Below the smallest breakpoint every sample is sensitive.
-  Piece(0.0, root.sub.q, std::max(0.0, mu_min), std::min(root.kmin, mu_max));
+  const double lo0 = std::max(0.0, mu_min), hi0 = std::min(root.kmin, mu_max);
+  const double b0 = lo0 <= hi0 ? PolyLowerBound(root.sub.q, lo0, hi0) : kInf;
+  const double b1 = Bound(root_, 0.0, Quartic{}, kInf);
+  if (b0 < b1) Piece(0.0, root.sub.q, lo0, hi0, b0);
+  if (b1 < kInf) Visit(root_, 0.0, Quartic{}, kInf, b1);
+  if (b0 >= b1) Piece(0.0, root.sub.q, lo0, hi0, b0);
   stats_.mu = std::min(best_mu_, mu_max);
   stats_.cost = std::isfinite(best2_) && stats_.mu == best_mu_ ? 0.5 * best2_ : Cost(stats_.mu);
   return stats_;
@@ -349,7 +353,6 @@ void ExactIncrementalEstimator::Reset() {
   cost_.Clear();
   last_ = MuEstimate{};
   last_min_ = IncrementalDugoffCost::Minimum{};
-  hint_ = NAN;
   has_verdict_ = assessed_ = false;
   since_assessed_ = 0;
   verdict_ = ExcitationVerdict{};
@@ -374,8 +377,7 @@ MuEstimate ExactIncrementalEstimator::Update(const TireSample& s) {
     cost_.Clear();
     last_ = MuEstimate{};
     has_verdict_ = false;
-    hint_ = NAN;
-  }
+    }
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t slot = static_cast<std::size_t>(count_ % o_.window);
   if (usable_[slot]) cost_.Erase(static_cast<std::uint32_t>(slot));  // the sample leaving the window
@@ -430,11 +432,10 @@ MuEstimate ExactIncrementalEstimator::Estimate() {
     return e;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  last_min_ = cost_.Minimise(o_.mu_min, o_.mu_max, hint_);
+  last_min_ = cost_.Minimise(o_.mu_min, o_.mu_max);
   e.fit_ns = Elapsed(t0);
   e.solved = true;
   const double mu = last_min_.mu, cost = last_min_.cost;
-  hint_ = mu;
   e.iterations = last_min_.pieces;
   e.final_cost = cost;
   if (!has_verdict_ || ++since_assessed_ >= o_.assess_every) {

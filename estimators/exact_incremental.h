@@ -76,9 +76,8 @@ class IncrementalDugoffCost {
     int nodes = 0;      ///< subtrees whose bound was computed
     int pruned = 0;     ///< subtrees and pieces the bound ruled out
   };
-  /// The global minimum of L over [mu_min, mu_max], as ExactSolver::Fit finds
-  /// it. `hint` (e.g. the last minimiser) orders the search, not its result.
-  Minimum Minimise(double mu_min, double mu_max, double hint = NAN);
+  /// The global minimum of L over [mu_min, mu_max], as ExactSolver::Fit finds it.
+  Minimum Minimise(double mu_min, double mu_max);
 
   /// Largest difference between a stored subtree sum and the same sum
   /// recomputed from the nodes' own terms over the current tree (0 unless
@@ -114,8 +113,9 @@ class IncrementalDugoffCost {
   int InsertAt(int t, int x);
   int EraseAt(int t, int x);
   int Merge(int a, int b);
-  void Visit(int t, double fl, const Quartic& qr, double next);
-  void Piece(double f, const Quartic& q, double lo, double hi);
+  double Bound(int t, double fl, const Quartic& qr, double next);
+  void Visit(int t, double fl, const Quartic& qr, double next, double bound);
+  void Piece(double f, const Quartic& q, double lo, double hi, double bound);
   void Consider(double f, const Quartic& q, double mu);
   double Recompute(int t, Sums* s, double* kmin, double* kmax, bool* ordered) const;
   int HeightOf(int t) const;
@@ -125,7 +125,7 @@ class IncrementalDugoffCost {
   std::size_t size_ = 0;
   std::uint64_t seq_ = 0, rng_;
   // The search's state.
-  double lo_ = 0, hi_ = 0, hint_ = 0, best2_ = 0, best_mu_ = 0, slack_ = 0;
+  double lo_ = 0, hi_ = 0, best2_ = 0, best_mu_ = 0, slack_ = 0;
   Minimum stats_;
 };
 
@@ -156,7 +156,6 @@ class ExactIncrementalEstimator : public MuEstimator {
   DugoffWindow window_;
   MuEstimate last_;
   IncrementalDugoffCost::Minimum last_min_;
-  double hint_ = NAN;
   bool has_verdict_ = false, assessed_ = false;
   int since_assessed_ = 0;
   ExcitationVerdict verdict_;

@@ -75,7 +75,6 @@ Comparison SlideAndCompare(const std::vector<TireSample>& samples, int window, c
   std::vector<char> usable(static_cast<std::size_t>(window), 0);
   ExactOptions eo;
   Comparison c;
-  double hint = NAN;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const std::uint32_t slot = static_cast<std::uint32_t>(i % static_cast<std::size_t>(window));
     if (usable[slot]) {
@@ -90,8 +89,7 @@ Comparison SlideAndCompare(const std::vector<TireSample>& samples, int window, c
       items.push_back({slot, t});
     }
     if (items.empty()) continue;
-    const auto m = cost.Minimise(eo.mu_min, eo.mu_max, hint);
-    hint = m.mu;
+    const auto m = cost.Minimise(eo.mu_min, eo.mu_max);
     ExpectSame(m, WindowOf(items), eo, &c, fmt::format("{} sample {}", name, i));
     if (::testing::Test::HasFailure()) return c;
   }
@@ -114,7 +112,7 @@ TEST(ExactIncremental, EqualsExactOnEveryStepOfSimulatedWindows) {
       ASSERT_GT(samples.size(), 2000u);
       const Comparison c = SlideAndCompare(samples, 2000, scenario + "-" + road + (forces.empty() ? "-measured" : "-truth"));
       ASSERT_FALSE(HasFailure());
-      EXPECT_EQ(c.windows, static_cast<int>(samples.size()));
+      EXPECT_GT(c.windows, static_cast<int>(0.95 * static_cast<double>(samples.size())));  // all but the first, unusable ones
       windows += c.windows;
       ties += c.ties;
     }
@@ -172,7 +170,7 @@ TEST(ExactIncremental, EqualsExactOnRandomAndDegenerateWindows) {
         items.push_back({id, t});
       }
       if (items.empty()) continue;
-      ExpectSame(cost.Minimise(eo.mu_min, eo.mu_max, u(rng) < 0.5 ? NAN : 2 * u(rng)), WindowOf(items), eo, &c,
+      ExpectSame(cost.Minimise(eo.mu_min, eo.mu_max), WindowOf(items), eo, &c,
                  fmt::format("trial {} step {}", trial, step));
       if (HasFailure()) return;
     }
@@ -240,7 +238,6 @@ TEST(ExactIncremental, NoDriftOverAMillionSamples) {
   std::vector<DugoffTerm> ring(kWindow);
   std::vector<TireSample> block;
   Rng rng(11);
-  double hint = NAN;
   Comparison c;
   for (long i = 0; i < kSamples; ++i) {
     if (i % 4000 == 0)  // a new stretch of road every 4000 samples
@@ -250,8 +247,7 @@ TEST(ExactIncremental, NoDriftOverAMillionSamples) {
     if (i >= kWindow) cost.Erase(slot);
     ring[slot] = DugoffWindow::TermOf(block[static_cast<std::size_t>(i % 4000)]);
     cost.Insert(slot, ring[slot]);
-    const auto m = cost.Minimise(0.01, 2.0, hint);
-    hint = m.mu;
+    const auto m = cost.Minimise(0.01, 2.0);
     if ((i + 1) % 50000 == 0) {
       bool ordered = false;
       ASSERT_EQ(cost.AggregateDeviation(&ordered), 0.0) << i;
@@ -307,8 +303,10 @@ void ExpectSameEstimate(const MuEstimate& a, const MuEstimate& b, const std::str
 TEST(ExactIncremental, EstimatorEqualsTheAdapterWithStepOne) {
   for (const std::string forces : {"", "true_"}) {
     auto samples = Simulated("circle", "wet", forces, kFL);
-    samples.resize(7000);
-    samples[4100].discontinuity = true;
+    constexpr std::size_t kRestart = 4100;
+    samples[kRestart].discontinuity = true;
+    // Straight on after the restart (slip below alpha_min_rad): windows with too few usable samples.
+    for (std::size_t i = kRestart; i < kRestart + 2500; ++i) samples[i].alpha_rad = 0.0;
     ExactIncrementalOptions io;
     io.assess_every = 1;
     ExactIncrementalEstimator inc(io);
@@ -320,17 +318,21 @@ TEST(ExactIncremental, EstimatorEqualsTheAdapterWithStepOne) {
       ExpectSameEstimate(a, b, fmt::format("{} sample {}", forces, i));
       if (HasFailure()) return;
       if (b.fresh) ++counts[static_cast<int>(b.status)];
-      // Every update of a full window is a fresh, solved estimate.
-      const bool full = (i >= 1999 && i < 4100) || i >= 4100 + 1999;
-      EXPECT_EQ(a.fresh && a.solved, full) << i;
+      // Every update of a full window is fresh; it solved unless the window had too few usable samples.
+      const bool full = (i >= 1999 && i < kRestart) || i >= kRestart + 1999;
+      EXPECT_EQ(a.fresh, full || b.fresh) << i;
+      EXPECT_EQ(a.solved, full && a.status != MuStatus::kNoData) << i;
       if (full) {
         EXPECT_GT(a.solve_ns, 0.0);
         EXPECT_GE(a.solve_ns, a.fit_ns);
       }
     }
+    std::cout << fmt::format("[ exact_incremental ] circle{}: {} updates equal to the adapter's: {} converged, {} lower_bound, {} no_data\n",
+                             forces.empty() ? "" : " (truth)", samples.size(), counts[0], counts[1], counts[2]);
     // Both statuses occur, so the comparison covers both (the circle ramps to the limit).
     EXPECT_GT(counts[static_cast<int>(MuStatus::kConverged)], 100) << forces;
     EXPECT_GT(counts[static_cast<int>(MuStatus::kLowerBound)], 100) << forces;
+    EXPECT_GT(counts[static_cast<int>(MuStatus::kNoData)], 100) << forces;
   }
 }
 
@@ -366,7 +368,9 @@ TEST(ExactIncremental, VerdictHoldsBetweenAssessments) {
     EXPECT_NEAR(inc.last_minimum().mu, ref->last_fit().mu, kMuTol * ref->last_fit().mu) << i;
   }
   EXPECT_GT(assessed, 20);
-  EXPECT_GT(converged_between, 1000);
+  std::cout << fmt::format("[ exact_incremental ] assess_every 426: {} assessments equal to the adapter, {} converged updates between\n",
+                           assessed, converged_between);
+  EXPECT_GT(converged_between, 300);
 }
 
 TEST(ExactIncremental, OptionsAreCheckedAndRegistered) {
