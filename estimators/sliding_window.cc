@@ -111,7 +111,7 @@ MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
       BuildWindow();
       last_ = MuEstimate{};
       last_.status = MuStatus::kLowerBound;
-      last_.mu_lower = LowerBoundOf(window_.terms().data(), window_.size(), eo_.bound_quantile, WarmUpNoise(), ws_);
+      last_.mu_lower = LowerBoundOf(window_.terms().data(), window_.size(), eo_.bound_quantile, WarmUpNoise(window_), ws_);
       last_.fresh = true;
       last_.samples_used = window_.size();
       last_.samples_skipped = skipped_;
@@ -124,12 +124,12 @@ MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
   return e;
 }
 
-double SlidingWindowEstimator::WarmUpNoise() const {
+double WarmUpNoise(const DugoffWindow& w) {
   // No fit yet to tell the noise: the RMS deviation of the force from the
   // linear tire's over the samples that are still linear (below a tenth of
   // the top force ratio) would be one; the RMS difference of consecutive
   // forces, / sqrt(2), is simpler and does not depend on a tire model.
-  const auto& t = window_.terms();
+  const auto& t = w.terms();
   if (t.size() < 2) return 0.0;
   double s = 0;
   for (std::size_t i = 1; i < t.size(); ++i) {
