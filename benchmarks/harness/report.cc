@@ -559,11 +559,12 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
     if (it == timing.end() || !it->second->contains(key) || !(*it->second)[key].is_number()) return "-";
     return fmt::format(fmt::runtime(spec), (*it->second)[key].get<double>() / scale);
   };
-  md += "Per sample: the whole job's compute (every update, solves included, and for two-stage jobs the observer) divided by its samples. "
+  md += "Per sample: the estimator's whole compute over the job (every update, solves included) divided by its samples, and after the "
+        "slash the end-to-end figure with the observer that made its forces (the same where the estimator runs its own filters). "
         "Solve p99: the 99th percentile of the updates that solved (a window's fit, excitation test and bound, or an online estimator's "
         "assessment: what a user waits for when an estimate is due), pooled over the suite's jobs; n solves per repetition. Timing: "
         "this machine, this run; details in the timing table below.\n\n";
-  md += "| rank | estimator | forces | score | MAE | accuracy | missed | failed | honesty | overconfident | 90 % coverage (windows) | interval width | road class | per sample (ns) | solve p99 (us, n) |\n";
+  md += "| rank | estimator | forces | score | MAE | accuracy | missed | failed | honesty | overconfident | 90 % coverage (windows) | interval width | road class | per sample (ns): estimator / end to end | solve p99 (us, n) |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   int rank = 0;
   for (const auto& r : v) {
@@ -572,7 +573,8 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
     const std::string solves = tcell(r, "solves", 1.0, "{:.0f}");
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ++rank, MdCell(r.est), MdCell(r.force), r.score.Str("{:.1f}"),
                       r.mae.Str("{:.3f}"), r.acc.Str(), r.missed.Str(), r.failed.Str(), r.honesty.Str(), r.over.Str("{:.3f}"), cov,
-                      r.width.Str("{:.3f}"), r.cls.Str(), tcell(r, "end_to_end_ns_per_sample", 1.0, "{:.0f}"),
+                      r.width.Str("{:.3f}"), r.cls.Str(),
+                      tcell(r, "per_sample_ns", 1.0, "{:.0f}") + " / " + tcell(r, "end_to_end_ns_per_sample", 1.0, "{:.0f}"),
                       solve == "-" ? "-" : fmt::format("{} ({})", solve, solves));
   }
   if (!timing.empty()) {

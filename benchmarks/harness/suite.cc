@@ -34,6 +34,7 @@ estimators:
   - {name: ceres_lm}
   - {name: nlopt}
   - {name: exact}
+  - {name: exact_incremental}
   - {name: lm_joint}
   - {name: gradient_descent}
   - {name: rls}
