@@ -15,6 +15,10 @@ namespace mubench {
 
 namespace {
 
+// 10^-8 ... 10^14 (kDecades[i] = 10^(i - 8)).
+constexpr double kDecades[] = {1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1e0, 1e1, 1e2, 1e3,
+                               1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14};
+
 // Values are kept to 9 significant digits: far below any sensor's resolution,
 // and what is in memory is exactly what the file holds. n / 10^k with both
 // exact is the double nearest to that decimal, so the writer's shortest form
@@ -23,7 +27,21 @@ double Round9(double v) {
   if (!std::isfinite(v) || v == 0.0) return v;
   static const double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
                                   1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-  const int k = 8 - static_cast<int>(std::floor(std::log10(std::abs(v))));
+  // floor(log10|v|), by comparison with the powers of ten where |v| is clearly
+  // between two of them (the usual case: a few comparisons instead of a
+  // logarithm), by the logarithm itself near a power of ten, where rounding
+  // decides (so the result is always the logarithm's, bit for bit).
+  const double a = std::abs(v);
+  int e;
+  if (a >= 1e-8 && a < 1e14) {
+    e = -8;
+    while (e < 13 && a >= kDecades[e + 9]) ++e;  // kDecades[e + 8] = 10^e <= a
+    const double lo = kDecades[e + 8], hi = kDecades[e + 9];
+    if (a < lo * (1.0 + 1e-12) || a > hi * (1.0 - 1e-12)) e = static_cast<int>(std::floor(std::log10(a)));
+  } else {
+    e = static_cast<int>(std::floor(std::log10(a)));
+  }
+  const int k = 8 - e;
   if (k >= 0 && k <= 22) return std::nearbyint(v * kPow10[k]) / kPow10[k];
   if (k < 0 && k >= -22) return std::nearbyint(v / kPow10[-k]) * kPow10[-k];
   char buf[40];
@@ -73,6 +91,14 @@ class Recorder {
  public:
   Recorder(Dataset& ds, const SensorOptions& sensors, bool noise, Rng& rng, double rate_hz)
       : ds_(ds), cols_(ds), sensors_(sensors), noise_(noise), rng_(rng), dt_(1.0 / rate_hz) {}
+
+  /// Makes room for `n` more rows (no reallocation while recording a run).
+  void Reserve(std::size_t n) {
+    for (std::size_t c = 0; c < ds_.num_columns(); ++c) {
+      auto& col = ds_.mutable_column(c);
+      col.reserve(col.size() + n);
+    }
+  }
 
   void Record(double t, const VehicleState& s, const Controls& u, const VehicleOutputs& o) {
     Put(cols_.t, t);
@@ -141,6 +167,7 @@ RunInfo RunOnce(const SimulationConfig& cfg, const Scenario& sc, const Road& roa
   s.vx = sc.initial_speed_mps;
   for (auto& w : s.omega) w = s.vx / cfg.vehicle.wheel_radius_m;
   const auto n = static_cast<std::size_t>(std::llround(sc.duration_s * rate));
+  rec.Reserve(n);
   RunInfo info;
   const auto& stretches = road.stretches();
   std::size_t next_stretch = 1;
@@ -151,8 +178,12 @@ RunInfo RunOnce(const SimulationConfig& cfg, const Scenario& sc, const Road& roa
       ++next_stretch;
     }
     Controls u = driver.Update(s, t_local, dt);
-    rec.Record(static_cast<double>(sample_offset + i) / rate, s, u, model.Evaluate(s, u));
-    model.Step(s, u, dt);
+    // The sample is the state before the step; its outputs come from the
+    // step's first stage (the same numbers as model.Evaluate(s, u)).
+    const VehicleState at_sample = s;
+    VehicleOutputs o;
+    model.Step(s, u, dt, &o);
+    rec.Record(static_cast<double>(sample_offset + i) / rate, at_sample, u, o);
     for (int j = 1; j < substeps; ++j) {
       u = driver.Update(s, t_local + j * dt, dt);
       model.Step(s, u, dt);

@@ -36,7 +36,8 @@ VehicleState Add(const VehicleState& s, const VehicleModel::Derivative& d, doubl
 
 }  // namespace
 
-VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Controls& u, VehicleOutputs* out) const {
+VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Controls& u, double cd, double sd,
+                                             VehicleOutputs* out) const {
   const double m = v_.mass_kg, g = kGravity, h = v_.cg_height_m, hrc = v_.roll_axis_height_m;
   const double L = v_.wheelbase_m();
   const double k_total = v_.roll_stiffness_front_nm_per_rad + v_.roll_stiffness_rear_nm_per_rad;
@@ -49,7 +50,6 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
   const double d_lat_f = (v_.roll_stiffness_front_nm_per_rad * s.phi + c_front * s.phi_dot + m_front * ay_lt_ * hrc) / v_.track_front_m;
   const double d_lat_r = (v_.roll_stiffness_rear_nm_per_rad * s.phi + c_rear * s.phi_dot + m_rear * ay_lt_ * hrc) / v_.track_rear_m;
 
-  const double cd = std::cos(u.steer_rad), sd = std::sin(u.steer_rad);
   double sum_fx = 0, sum_fy = 0, sum_mz = 0;
   Derivative d{};
   const double v_floor = c_.min_slip_speed_mps;
@@ -111,12 +111,14 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
   return d;
 }
 
-void VehicleModel::Step(VehicleState& s, const Controls& u, double dt) {
-  VehicleOutputs o;
-  const Derivative k1 = Deriv(s, u, &o);
-  const Derivative k2 = Deriv(Add(s, k1, 0.5 * dt), u, nullptr);
-  const Derivative k3 = Deriv(Add(s, k2, 0.5 * dt), u, nullptr);
-  const Derivative k4 = Deriv(Add(s, k3, dt), u, nullptr);
+void VehicleModel::Step(VehicleState& s, const Controls& u, double dt, VehicleOutputs* at_start) {
+  VehicleOutputs local;
+  VehicleOutputs& o = at_start ? *at_start : local;
+  const double cd = std::cos(u.steer_rad), sd = std::sin(u.steer_rad);
+  const Derivative k1 = Deriv(s, u, cd, sd, &o);
+  const Derivative k2 = Deriv(Add(s, k1, 0.5 * dt), u, cd, sd, nullptr);
+  const Derivative k3 = Deriv(Add(s, k2, 0.5 * dt), u, cd, sd, nullptr);
+  const Derivative k4 = Deriv(Add(s, k3, dt), u, cd, sd, nullptr);
   VehicleState n = s;
   auto comb = [dt](double a, double b, double c, double e) { return dt / 6.0 * (a + 2 * b + 2 * c + e); };
   n.x_m += comb(k1.x, k2.x, k3.x, k4.x);
@@ -137,7 +139,7 @@ void VehicleModel::Step(VehicleState& s, const Controls& u, double dt) {
 
 VehicleOutputs VehicleModel::Evaluate(const VehicleState& s, const Controls& u) const {
   VehicleOutputs o;
-  Deriv(s, u, &o);
+  Deriv(s, u, std::cos(u.steer_rad), std::sin(u.steer_rad), &o);
   return o;
 }
 

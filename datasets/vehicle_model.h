@@ -64,8 +64,10 @@ class VehicleModel {
   VehicleModel(const VehicleParams& vehicle, const ChassisParams& chassis, const TireModel& tire_front,
                const TireModel& tire_rear, const Road& road);
 
-  /// Advances the state by dt with controls held constant (RK4).
-  void Step(VehicleState& s, const Controls& u, double dt);
+  /// Advances the state by dt with controls held constant (RK4). With `at_start`,
+  /// also gives the outputs at the state before the step (what Evaluate(s, u)
+  /// gives, taken from the first RK4 stage instead of a fifth evaluation).
+  void Step(VehicleState& s, const Controls& u, double dt, VehicleOutputs* at_start = nullptr);
   /// Forces, loads, slips and accelerations at state s (uses the lagged accelerations).
   VehicleOutputs Evaluate(const VehicleState& s, const Controls& u) const;
   /// Sets the lagged accelerations used by the load transfer (e.g. at a start).
@@ -76,7 +78,8 @@ class VehicleModel {
   struct Derivative;  ///< time derivative of VehicleState (used by the integrator)
 
  private:
-  Derivative Deriv(const VehicleState& s, const Controls& u, VehicleOutputs* out) const;
+  // cd, sd: cosine and sine of the steering angle (constant over a step).
+  Derivative Deriv(const VehicleState& s, const Controls& u, double cd, double sd, VehicleOutputs* out) const;
 
   VehicleParams v_;
   ChassisParams c_;
