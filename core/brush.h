@@ -20,7 +20,7 @@ namespace mubench {
 class BrushTire : public TireModel {
  public:
   explicit BrushTire(const TireParams& p) : p_(p) {}
-  TireForces Forces(double fz_n, double kappa, double alpha_rad, double mu) const override;
+  TireForces ForcesTan(double fz_n, double kappa, double tan_alpha, double mu) const override;
   double PeakFriction(double fz_n, double mu_road) const override;
   std::string_view name() const override { return "brush"; }
   /// Peak of F / (mu_s Fz) for a sliding/static ratio r (1 at r = 1).

@@ -14,7 +14,7 @@ double DugoffLateralForce(double c_alpha_n_per_rad, double tan_alpha, double fz_
 class DugoffTire : public TireModel {
  public:
   explicit DugoffTire(const TireParams& p) : p_(p) {}
-  TireForces Forces(double fz_n, double kappa, double alpha_rad, double mu) const override;
+  TireForces ForcesTan(double fz_n, double kappa, double tan_alpha, double mu) const override;
   /// The force tends to mu_peak Fz at large slip: the supremum.
   double PeakFriction(double fz_n, double mu_road) const override { return mu_road * p_.PeakFrictionFactor(fz_n); }
   std::string_view name() const override { return "dugoff"; }

@@ -12,6 +12,8 @@
 // force peak, s = |(sx, sy)|, and each force is its pure curve at s times its
 // share sx/s or sy/s. The resultant never exceeds D (both pure forces are at
 // most D and the shares' squares add up to one).
+#include <memory>
+
 #include "core/tire_model.h"
 
 namespace mubench {
@@ -19,17 +21,50 @@ namespace mubench {
 class MagicFormulaTire : public TireModel {
  public:
   explicit MagicFormulaTire(const TireParams& p);
-  TireForces Forces(double fz_n, double kappa, double alpha_rad, double mu) const override;
+  TireForces ForcesTan(double fz_n, double kappa, double tan_alpha, double mu) const override;
   double PeakFriction(double fz_n, double mu_road) const override;
   std::string_view name() const override { return "magic_formula"; }
 
   /// The value u = B x at which sin(C atan(u - E(u - atan u))) peaks.
   static double PeakArgument(double c, double e);
 
+  /// The shape sin(C atan(u - E(u - atan u))) of one direction, u >= 0: below
+  /// kMaxU from a piecewise Chebyshev table of the formula (built in long double,
+  /// checked at construction to within kMaxError of the formula, else not used),
+  /// above it and where the table is off, the formula itself. The table takes
+  /// one polynomial where the formula takes two arc tangents and a sine.
+  class Shape {
+   public:
+    Shape(double c, double e);
+    double operator()(double u) const;
+    /// The formula in double (what the table stands for).
+    static double Exact(double u, double c, double e);
+    bool tabulated() const { return coef_ != nullptr; }
+    /// Largest |table - formula| found between the nodes (long double formula).
+    double max_table_error() const;
+
+    static constexpr double kMaxU = 16.0;       ///< the table covers u in [0, kMaxU)
+    static constexpr int kPieces = 256;          ///< pieces of width kMaxU / kPieces
+    static constexpr int kCoefficients = 9;      ///< Chebyshev coefficients per piece
+    static constexpr double kMaxError = 1e-13;   ///< largest accepted |table - formula| (the shape is at most 1)
+
+    struct Table;
+
+   private:
+    double c_, e_;
+    std::shared_ptr<const Table> table_;  // shared by every tire with the same (C, E)
+    const double* coef_ = nullptr;        // the table's coefficients; null: the formula
+  };
+
  private:
   TireParams p_;
   double u_peak_y_;
   double u_peak_x_;
+  Shape shape_y_;
+  Shape shape_x_;
+  // Constants of ForcesTan (the constructor says what they are).
+  double kx_ = 0.0, ky_ = 0.0, c0_ = 0.0, kc_ = 0.0, inv_p_fz0_ = 0.0;
+  bool load_sensitive_ = false;
 };
 
 }  // namespace mubench

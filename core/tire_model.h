@@ -6,6 +6,7 @@
 // every input. The road's mu is the tire's peak friction unless the tire's
 // peak falls with load (mu_load_sensitivity) or it slides below its static
 // friction (brush with sliding_friction_ratio < 1).
+#include <cmath>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -79,7 +80,12 @@ class TireModel {
  public:
   virtual ~TireModel() = default;
   /// Forces at load fz_n (N), slip ratio kappa, slip angle alpha_rad, friction mu.
-  virtual TireForces Forces(double fz_n, double kappa, double alpha_rad, double mu) const = 0;
+  TireForces Forces(double fz_n, double kappa, double alpha_rad, double mu) const {
+    return ForcesTan(fz_n, kappa, std::tan(alpha_rad), mu);
+  }
+  /// The same for a slip angle given by its tangent (every family uses only
+  /// tan(alpha); the simulator has it as v_lat / v_long without the angle).
+  virtual TireForces ForcesTan(double fz_n, double kappa, double tan_alpha, double mu) const = 0;
   /// The largest |F| / Fz the tire can give at load fz_n on a road of friction
   /// mu_road, over every combination of slips (the truth's mu_max at that load).
   /// Every built-in family has it in closed form.

@@ -38,11 +38,11 @@ TmeasyTire::Curve TmeasyTire::Longitudinal(double fz_n, double mu) const {
               p_.tm_sliding_slip_longitudinal * mu_peak, p_.tm_sliding_ratio_longitudinal, mu_peak * fz_n);
 }
 
-TireForces TmeasyTire::Forces(double fz_n, double kappa, double alpha_rad, double mu) const {
+TireForces TmeasyTire::ForcesTan(double fz_n, double kappa, double tan_alpha, double mu) const {
   if (!(fz_n > 0.0) || !(mu > 0.0)) return {};
   const Curve cx = Longitudinal(fz_n, mu), cy = Lateral(fz_n, mu);
   const double one_k = 1.0 + std::max(kappa, -0.99);
-  const double sx = kappa / one_k, sy = std::tan(alpha_rad) / one_k;
+  const double sx = kappa / one_k, sy = tan_alpha / one_k;
   if (sx == 0.0 && sy == 0.0) return {};
   // Normalising factors (Rill): the peak slips' shares plus the linear slips' shares.
   const double lx = cx.f_m / cx.df0, ly = cy.f_m / cy.df0;

@@ -26,7 +26,7 @@ namespace mubench {
 class TmeasyTire : public TireModel {
  public:
   explicit TmeasyTire(const TireParams& p) : p_(p) {}
-  TireForces Forces(double fz_n, double kappa, double alpha_rad, double mu) const override;
+  TireForces ForcesTan(double fz_n, double kappa, double tan_alpha, double mu) const override;
   double PeakFriction(double fz_n, double mu_road) const override;
   std::string_view name() const override { return "tmeasy"; }
 

@@ -64,11 +64,12 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
     const double v_long = vxw * c + vyw * sn;
     const double v_lat = -vxw * sn + vyw * c;
     const double v_ref = std::max(std::abs(v_long), v_floor);
-    const double alpha = std::atan(v_lat / v_ref);
+    // The tires need only tan(alpha); the angle itself is for the outputs.
+    const double tan_alpha = v_lat / v_ref;
     const double kappa = (s.omega[w] * v_.wheel_radius_m - v_long) / v_ref;
     // Each wheel meets the road where it is: front wheels ahead of the cg.
     const double mu = road_->Mu(s.distance_m + xw, left);
-    const TireForces f = tire_[front ? 0 : 1]->Forces(fz, kappa, alpha, mu);
+    const TireForces f = tire_[front ? 0 : 1]->ForcesTan(fz, kappa, tan_alpha, mu);
     const double fxb = f.fx_n * c - f.fy_n * sn, fyb = f.fx_n * sn + f.fy_n * c;
     sum_fx += fxb;
     sum_fy += fyb;
@@ -80,7 +81,7 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
       out->fx[w] = f.fx_n;
       out->fy[w] = f.fy_n;
       out->fz[w] = fz;
-      out->alpha[w] = alpha;
+      out->alpha[w] = std::atan(tan_alpha);
       out->kappa[w] = kappa;
       out->mu[w] = mu;
       out->peak_mu[w] = tire_[front ? 0 : 1]->PeakFriction(fz, mu);
