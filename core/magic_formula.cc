@@ -35,9 +35,10 @@ namespace {
 using ShapeTable = MagicFormulaTire::Shape;
 
 std::shared_ptr<ShapeTable::Table> BuildTable(double c, double e) {
-  // Per piece, interpolation at the Chebyshev nodes (the coefficients by the
-  // discrete cosine sum); the formula is analytic on the real axis, so nine
-  // coefficients on pieces of width 1/16 come down to the formula's own rounding.
+  // Per piece, interpolation of shape(u) / u at the Chebyshev nodes (the
+  // coefficients by the discrete cosine sum); the formula is analytic on the
+  // real axis, so nine coefficients on pieces of width 1/16 come down to the
+  // formula's own rounding.
   constexpr long double kPi = 3.141592653589793238462643383279502884L;
   constexpr int n = ShapeTable::kCoefficients, pieces = ShapeTable::kPieces;
   long double node[n], cosine[n][n];
@@ -50,7 +51,12 @@ std::shared_ptr<ShapeTable::Table> BuildTable(double c, double e) {
   const long double h = static_cast<long double>(ShapeTable::kMaxU) / pieces;
   for (int p = 0; p < pieces; ++p) {
     long double f[n];
-    for (int k = 0; k < n; ++k) f[k] = ShapeLong(h * (p + 0.5L * (node[k] + 1.0L)), c, e);
+    for (int k = 0; k < n; ++k) {
+      // The shape over u (C at u = 0): the force keeps its relative accuracy
+      // however small the slip.
+      const long double u = h * (p + 0.5L * (node[k] + 1.0L));
+      f[k] = ShapeLong(u, c, e) / u;
+    }
     // Chebyshev coefficients, then the same polynomial in powers of x (the
     // coefficients fall fast, so the change of basis loses nothing; powers
     // evaluate with a shorter chain of operations than Clenshaw's recurrence).
@@ -96,7 +102,8 @@ MagicFormulaTire::Shape::Shape(double c, double e) : c_(c), e_(e) {
     coef_ = t.coef.data();
     for (int i = 0; i < kPieces * 4; ++i) {
       const double u = (i + 0.37) * (kMaxU / (kPieces * 4));
-      t.max_error = std::max(t.max_error, static_cast<double>(std::abs((*this)(u) - ShapeLong(u, c, e))));
+      const long double exact = ShapeLong(u, c, e);
+      t.max_error = std::max(t.max_error, static_cast<double>(std::abs(((*this)(u) - exact) / exact)));
     }
     if (!(t.max_error <= kMaxError)) t.coef.clear();
   };
@@ -116,7 +123,7 @@ double MagicFormulaTire::Shape::operator()(double u) const {
   // Estrin's scheme: pairs, then quadruples, then the whole.
   const double x2 = x * x, x4 = x2 * x2;
   const double p01 = a[0] + a[1] * x, p23 = a[2] + a[3] * x, p45 = a[4] + a[5] * x, p67 = a[6] + a[7] * x;
-  return (p01 + x2 * p23) + x4 * ((p45 + x2 * p67) + x4 * a[8]);
+  return u * ((p01 + x2 * p23) + x4 * ((p45 + x2 * p67) + x4 * a[8]));
 }
 
 double MagicFormulaTire::PeakArgument(double c, double e) {

@@ -29,10 +29,11 @@ class MagicFormulaTire : public TireModel {
   static double PeakArgument(double c, double e);
 
   /// The shape sin(C atan(u - E(u - atan u))) of one direction, u >= 0: below
-  /// kMaxU from a piecewise Chebyshev table of the formula (built in long double,
-  /// checked at construction to within kMaxError of the formula, else not used),
-  /// above it and where the table is off, the formula itself. The table takes
-  /// one polynomial where the formula takes two arc tangents and a sine.
+  /// kMaxU, u times a piecewise polynomial interpolant of shape(u) / u (built in
+  /// long double at the Chebyshev nodes, checked at construction to within a
+  /// relative kMaxError of the formula, else not used); above kMaxU and where
+  /// the table is off, the formula itself. The table takes one polynomial where
+  /// the formula takes two arc tangents and a sine.
   class Shape {
    public:
     Shape(double c, double e);
@@ -40,13 +41,13 @@ class MagicFormulaTire : public TireModel {
     /// The formula in double (what the table stands for).
     static double Exact(double u, double c, double e);
     bool tabulated() const { return coef_ != nullptr; }
-    /// Largest |table - formula| found between the nodes (long double formula).
+    /// Largest |table / formula - 1| found between the nodes (long double formula).
     double max_table_error() const;
 
     static constexpr double kMaxU = 16.0;       ///< the table covers u in [0, kMaxU)
     static constexpr int kPieces = 256;          ///< pieces of width kMaxU / kPieces
     static constexpr int kCoefficients = 9;      ///< Chebyshev coefficients per piece
-    static constexpr double kMaxError = 1e-13;   ///< largest accepted |table - formula| (the shape is at most 1)
+    static constexpr double kMaxError = 1e-13;   ///< largest accepted |table / formula - 1|
 
     struct Table;
 

@@ -7,7 +7,7 @@
 // of the ninth significant digit (both sides are written to 9 digits, so a value
 // sitting on a rounding boundary may flip its last digit). docs/simulator.md
 // states the tolerance and the deviation measured.
-// Also: the Magic Formula's shape table against its formula, and Forces(alpha)
+// Also: the Magic Formula's shape table against its formula (relative error), and Forces(alpha)
 // against ForcesTan(tan alpha).
 #include <algorithm>
 #include <cmath>
@@ -150,24 +150,25 @@ TEST(MagicFormulaShape, TableMatchesTheFormulaForEveryPreset) {
     EXPECT_LE(shape.max_table_error(), MagicFormulaTire::Shape::kMaxError);
     double worst = 0.0;
     for (int i = 0; i <= 200000; ++i) {
-      const double u = 20.0 * i / 200000.0;  // past the table's end too
-      worst = std::max(worst, std::abs(shape(u) - MagicFormulaTire::Shape::Exact(u, c, e)));
+      const double u = 20.0 * (i + 1e-6) / 200000.0;  // from tiny slips to past the table's end
+      worst = std::max(worst, std::abs(shape(u) / MagicFormulaTire::Shape::Exact(u, c, e) - 1.0));
     }
     EXPECT_LE(worst, 1e-13) << "C " << c << " E " << e;
   }
 }
 
 TEST(MagicFormulaShape, AnywhereInTheValidRangeTableOrFormulaIsWithinTolerance) {
-  // A table that misses its check is not used; either way the shape is the formula's.
+  // A table that misses its check is not used; either way the shape is the
+  // formula's (the check samples four points per piece: twice its bound here).
   for (double c : {1.01, 1.3, 1.6, 1.99})
     for (double e : {-9.9, -3.0, 0.0, 0.5, 0.99}) {
       const MagicFormulaTire::Shape shape(c, e);
       double worst = 0.0;
       for (int i = 0; i <= 20000; ++i) {
         const double u = 20.0 * (i + 0.5) / 20000.0;
-        worst = std::max(worst, std::abs(shape(u) - MagicFormulaTire::Shape::Exact(u, c, e)));
+        worst = std::max(worst, std::abs(shape(u) / MagicFormulaTire::Shape::Exact(u, c, e) - 1.0));
       }
-      EXPECT_LE(worst, 1e-13) << "C " << c << " E " << e << (shape.tabulated() ? " (table)" : " (formula)");
+      EXPECT_LE(worst, 2.0 * MagicFormulaTire::Shape::kMaxError) << "C " << c << " E " << e << (shape.tabulated() ? " (table)" : " (formula)");
     }
 }
 
