@@ -49,9 +49,12 @@ TireForces TmeasyTire::ForcesTan(double fz_n, double kappa, double tan_alpha, do
   const double hx = cx.s_m / (cx.s_m + cy.s_m) + lx / (lx + ly);
   const double hy = cy.s_m / (cx.s_m + cy.s_m) + ly / (lx + ly);
   const double nx = sx / hx, ny = sy / hy;
-  const double s = std::hypot(nx, ny);
+  // sqrt instead of std::hypot (several times slower): the slips, stiffnesses
+  // and forces are far from overflow, and a slip too small to square is no slip.
+  const double s = std::sqrt(nx * nx + ny * ny);
+  if (!(s > 0.0)) return {};
   const double c = nx / s, sn = ny / s;  // direction of the normalised slip
-  auto blend = [&](double x, double y) { return std::hypot(x * c, y * sn); };
+  auto blend = [&](double x, double y) { return std::sqrt((x * c) * (x * c) + (y * sn) * (y * sn)); };
   const Curve g{blend(cx.df0 * hx, cy.df0 * hy), blend(cx.s_m / hx, cy.s_m / hy), blend(cx.f_m, cy.f_m),
                 blend(cx.s_s / hx, cy.s_s / hy), blend(cx.f_s, cy.f_s)};
   const double f = Evaluate(g, s);
