@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include <fmt/format.h>
 
@@ -33,9 +35,13 @@ double Round9(double v) {
   // decides (so the result is always the logarithm's, bit for bit).
   const double a = std::abs(v);
   int e;
-  if (a >= 1e-8 && a < 1e14) {
-    e = -8;
-    while (e < 13 && a >= kDecades[e + 9]) ++e;  // kDecades[e + 8] = 10^e <= a
+  if (a >= 1e-7 && a < 1e14) {
+    // From the binary exponent: floor(e2 log10 2) is floor(log10 a) or one less.
+    std::uint64_t bits;
+    std::memcpy(&bits, &a, sizeof bits);
+    const int e2 = static_cast<int>(bits >> 52) - 1023;
+    e = (e2 * 78913) >> 18;  // floor(e2 log10 2) for |e2| < 2^10
+    if (a >= kDecades[e + 9]) ++e;  // now kDecades[e + 8] = 10^e <= a
     const double lo = kDecades[e + 8], hi = kDecades[e + 9];
     if (a < lo * (1.0 + 1e-12) || a > hi * (1.0 - 1e-12)) e = static_cast<int>(std::floor(std::log10(a)));
   } else {
