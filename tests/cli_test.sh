@@ -66,9 +66,11 @@ expect 2 "tp.yaml:4:41: key 'tire': unknown tire model 'slick'" -- "$MUBENCH" ru
 expect 0 "" -- "$MUBENCH" tires --svg "$TMP"
 expect 0 "</svg>" -- cat "$TMP/tire-mf_peaky.svg"
 # The default run's bytes are a fixed point: the golden digests of the default
-# chicane (a deliberate change to the simulator's numbers updates them).
+# chicane (a deliberate change to the simulator's numbers updates them). Last
+# change: the faster tire evaluations (docs/simulator.md, Performance) moved 6 of
+# the CSV's 224,000 values by one unit of their ninth digit; the JSON is unchanged.
 expect 0 "" -- "$MUBENCH" simulate --scenario chicane --road dry --out "$TMP/default"
-expect 0 "97861ec6e467e81581d1446c4ca501858145bc130fadb61d1f597b781119a8b3" -- sha256sum "$TMP/default.csv"
+expect 0 "7ffc1fbb19f52a75015d9928ae2d52c0203157cb9b93f775a6534c69bd172956" -- sha256sum "$TMP/default.csv"
 expect 0 "c73da0c627c01ce6074e9a400ea29455ffb7aefed4a2acc16c7aff585d59f323" -- sha256sum "$TMP/default.json"
 
 # Observers, per-road parameters, noise profiles, vehicle mismatch.
