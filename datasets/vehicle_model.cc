@@ -50,6 +50,7 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
   const double d_lat_f = (v_.roll_stiffness_front_nm_per_rad * s.phi + c_front * s.phi_dot + m_front * ay_lt_ * hrc) / v_.track_front_m;
   const double d_lat_r = (v_.roll_stiffness_rear_nm_per_rad * s.phi + c_rear * s.phi_dot + m_rear * ay_lt_ * hrc) / v_.track_rear_m;
 
+  const double sin_phi = std::sin(s.phi);  // once: the roll moment and the deflections
   double sum_fx = 0, sum_fy = 0, sum_mz = 0;
   Derivative d{};
   const double v_floor = c_.min_slip_speed_mps;
@@ -86,7 +87,7 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
       out->mu[w] = mu;
       out->peak_mu[w] = tire_[front ? 0 : 1]->PeakFriction(fz, mu);
       const double track = v_.track_m(w);
-      const double roll_part = (left ? -0.5 : 0.5) * track * std::sin(s.phi);
+      const double roll_part = (left ? -0.5 : 0.5) * track * sin_phi;
       const double pitch_part = (front ? -0.5 : 0.5) * d_long / c_.ride_rate_n_per_m;
       out->deflection_m[w] = roll_part + pitch_part;
     }
@@ -98,7 +99,7 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
   d.vy = ay - s.r * s.vx;
   d.r = sum_mz / v_.yaw_inertia_kgm2;
   d.phi = s.phi_dot;
-  d.phi_dot = (m * ay * (h - hrc) + m * g * (h - hrc) * std::sin(s.phi) - k_total * s.phi -
+  d.phi_dot = (m * ay * (h - hrc) + m * g * (h - hrc) * sin_phi - k_total * s.phi -
                v_.roll_damping_nms_per_rad * s.phi_dot) / v_.roll_inertia_kgm2;
   const double cp = std::cos(s.psi_rad), sp = std::sin(s.psi_rad);
   d.x = s.vx * cp - s.vy * sp;
