@@ -13,7 +13,14 @@ struct VehicleModel::Derivative {
 
 VehicleModel::VehicleModel(const VehicleParams& vehicle, const ChassisParams& chassis, const TireModel& tire_front,
                            const TireModel& tire_rear, const Road& road)
-    : v_(vehicle), c_(chassis), tire_{&tire_front, &tire_rear}, road_(&road) {}
+    : v_(vehicle), c_(chassis), tire_{&tire_front, &tire_rear}, road_(&road) {
+  for (int w = 0; w < kNumWheels; ++w) {
+    static_load_n_[w] = v_.static_load_n(w);
+    x_m_[w] = v_.wheel_x_m(w);
+    y_m_[w] = v_.wheel_y_m(w);
+    track_m_[w] = v_.track_m(w);
+  }
+}
 
 namespace {
 
@@ -56,9 +63,9 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
   const double v_floor = c_.min_slip_speed_mps;
   for (int w = 0; w < kNumWheels; ++w) {
     const bool front = IsFront(w), left = IsLeft(w);
-    double fz = v_.static_load_n(w) + (front ? -0.5 : 0.5) * d_long + (left ? -1.0 : 1.0) * (front ? d_lat_f : d_lat_r);
+    double fz = static_load_n_[w] + (front ? -0.5 : 0.5) * d_long + (left ? -1.0 : 1.0) * (front ? d_lat_f : d_lat_r);
     fz = std::max(fz, 0.0);  // a lifted wheel carries nothing
-    const double xw = v_.wheel_x_m(w), yw = v_.wheel_y_m(w);
+    const double xw = x_m_[w], yw = y_m_[w];
     // Contact-point velocity in the body frame, then in the wheel frame.
     const double vxw = s.vx - s.r * yw, vyw = s.vy + s.r * xw;
     const double c = front ? cd : 1.0, sn = front ? sd : 0.0;
@@ -86,7 +93,7 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
       out->kappa[w] = kappa;
       out->mu[w] = mu;
       out->peak_mu[w] = tire_[front ? 0 : 1]->PeakFriction(fz, mu);
-      const double track = v_.track_m(w);
+      const double track = track_m_[w];
       const double roll_part = (left ? -0.5 : 0.5) * track * sin_phi;
       const double pitch_part = (front ? -0.5 : 0.5) * d_long / c_.ride_rate_n_per_m;
       out->deflection_m[w] = roll_part + pitch_part;

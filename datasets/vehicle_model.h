@@ -85,6 +85,8 @@ class VehicleModel {
   ChassisParams c_;
   const TireModel* tire_[2];  // front, rear
   const Road* road_;
+  // Per wheel, from v_ (constant): static load, position of the contact point, track.
+  std::array<double, kNumWheels> static_load_n_{}, x_m_{}, y_m_{}, track_m_{};
   double ax_lt_ = 0, ay_lt_ = 0;
 };
 
