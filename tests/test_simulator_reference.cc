@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -66,6 +67,9 @@ struct Case {
   const char* vehicle;  // empty: the default
   double rate_hz;
 };
+
+// Test names and messages show the case by its name.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 class SimulatorReference : public ::testing::TestWithParam<Case> {};
 
