@@ -44,7 +44,7 @@ VehicleState Add(const VehicleState& s, const VehicleModel::Derivative& d, doubl
 }  // namespace
 
 VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Controls& u, double cd, double sd,
-                                             VehicleOutputs* out) const {
+                                             VehicleOutputs* out, bool wheels) const {
   const double m = v_.mass_kg, g = kGravity, h = v_.cg_height_m, hrc = v_.roll_axis_height_m;
   const double L = v_.wheelbase_m();
   const double k_total = v_.roll_stiffness_front_nm_per_rad + v_.roll_stiffness_rear_nm_per_rad;
@@ -85,7 +85,7 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
     const double sgn = SmoothSign(s.omega[w]);
     d.omega[w] = (u.drive_nm[w] - u.brake_nm[w] * sgn - v_.wheel_radius_m * f.fx_n -
                   v_.wheel_radius_m * c_.rolling_resistance * fz * sgn) / c_.wheel_inertia_kgm2;
-    if (out) {
+    if (out && wheels) {
       out->fx[w] = f.fx_n;
       out->fy[w] = f.fy_n;
       out->fz[w] = fz;
@@ -124,7 +124,8 @@ void VehicleModel::Step(VehicleState& s, const Controls& u, double dt, VehicleOu
   VehicleOutputs local;
   VehicleOutputs& o = at_start ? *at_start : local;
   const double cd = std::cos(u.steer_rad), sd = std::sin(u.steer_rad);
-  const Derivative k1 = Deriv(s, u, cd, sd, &o);
+  // The load transfer needs only the accelerations; the wheels' outputs when asked for.
+  const Derivative k1 = Deriv(s, u, cd, sd, &o, at_start != nullptr);
   const Derivative k2 = Deriv(Add(s, k1, 0.5 * dt), u, cd, sd, nullptr);
   const Derivative k3 = Deriv(Add(s, k2, 0.5 * dt), u, cd, sd, nullptr);
   const Derivative k4 = Deriv(Add(s, k3, dt), u, cd, sd, nullptr);

@@ -78,8 +78,10 @@ class VehicleModel {
   struct Derivative;  ///< time derivative of VehicleState (used by the integrator)
 
  private:
-  // cd, sd: cosine and sine of the steering angle (constant over a step).
-  Derivative Deriv(const VehicleState& s, const Controls& u, double cd, double sd, VehicleOutputs* out) const;
+  // cd, sd: cosine and sine of the steering angle (constant over a step). With
+  // `out`: the accelerations, and with `wheels` also the per-wheel outputs.
+  Derivative Deriv(const VehicleState& s, const Controls& u, double cd, double sd, VehicleOutputs* out,
+                   bool wheels = true) const;
 
   VehicleParams v_;
   ChassisParams c_;
