@@ -38,20 +38,23 @@ TmeasyTire::Curve TmeasyTire::Longitudinal(double fz_n, double mu) const {
               p_.tm_sliding_slip_longitudinal * mu_peak, p_.tm_sliding_ratio_longitudinal, mu_peak * fz_n);
 }
 
-TireForces TmeasyTire::Forces(double fz_n, double kappa, double alpha_rad, double mu) const {
+TireForces TmeasyTire::ForcesTan(double fz_n, double kappa, double tan_alpha, double mu) const {
   if (!(fz_n > 0.0) || !(mu > 0.0)) return {};
   const Curve cx = Longitudinal(fz_n, mu), cy = Lateral(fz_n, mu);
   const double one_k = 1.0 + std::max(kappa, -0.99);
-  const double sx = kappa / one_k, sy = std::tan(alpha_rad) / one_k;
+  const double sx = kappa / one_k, sy = tan_alpha / one_k;
   if (sx == 0.0 && sy == 0.0) return {};
   // Normalising factors (Rill): the peak slips' shares plus the linear slips' shares.
   const double lx = cx.f_m / cx.df0, ly = cy.f_m / cy.df0;
   const double hx = cx.s_m / (cx.s_m + cy.s_m) + lx / (lx + ly);
   const double hy = cy.s_m / (cx.s_m + cy.s_m) + ly / (lx + ly);
   const double nx = sx / hx, ny = sy / hy;
-  const double s = std::hypot(nx, ny);
+  // sqrt instead of std::hypot (several times slower): the slips, stiffnesses
+  // and forces are far from overflow, and a slip too small to square is no slip.
+  const double s = std::sqrt(nx * nx + ny * ny);
+  if (!(s > 0.0)) return {};
   const double c = nx / s, sn = ny / s;  // direction of the normalised slip
-  auto blend = [&](double x, double y) { return std::hypot(x * c, y * sn); };
+  auto blend = [&](double x, double y) { return std::sqrt((x * c) * (x * c) + (y * sn) * (y * sn)); };
   const Curve g{blend(cx.df0 * hx, cy.df0 * hy), blend(cx.s_m / hx, cy.s_m / hy), blend(cx.f_m, cy.f_m),
                 blend(cx.s_s / hx, cy.s_s / hy), blend(cx.f_s, cy.f_s)};
   const double f = Evaluate(g, s);

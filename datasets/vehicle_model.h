@@ -64,8 +64,10 @@ class VehicleModel {
   VehicleModel(const VehicleParams& vehicle, const ChassisParams& chassis, const TireModel& tire_front,
                const TireModel& tire_rear, const Road& road);
 
-  /// Advances the state by dt with controls held constant (RK4).
-  void Step(VehicleState& s, const Controls& u, double dt);
+  /// Advances the state by dt with controls held constant (RK4). With `at_start`,
+  /// also gives the outputs at the state before the step (what Evaluate(s, u)
+  /// gives, taken from the first RK4 stage instead of a fifth evaluation).
+  void Step(VehicleState& s, const Controls& u, double dt, VehicleOutputs* at_start = nullptr);
   /// Forces, loads, slips and accelerations at state s (uses the lagged accelerations).
   VehicleOutputs Evaluate(const VehicleState& s, const Controls& u) const;
   /// Sets the lagged accelerations used by the load transfer (e.g. at a start).
@@ -76,12 +78,17 @@ class VehicleModel {
   struct Derivative;  ///< time derivative of VehicleState (used by the integrator)
 
  private:
-  Derivative Deriv(const VehicleState& s, const Controls& u, VehicleOutputs* out) const;
+  // cd, sd: cosine and sine of the steering angle (constant over a step). With
+  // `out`: the accelerations, and with `wheels` also the per-wheel outputs.
+  Derivative Deriv(const VehicleState& s, const Controls& u, double cd, double sd, VehicleOutputs* out,
+                   bool wheels = true) const;
 
   VehicleParams v_;
   ChassisParams c_;
   const TireModel* tire_[2];  // front, rear
   const Road* road_;
+  // Per wheel, from v_ (constant): static load, position of the contact point, track.
+  std::array<double, kNumWheels> static_load_n_{}, x_m_{}, y_m_{}, track_m_{};
   double ax_lt_ = 0, ay_lt_ = 0;
 };
 
