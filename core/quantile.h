@@ -22,55 +22,27 @@ inline double QuantileInPlace(std::vector<double>& v, double q) {
 inline double Quantile(std::vector<double> v, double q) { return QuantileInPlace(v, q); }
 
 /// The same order statistic of a stream of `n` values pushed one by one, in
-/// a buffer kept across uses (no allocation once it has grown). Near an end
-/// (a high quantile such as the bound's 0.98) it keeps only the values beyond
-/// the answer in a heap, so most values cost one comparison; elsewhere it
-/// collects them and selects. Equal to QuantileInPlace on the same values.
+/// a buffer kept across uses (no allocation once it has grown), selected in
+/// O(n) at the end. (A heap of the values beyond a high quantile costs one
+/// comparison per value only on unordered data; the windows here are time
+/// series whose force ratios ramp, so most values would enter the heap, and
+/// measured, selection was faster.) Equal to QuantileInPlace on the same values.
 class StreamQuantile {
  public:
   void Start(std::size_t n, double q) {
     n_ = n;
+    q_ = q;
     buf_.clear();
-    if (n == 0) return;
-    k_ = static_cast<std::size_t>(std::floor(std::clamp(q, 0.0, 1.0) * static_cast<double>(n - 1)));
-    // The k-th smallest is the smallest of the n - k largest, or the largest
-    // of the k + 1 smallest: keep whichever side is small.
-    high_ = n - k_ <= k_ + 1;
-    keep_ = high_ ? n - k_ : k_ + 1;
-    if (keep_ > n / 8 + 1) keep_ = 0;  // near the middle: collect and select
-    buf_.reserve(keep_ ? keep_ : n);
+    buf_.reserve(n);
   }
-  void Push(double x) {
-    if (keep_ == 0) {
-      buf_.push_back(x);
-    } else if (buf_.size() < keep_) {
-      buf_.push_back(x);
-      if (high_) std::push_heap(buf_.begin(), buf_.end(), std::greater<double>());
-      else std::push_heap(buf_.begin(), buf_.end());
-    } else if (high_ ? x > buf_.front() : x < buf_.front()) {
-      if (high_) {
-        std::pop_heap(buf_.begin(), buf_.end(), std::greater<double>());
-        buf_.back() = x;
-        std::push_heap(buf_.begin(), buf_.end(), std::greater<double>());
-      } else {
-        std::pop_heap(buf_.begin(), buf_.end());
-        buf_.back() = x;
-        std::push_heap(buf_.begin(), buf_.end());
-      }
-    }
-  }
-  /// The quantile of the n values pushed; 0 when n is 0.
-  double Value() {
-    if (n_ == 0) return 0.0;
-    if (keep_ != 0) return buf_.front();
-    std::nth_element(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(k_), buf_.end());
-    return buf_[k_];
-  }
+  void Push(double x) { buf_.push_back(x); }
+  /// The quantile of the values pushed; 0 when none.
+  double Value() { return QuantileInPlace(buf_, q_); }
 
  private:
   std::vector<double> buf_;
-  std::size_t n_ = 0, k_ = 0, keep_ = 0;
-  bool high_ = false;
+  std::size_t n_ = 0;
+  double q_ = 0;
 };
 
 }  // namespace mubench
