@@ -3,11 +3,14 @@
 // numbers are made up, the decisions are checked).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "benchmarks/harness/gate.h"
 #include "benchmarks/harness/report.h"
 #include "benchmarks/harness/timing.h"
+#include "core/quantile.h"
 
 namespace mubench {
 namespace {
@@ -74,6 +77,34 @@ TEST(Timing, PoolsPerEstimatorAcrossJobs) {
   // The job's per-sample cost: the median of its repetitions, 1 and 3 ns (the lower middle of two).
   EXPECT_DOUBLE_EQ(jobs[0]["per_sample_ns"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(a["per_sample_ns"].get<double>(), 1.5);
+}
+
+TEST(Timing, ManySolvesAreStoredAsAHistogramAndPoolWithin2Percent) {
+  // A job solving at every sample (exact_incremental) stores a histogram per
+  // repetition; pooled with a job that stored its values, the percentiles are
+  // within one bucket (2.2 %) of the exact ones and the maximum is exact.
+  std::mt19937 rng(9);
+  std::lognormal_distribution<double> f(std::log(3000.0), 0.5);
+  std::vector<double> many, few;
+  for (int i = 0; i < 5000; ++i) many.push_back(std::round(f(rng)));
+  for (int i = 0; i < 40; ++i) few.push_back(std::round(f(rng)));
+  J jobs = J::array();
+  jobs.push_back(Job("x", {1e6}, {many}));
+  J second = Job("x", {1e6}, {few});
+  second["dataset"] = "e";
+  jobs.push_back(second);
+  ASSERT_TRUE(jobs[0]["timing"]["solve_ns"][0].is_object());
+  EXPECT_EQ(jobs[0]["timing"]["solve_ns"][0]["count"], 5000);
+  ASSERT_TRUE(jobs[1]["timing"]["solve_ns"][0].is_array());
+  const J pooled = PooledTiming(jobs);
+  std::vector<double> all = many;
+  all.insert(all.end(), few.begin(), few.end());
+  EXPECT_EQ(pooled[0]["solves"], 5040);
+  for (const auto& [key, q] : {std::pair<const char*, double>{"solve_p50_ns", 0.5}, {"solve_p99_ns", 0.99}}) {
+    const double exact = Quantile(all, q);
+    EXPECT_NEAR(pooled[0][key].get<double>() / exact, 1.0, 0.022) << key;
+  }
+  EXPECT_EQ(pooled[0]["solve_max_ns"].get<double>(), *std::max_element(all.begin(), all.end()));
 }
 
 TEST(TimingGate, AThreeTimesSlowerSolveFails) {

@@ -27,7 +27,65 @@ std::vector<double> Numbers(const J& a) {
   return v;
 }
 
+// A repetition's solve (or fit) times as stored: the values themselves up to
+// kRawTimes, beyond that a histogram with kBucketsPerDoubling buckets per
+// doubling (2.2 % wide) and the exact maximum, so a job that solves at every
+// sample does not store every time. Pools merge either form.
+constexpr std::size_t kRawTimes = 256;
+constexpr double kBucketsPerDoubling = 32;
+
+int Bucket(double ns) { return static_cast<int>(std::floor(kBucketsPerDoubling * std::log2(std::max(ns, 1.0)))); }
+double BucketValue(int b) { return std::exp2((b + 0.5) / kBucketsPerDoubling); }
+
+J TimesJson(const std::vector<double>& v) {
+  if (v.size() <= kRawTimes) {
+    J a = J::array();
+    for (double x : v) a.push_back(Ns(x));
+    return a;
+  }
+  std::map<int, std::size_t> h;
+  for (double x : v) ++h[Bucket(x)];
+  J buckets = J::array();
+  for (const auto& [b, c] : h) buckets.push_back({b, c});
+  return {{"count", v.size()}, {"max_ns", Ns(Max(v))}, {"buckets_per_doubling", kBucketsPerDoubling}, {"histogram", buckets}};
+}
+
 }  // namespace
+
+void TimeSet::Add(const J& part) {
+  if (part.is_array()) {
+    for (const auto& x : part)
+      if (x.is_number()) {
+        const double v = x.get<double>();
+        ++count_;
+        max_ = std::max(max_, v);
+        if (hist_.empty()) raw_.push_back(v);
+        else ++hist_[Bucket(v)];
+      }
+    return;
+  }
+  if (!part.is_object() || !part.contains("histogram") || !part["histogram"].is_array()) return;
+  for (double v : raw_) ++hist_[Bucket(v)];  // from now on the pool is a histogram
+  raw_.clear();
+  for (const auto& bc : part["histogram"])
+    if (bc.is_array() && bc.size() == 2 && bc[0].is_number_integer() && bc[1].is_number_unsigned()) {
+      hist_[bc[0].get<int>()] += bc[1].get<std::size_t>();
+      count_ += bc[1].get<std::size_t>();
+    }
+  if (part.contains("max_ns") && part["max_ns"].is_number()) max_ = std::max(max_, part["max_ns"].get<double>());
+}
+
+double TimeSet::Quantile(double q) const {
+  if (count_ == 0) return 0.0;
+  if (hist_.empty()) return mubench::Quantile(raw_, q);
+  const auto k = static_cast<std::size_t>(std::floor(std::clamp(q, 0.0, 1.0) * static_cast<double>(count_ - 1)));
+  std::size_t seen = 0;
+  for (const auto& [b, c] : hist_) {
+    seen += c;
+    if (seen > k) return std::min(BucketValue(b), max_);
+  }
+  return max_;
+}
 
 void AddJobTiming(const JobTiming& t, J& job) {
   const double n = static_cast<double>(std::max<std::size_t>(t.samples, 1));
@@ -38,11 +96,8 @@ void AddJobTiming(const JobTiming& t, J& job) {
     solves.insert(solves.end(), r.solve_ns.begin(), r.solve_ns.end());
     fits.insert(fits.end(), r.fit_ns.begin(), r.fit_ns.end());
     compute.push_back(Ns(r.compute_ns));
-    J s = J::array(), f = J::array();
-    for (double x : r.solve_ns) s.push_back(Ns(x));
-    for (double x : r.fit_ns) f.push_back(Ns(x));
-    solve.push_back(s);
-    fit.push_back(f);
+    solve.push_back(TimesJson(r.solve_ns));
+    fit.push_back(TimesJson(r.fit_ns));
   }
   const double ps = per_sample.empty() ? 0.0 : Quantile(per_sample, 0.5);
   job["per_sample_ns"] = std::round(ps * 10) / 10;
@@ -72,11 +127,10 @@ void TimingPools::Add(const J& j) {
   p.fit.resize(reps);
   for (std::size_t r = 0; r < reps; ++r) {
     p.compute[r] += compute[r];
-    const auto s = Numbers(t["solve_ns"].is_array() && r < t["solve_ns"].size() ? t["solve_ns"][r] : J());
-    const auto f = Numbers(t["fit_ns"].is_array() && r < t["fit_ns"].size() ? t["fit_ns"][r] : J());
-    p.solve[r].insert(p.solve[r].end(), s.begin(), s.end());
-    p.fit[r].insert(p.fit[r].end(), f.begin(), f.end());
-    if (r == 0) p.solves += s.size();
+    const std::size_t before = p.solve[r].count();
+    p.solve[r].Add(t["solve_ns"].is_array() && r < t["solve_ns"].size() ? t["solve_ns"][r] : J());
+    p.fit[r].Add(t["fit_ns"].is_array() && r < t["fit_ns"].size() ? t["fit_ns"][r] : J());
+    if (r == 0) p.solves += p.solve[r].count() - before;
   }
   ++p.jobs;
   p.samples += t.value("samples", std::size_t{0});
@@ -92,14 +146,14 @@ J TimingPools::Rows() const {
     for (std::size_t r = 0; r < p.compute.size(); ++r) {
       per_sample.push_back(p.compute[r] / n);
       if (!p.solve[r].empty()) {
-        s50.push_back(Quantile(p.solve[r], 0.5));
-        s99.push_back(Quantile(p.solve[r], 0.99));
-        smax.push_back(Max(p.solve[r]));
+        s50.push_back(p.solve[r].Quantile(0.5));
+        s99.push_back(p.solve[r].Quantile(0.99));
+        smax.push_back(p.solve[r].max());
       }
       if (!p.fit[r].empty()) {
-        f50.push_back(Quantile(p.fit[r], 0.5));
-        f99.push_back(Quantile(p.fit[r], 0.99));
-        fmax.push_back(Max(p.fit[r]));
+        f50.push_back(p.fit[r].Quantile(0.5));
+        f99.push_back(p.fit[r].Quantile(0.99));
+        fmax.push_back(p.fit[r].max());
       }
     }
     J row;

@@ -40,6 +40,24 @@ void AddJobTiming(const JobTiming& t, nlohmann::ordered_json& job);
 /// medians. Recomputed from the jobs' raw timings, so merged shards pool too.
 nlohmann::ordered_json PooledTiming(const nlohmann::ordered_json& jobs);
 
+/// Solve or fit times pooled across jobs: exact while every part came as its
+/// values, a histogram (2.2 % buckets, exact maximum) once one came as a
+/// histogram (a job with more than 256 solves per repetition stores one).
+class TimeSet {
+ public:
+  void Add(const nlohmann::ordered_json& part);
+  double Quantile(double q) const;
+  double max() const { return max_; }
+  std::size_t count() const { return count_; }
+  bool empty() const { return count_ == 0; }
+
+ private:
+  std::vector<double> raw_;
+  std::map<int, std::size_t> hist_;
+  double max_ = 0;
+  std::size_t count_ = 0;
+};
+
 /// The same, one job at a time (a run that streams its jobs).
 class TimingPools {
  public:
@@ -51,7 +69,7 @@ class TimingPools {
     std::size_t jobs = 0, samples = 0, solves = 0;
     double observer_ns = 0;
     std::vector<double> compute;                   // per repetition
-    std::vector<std::vector<double>> solve, fit;  // per repetition
+    std::vector<TimeSet> solve, fit;  // per repetition
   };
   std::map<std::pair<std::string, std::string>, Pool> pools_;
   std::vector<std::pair<std::string, std::string>> order_;
