@@ -128,7 +128,8 @@ if [ -e "$TMP/res/results.json" ] && ! ls -a "$TMP" | grep -q "res.mubench-tmp";
 # Two runs into one folder: the second is refused while the first holds the lock.
 "$MUBENCH" run --suite quick --jobs 1 --out "$TMP/busy" >/dev/null 2>&1 &
 busy=$!
-sleep 0.3
+# Wait for the first run to take its lock (a fixed sleep flakes on a busy machine).
+for _ in $(seq 100); do [ -e "$TMP/.busy.mubench-lock" ] && break; sleep 0.1; done
 expect 2 "another mubench is writing" -- "$MUBENCH" run --suite "$SUITE" --out "$TMP/busy"
 wait $busy
 if [ -e "$TMP/busy/results.json" ] && ! ls -a "$TMP" | grep -q "busy.mubench"; then passes=$((passes + 1)); else echo "FAIL: lock run"; ls -a "$TMP"; fails=$((fails + 1)); fi
