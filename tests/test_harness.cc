@@ -7,6 +7,7 @@
 #include "benchmarks/harness/report.h"
 #include "benchmarks/harness/runner.h"
 #include "benchmarks/harness/suite.h"
+#include "benchmarks/harness/timing.h"
 #include "core/error.h"
 #include "tests/test_util.h"
 
@@ -130,6 +131,58 @@ TEST(Harness, GateFailsClosedOnMissingEntries) {
   J other = TinyResults();
   other["suite"] = "quick";
   EXPECT_EQ(Gate(TinyResults(), other).exit_code, 2);
+}
+
+TEST(Harness, GateFailsClosedOnMissingTimingPools) {
+  // Timing that disappears is a mismatch, not "0 comparisons, pass".
+  J no_timing = TinyResults();
+  no_timing["timing"] = J::array();
+  EXPECT_EQ(Gate(TinyResults(), no_timing).exit_code, 2);
+  EXPECT_EQ(Gate(no_timing, TinyResults()).exit_code, 2);
+  EXPECT_THROW(ValidateResults(no_timing, "r.json"), InputError);  // every job needs its pool
+}
+
+TEST(Harness, MalformedJobTimingsAreInputErrorsNamingTheKey) {
+  auto message = [](const J& r) {
+    try {
+      ValidateResults(r, "r.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  J a = TinyResults();
+  a["jobs"][0]["timing"].erase("solve_ns");
+  EXPECT_NE(message(a).find("jobs[0].timing.solve_ns"), std::string::npos) << message(a);
+  J b = TinyResults();
+  b["jobs"][0]["timing"]["samples"] = "1000";
+  EXPECT_NE(message(b).find("jobs[0].timing.samples"), std::string::npos) << message(b);
+  J c = TinyResults();
+  c["jobs"][0]["timing"]["samples"] = -1;
+  EXPECT_NE(message(c).find("jobs[0].timing.samples"), std::string::npos) << message(c);
+  J d = TinyResults();
+  d["jobs"][0]["timing"]["solve_ns"][0] = J({{"histogram", {{1, "x"}}}, {"max_ns", 1}});
+  EXPECT_NE(message(d).find("jobs[0].timing.solve_ns"), std::string::npos) << message(d);
+  J e = TinyResults();
+  e["timing"][0]["by_repetition"]["per_sample_ns"] = J(std::vector<double>(101, 1.0));
+  EXPECT_NE(message(e).find("at most 100"), std::string::npos) << message(e);
+  // And the pools never crash on what validation would refuse.
+  EXPECT_NO_THROW(PooledTiming(a["jobs"]));
+  EXPECT_NO_THROW(PooledTiming(b["jobs"]));
+}
+
+TEST(Harness, MergedShardsFromTwoHostsAreNotTimingComparable) {
+  const Suite s = Tiny();
+  std::vector<J> shards;
+  for (int i = 0; i < 2; ++i) shards.push_back(BuildResults(s, RunSuite(s, {.jobs = 1, .shard_index = i, .shard_count = 2, .repetitions = 5}), i, 2));
+  const J same = MergeResults(shards);
+  for (const auto& t : same["timing"]) EXPECT_TRUE(t.value("comparable", true));
+  shards[1]["provenance"]["host"] = "elsewhere";
+  const J mixed = MergeResults(shards);
+  for (const auto& t : mixed["timing"]) EXPECT_FALSE(t.value("comparable", true));
+  const GateResult g = Gate(same, mixed);
+  EXPECT_EQ(g.exit_code, 0);
+  EXPECT_NE(g.table.find("not compared (merged from shards timed on different hosts"), std::string::npos) << g.table;
 }
 
 TEST(Harness, GateRefusesToCompareAcrossScoreMajors) {

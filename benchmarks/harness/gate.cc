@@ -72,9 +72,17 @@ GateResult Gate(const J& base, const J& cur, const GateTolerances& tol) {
   for (const auto& t : cur["timing"]) tc[t.value("estimator", "?") + " | " + t.value("force", "?")] = &t;
   std::string timing_rows;
   int timing_compared = 0, timing_skipped = 0, timing_regressions = 0;
+  for (const auto& [k, x] : tb)
+    if (!tc.count(k)) return mismatch("timing pool missing in current: " + k);
+  for (const auto& [k, y] : tc)
+    if (!tb.count(k)) return mismatch("timing pool missing in baseline: " + k);
   for (const auto& [k, x] : tb) {
-    if (!tc.count(k)) continue;  // the jobs matched, so the pools do too; a pool without timings is not compared
     const J& y = *tc[k];
+    if (!x->value("comparable", true) || !y.value("comparable", true)) {
+      ++timing_skipped;
+      timing_rows += fmt::format("| {} | timing | | | not compared (merged from shards timed on different hosts or repetitions) |\n", k);
+      continue;
+    }
     auto ratios = [](const J& t, const char* metric, double ref) {
       std::vector<double> v;
       for (const auto& e : t["by_repetition"][metric]) v.push_back(e.get<double>() / ref);

@@ -360,14 +360,16 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
     for (const char* k : {"per_sample_ns", "end_to_end_ns_per_sample", "solves", "repetitions"})
       if (!t.contains(k) || !t[k].is_number()) fail(fmt::format("timing[{}].{}: expected a number", i, k));
     if (!t.contains("by_repetition") || !t["by_repetition"].is_object()) fail(fmt::format("timing[{}].by_repetition: expected an object", i));
+    if (t.contains("comparable") && !t["comparable"].is_boolean()) fail(fmt::format("timing[{}].comparable: expected true or false", i));
     for (const char* k : {"per_sample_ns", "solve_p99_ns"}) {
       const J& a = t["by_repetition"].contains(k) ? t["by_repetition"][k] : J();
       if (!a.is_array()) fail(fmt::format("timing[{}].by_repetition.{}: expected a list of numbers", i, k));
+      if (a.size() > 100) fail(fmt::format("timing[{}].by_repetition.{}: {} repetitions, at most 100", i, k, a.size()));
       for (const auto& x : a)
         if (!x.is_number() || !(x.get<double>() >= 0)) fail(fmt::format("timing[{}].by_repetition.{}: expected non-negative numbers", i, k));
     }
   }
-  for (const char* k : {"suite_hash", "git_commit"})
+  for (const char* k : {"suite_hash", "git_commit", "host"})
     if (r["provenance"].contains(k) && !r["provenance"][k].is_string()) fail(fmt::format("provenance.{}: expected a string", k));
   if (r["provenance"].contains("shard") && !r["provenance"]["shard"].is_string()) fail("provenance.shard: expected a string");
   if (!r.contains("suite_description") || !r["suite_description"].is_string()) fail("key 'suite_description': expected a string");
@@ -384,6 +386,33 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
     for (const char* k : {"mae", "rmse", "accuracy", "missed", "honesty", "correct_abstention", "classification", "coverage",
                           "interval_width", "convergence_time_s", "force_error_n", "solve_p99_ns", "solve_max_ns"})
       if (!j.contains(k) || !number_or_null(j[k])) fail(fmt::format("jobs[{}].{}: expected a number or null", i, k));
+    if (!j.contains("timing") || !j["timing"].is_object()) fail(fmt::format("jobs[{}].timing: expected the job's raw timings (an object)", i));
+    {
+      const J& t = j["timing"];
+      if (!t.contains("samples") || !t["samples"].is_number_unsigned()) fail(fmt::format("jobs[{}].timing.samples: expected a whole number", i));
+      if (!t.contains("observer_ns") || !t["observer_ns"].is_number() || !(t["observer_ns"].get<double>() >= 0))
+        fail(fmt::format("jobs[{}].timing.observer_ns: expected a non-negative number", i));
+      std::size_t reps = 0;
+      for (const char* k : {"compute_ns", "solve_ns", "fit_ns"}) {
+        if (!t.contains(k) || !t[k].is_array() || t[k].size() > 100)
+          fail(fmt::format("jobs[{}].timing.{}: expected a list of at most 100 repetitions", i, k));
+        if (std::string(k) == "compute_ns") reps = t[k].size();
+        else if (t[k].size() != reps) fail(fmt::format("jobs[{}].timing.{}: {} repetitions, compute_ns has {}", i, k, t[k].size(), reps));
+      }
+      for (const auto& x : t["compute_ns"])
+        if (!x.is_number() || !(x.get<double>() >= 0)) fail(fmt::format("jobs[{}].timing.compute_ns: expected non-negative numbers", i));
+      for (const char* k : {"solve_ns", "fit_ns"})
+        for (const auto& part : t[k]) {
+          const bool values = part.is_array() && std::all_of(part.begin(), part.end(), [](const J& x) { return x.is_number() && x.get<double>() >= 0; });
+          const bool histogram = part.is_object() && part.contains("histogram") && part["histogram"].is_array() && part.contains("max_ns") &&
+                                 part["max_ns"].is_number() &&
+                                 std::all_of(part["histogram"].begin(), part["histogram"].end(), [](const J& bc) {
+                                   return bc.is_array() && bc.size() == 2 && bc[0].is_number_integer() && bc[1].is_number_unsigned();
+                                 });
+          if (!values && !histogram)
+            fail(fmt::format("jobs[{}].timing.{}: expected per repetition a list of non-negative times or a histogram", i, k));
+        }
+    }
     if (!j.contains("segments") || !j["segments"].is_array()) fail(fmt::format("jobs[{}].segments: expected a list", i));
     for (std::size_t k = 0; k < j["segments"].size(); ++k) {
       const J& g = j["segments"][k];
@@ -398,6 +427,13 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
       if (!p.is_array() || p.size() < 4 || !p[0].is_number() || !number_or_null(p[1]) || !number_or_null(p[2]) || !number_or_null(p[3]))
         fail(fmt::format("jobs[{}].series[{}]: expected [t, mu, mu_lower, true_mu, ...]", i, k));
     }
+  }
+  {
+    std::set<std::pair<std::string, std::string>> pools;
+    for (const auto& t : r["timing"]) pools.insert({t["estimator"].get<std::string>(), t["force"].get<std::string>()});
+    for (const auto& j : r["jobs"])
+      if (!pools.count({j["estimator"].get<std::string>(), j["force"].get<std::string>()}))
+        fail(fmt::format("key 'timing': no pool for estimator '{}' on forces '{}'", j["estimator"].get<std::string>(), j["force"].get<std::string>()));
   }
   const std::string shard = r.contains("provenance") && r["provenance"].is_object() && r["provenance"].contains("shard") &&
                                     r["provenance"]["shard"].is_string()
@@ -441,8 +477,19 @@ J MergeResults(const std::vector<J>& shards) {
       jobs.push_back(j);
     }
   }
-  out["timing"] = PooledTiming(jobs);
+  // Timings pool across shards only when they were taken alike: one host, one
+  // repetition count (else each shard's reference workload would be needed).
+  std::set<std::string> hosts;
+  std::set<std::size_t> reps;
+  for (const auto& sh : shards) {
+    hosts.insert(sh["provenance"].value("host", ""));
+    for (const auto& t : sh["timing"]) reps.insert(t.value("repetitions", std::size_t{0}));
+  }
+  J timing = PooledTiming(jobs);
+  if (hosts.size() > 1 || reps.size() > 1)
+    for (auto& t : timing) t["comparable"] = false;
   out["jobs"] = jobs;
+  out["timing"] = timing;
   out["reference_workload_ns"] = ref;
   out["provenance"]["shard"] = "merged";
   return out;

@@ -197,6 +197,9 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
   std::vector<DatasetSlot> slots(suite.datasets.size());
   for (const auto& j : jobs) ++slots[j.d].remaining;
   std::atomic<std::size_t> done{0};
+  // A job may start at most 64 per thread past the oldest unfinished one: the
+  // sink writes in job order and holds whatever finished ahead of it.
+  const std::size_t lookahead = 64 * static_cast<std::size_t>(ro.jobs);
   ParallelFor(jobs.size(), ro.jobs, [&](std::size_t j) {
     const Job& job = jobs[j];
     DatasetSlot& slot = slots[job.d];
@@ -237,7 +240,7 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
     Release(slot);
     const std::size_t k = ++done;
     if (ro.progress) std::fprintf(stderr, "\r[%zu/%zu] %s", k, jobs.size(), k == jobs.size() ? "\n" : "");
-  });
+  }, lookahead);
   return jobs.size();
 }
 

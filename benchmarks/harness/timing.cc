@@ -32,6 +32,7 @@ std::vector<double> Numbers(const J& a) {
 // doubling (2.2 % wide) and the exact maximum, so a job that solves at every
 // sample does not store every time. Pools merge either form.
 constexpr std::size_t kRawTimes = 256;
+constexpr std::size_t kRawPool = 100000;  // a pool's exact values at most; beyond, its histogram
 constexpr double kBucketsPerDoubling = 32;
 
 int Bucket(double ns) { return static_cast<int>(std::floor(kBucketsPerDoubling * std::log2(std::max(ns, 1.0)))); }
@@ -61,6 +62,10 @@ void TimeSet::Add(const J& part) {
         max_ = std::max(max_, v);
         if (hist_.empty()) raw_.push_back(v);
         else ++hist_[Bucket(v)];
+        if (raw_.size() > kRawPool) {  // a large pool keeps a histogram, not every time
+          for (double y : raw_) ++hist_[Bucket(y)];
+          raw_.clear();
+        }
       }
     return;
   }
@@ -68,7 +73,7 @@ void TimeSet::Add(const J& part) {
   for (double v : raw_) ++hist_[Bucket(v)];  // from now on the pool is a histogram
   raw_.clear();
   for (const auto& bc : part["histogram"])
-    if (bc.is_array() && bc.size() == 2 && bc[0].is_number_integer() && bc[1].is_number_unsigned()) {
+    if (bc.is_array() && bc.size() == 2 && bc[0].is_number_integer() && bc[1].is_number_unsigned() && std::abs(bc[0].get<long long>()) < 100000) {
       hist_[bc[0].get<int>()] += bc[1].get<std::size_t>();
       count_ += bc[1].get<std::size_t>();
     }
@@ -116,10 +121,14 @@ void AddJobTiming(const JobTiming& t, J& job) {
 void TimingPools::Add(const J& j) {
   if (!j.contains("timing") || !j["timing"].is_object()) return;
   const J& t = j["timing"];
-  const auto key = std::make_pair(j.value("estimator", ""), j.value("force", ""));
+  // Read defensively (results read back from files are validated, but a pool must never crash on one).
+  auto field = [&](const char* k) { return t.contains(k) ? t[k] : J(); };
+  const auto key = std::make_pair(j.contains("estimator") && j["estimator"].is_string() ? j["estimator"].get<std::string>() : "",
+                                  j.contains("force") && j["force"].is_string() ? j["force"].get<std::string>() : "");
   if (!pools_.count(key)) order_.push_back(key);
   Pool& p = pools_[key];
-  const auto compute = Numbers(t.value("compute_ns", J()));
+  const auto compute = Numbers(field("compute_ns"));
+  const J solve = field("solve_ns"), fit = field("fit_ns");
   // Repetitions pool index by index; a job with fewer limits the pool to them.
   const std::size_t reps = p.jobs == 0 ? compute.size() : std::min(p.compute.size(), compute.size());
   p.compute.resize(reps, 0.0);
@@ -128,13 +137,14 @@ void TimingPools::Add(const J& j) {
   for (std::size_t r = 0; r < reps; ++r) {
     p.compute[r] += compute[r];
     const std::size_t before = p.solve[r].count();
-    p.solve[r].Add(t["solve_ns"].is_array() && r < t["solve_ns"].size() ? t["solve_ns"][r] : J());
-    p.fit[r].Add(t["fit_ns"].is_array() && r < t["fit_ns"].size() ? t["fit_ns"][r] : J());
+    p.solve[r].Add(solve.is_array() && r < solve.size() ? solve[r] : J());
+    p.fit[r].Add(fit.is_array() && r < fit.size() ? fit[r] : J());
     if (r == 0) p.solves += p.solve[r].count() - before;
   }
   ++p.jobs;
-  p.samples += t.value("samples", std::size_t{0});
-  p.observer_ns += t.value("observer_ns", 0.0);
+  const J samples = field("samples"), observer = field("observer_ns");
+  if (samples.is_number_unsigned()) p.samples += samples.get<std::size_t>();
+  if (observer.is_number() && observer.get<double>() >= 0) p.observer_ns += observer.get<double>();
 }
 
 J TimingPools::Rows() const {
