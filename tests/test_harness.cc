@@ -166,6 +166,9 @@ TEST(Harness, MalformedJobTimingsAreInputErrorsNamingTheKey) {
   J e = TinyResults();
   e["timing"][0]["by_repetition"]["per_sample_ns"] = J(std::vector<double>(101, 1.0));
   EXPECT_NE(message(e).find("at most 100"), std::string::npos) << message(e);
+  J f = TinyResults();
+  f["timing"][0]["repetitions"] = -1.5;
+  EXPECT_NE(message(f).find("timing[0].repetitions: expected a whole number"), std::string::npos) << message(f);
   // And the pools never crash on what validation would refuse.
   EXPECT_NO_THROW(PooledTiming(a["jobs"]));
   EXPECT_NO_THROW(PooledTiming(b["jobs"]));

@@ -357,8 +357,10 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
     if (!t.is_object()) fail(fmt::format("timing[{}]: expected an object", i));
     for (const char* k : {"estimator", "force"})
       if (!t.contains(k) || !t[k].is_string()) fail(fmt::format("timing[{}].{}: expected a string", i, k));
-    for (const char* k : {"per_sample_ns", "end_to_end_ns_per_sample", "solves", "repetitions"})
+    for (const char* k : {"per_sample_ns", "end_to_end_ns_per_sample"})
       if (!t.contains(k) || !t[k].is_number()) fail(fmt::format("timing[{}].{}: expected a number", i, k));
+    for (const char* k : {"solves", "repetitions"})
+      if (!t.contains(k) || !t[k].is_number_unsigned()) fail(fmt::format("timing[{}].{}: expected a whole number", i, k));
     if (!t.contains("by_repetition") || !t["by_repetition"].is_object()) fail(fmt::format("timing[{}].by_repetition: expected an object", i));
     if (t.contains("comparable") && !t["comparable"].is_boolean()) fail(fmt::format("timing[{}].comparable: expected true or false", i));
     for (const char* k : {"per_sample_ns", "solve_p99_ns"}) {
