@@ -278,16 +278,20 @@ BENCHMARK_CAPTURE(BM_ExactIncrementalSearch, wet_chicane_window, 0)->Unit(benchm
 BENCHMARK_CAPTURE(BM_ExactIncrementalSearch, adversarial_linear_forces, 1)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ExactIncrementalSearch, adversarial_noise_forces, 2)->Unit(benchmark::kMicrosecond);
 
-// Online estimators: time per sample, with and without the excitation test.
-void BM_OnlinePerSample(benchmark::State& state, const char* name, bool excitation) {
-  auto est = CreateEstimator(name, {{"excitation", excitation ? "true" : "false"}});
+// One estimator's updates, cycling through the wet chicane.
+void RunUpdates(benchmark::State& state, MuEstimator& est) {
   const auto& s = Samples();
   std::size_t i = 0;
   for (auto _ : state) {
-    const MuEstimate e = est->Update(s[i]);
+    const MuEstimate e = est.Update(s[i]);
     benchmark::DoNotOptimize(e.status);
     if (++i == s.size()) i = 0;
   }
+}
+
+// Online estimators: time per sample, with and without the excitation test.
+void BM_OnlinePerSample(benchmark::State& state, const char* name, bool excitation) {
+  RunUpdates(state, *CreateEstimator(name, {{"excitation", excitation ? "true" : "false"}}));
 }
 BENCHMARK_CAPTURE(BM_OnlinePerSample, gradient_descent, "gradient_descent", true);
 BENCHMARK_CAPTURE(BM_OnlinePerSample, rls, "rls", true);
@@ -298,14 +302,7 @@ BENCHMARK_CAPTURE(BM_OnlinePerSample, rls_no_excitation_test, "rls", false);
 // samples) pushed out of the run, so only the update law and the bookkeeping
 // of the excitation memory remain.
 void BM_OnlineStep(benchmark::State& state, const char* name) {
-  auto est = CreateEstimator(name, {{"online_assess_every", "1000000000"}});
-  const auto& s = Samples();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const MuEstimate e = est->Update(s[i]);
-    benchmark::DoNotOptimize(e.status);
-    if (++i == s.size()) i = 0;
-  }
+  RunUpdates(state, *CreateEstimator(name, {{"online_assess_every", "1000000000"}}));
 }
 BENCHMARK_CAPTURE(BM_OnlineStep, gradient_descent, "gradient_descent");
 BENCHMARK_CAPTURE(BM_OnlineStep, rls, "rls");

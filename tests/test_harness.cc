@@ -220,33 +220,28 @@ TEST(Harness, RunFolderHasEveryOutput) {
   EXPECT_EQ(testing::ReadText(dir / "run/results.json"), TinyResults().dump(1) + "\n");
 }
 
-TEST(Harness, SeriesKeptApartWriteTheSameFolder) {
-  // A run keeps each job's series apart (compact) and drops its samples; the
-  // folder it writes equals the one from whole jobs.
+TEST(Harness, StreamingWriterWritesWhatTheWholeJobsWould) {
+  // The run's path (RunWriter: jobs reduced as they arrive, out of order,
+  // series kept compact, plots per dataset) against results built from the
+  // whole jobs: the same jobs, series, pooled timing, leaderboard and plots.
   const Suite s = Tiny();
   const auto whole = RunSuite(s, {.jobs = 2});
-  J jobs = J::array();
-  std::vector<JobSeries> series;
-  for (const auto& job : whole) {
-    jobs.push_back(JobJson(job, false));
-    series.push_back(SeriesOf(job));
-  }
-  const J apart = BuildResults(s, jobs, 0, 1);
   const J inside = BuildResults(s, whole, 0, 1);
   testing::TempDir dir;
   {
-    OutputFolder a(dir / "apart", false);
-    WriteRunFolder(apart, SeriesSource(apart, &series), a);
+    OutputFolder out(dir / "streamed", false);
+    RunWriter writer(s, out, 0, 1);
+    for (std::size_t k = whole.size(); k-- > 0;) writer.Add(k, whole[k]);  // last first: every job waits for the ones before it
+    writer.Finish();
   }
-  // Same jobs and series; timings and dates differ between the two builds, so compare what does not vary.
-  const J read_back = J::parse(testing::ReadText(dir / "apart/results.json"));
-  ASSERT_EQ(read_back["jobs"].size(), inside["jobs"].size());
-  for (std::size_t i = 0; i < inside["jobs"].size(); ++i) {
-    EXPECT_EQ(read_back["jobs"][i]["series"], inside["jobs"][i]["series"]) << i;
-    EXPECT_EQ(read_back["jobs"][i]["score"], inside["jobs"][i]["score"]) << i;
-  }
-  // The leaderboard from the series kept apart equals the one from the file (the paper table reads series).
-  EXPECT_EQ(LeaderboardMarkdown(apart, SeriesSource(apart, &series)), LeaderboardMarkdown(read_back));
+  WriteRunFolder(inside, dir / "whole");
+  const J streamed = J::parse(testing::ReadText(dir / "streamed/results.json"));
+  EXPECT_EQ(streamed["jobs"], inside["jobs"]);
+  EXPECT_EQ(streamed["timing"], inside["timing"]);
+  EXPECT_EQ(testing::ReadText(dir / "streamed/leaderboard.md"), testing::ReadText(dir / "whole/leaderboard.md"));
+  EXPECT_EQ(testing::ReadText(dir / "streamed/leaderboard.csv"), testing::ReadText(dir / "whole/leaderboard.csv"));
+  for (const auto& f : std::filesystem::directory_iterator(dir / "whole/plots"))
+    EXPECT_EQ(testing::ReadText(f.path()), testing::ReadText(dir / "streamed/plots" / f.path().filename())) << f.path().filename();
 }
 
 }  // namespace

@@ -64,7 +64,8 @@ std::string ResultsJsonHead(const J& before, bool no_jobs) {
   return text + (no_jobs ? " \"jobs\": []" : " \"jobs\": [\n");
 }
 
-std::string ResultsJsonJob(const J& job, bool last) {
+// One job, indented as an element of the top-level "jobs" list.
+std::string ResultsJsonJob(const J& job) {
   const std::string one = job.dump(1);
   std::string piece = "  ";
   piece.reserve(one.size() + one.size() / 8);
@@ -72,7 +73,7 @@ std::string ResultsJsonJob(const J& job, bool last) {
     piece += c;
     if (c == '\n') piece += "  ";
   }
-  return piece + (last ? "\n ]" : ",\n");
+  return piece;
 }
 
 std::string ResultsJsonTail(const J& after) { return after.empty() ? "\n}\n" : ",\n" + after.dump(1).substr(2) + "\n"; }
@@ -713,10 +714,9 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
   return md;
 }
 
-void WriteRunFolder(const J& results, OutputFolder& out) { WriteRunFolder(results, SeriesSource(results), out); }
-
-void WriteRunFolder(const J& results, const SeriesSource& series, OutputFolder& out) {
-  // results.json in pieces, one job at a time with its series: never held whole.
+void WriteRunFolder(const J& results, OutputFolder& out) {
+  // results.json in pieces, one job at a time: never held whole as text.
+  const SeriesSource series(results);
   {
     J before, after;
     bool past = false;
@@ -726,15 +726,7 @@ void WriteRunFolder(const J& results, const SeriesSource& series, OutputFolder& 
     }
     const J& jobs = results["jobs"];
     out.Write("results.json", ResultsJsonHead(before, jobs.empty()));
-    for (std::size_t i = 0; i < jobs.size(); ++i) {
-      if (jobs[i].contains("series")) {
-        out.Append("results.json", ResultsJsonJob(jobs[i], i + 1 == jobs.size()));
-      } else {
-        J j = jobs[i];
-        j["series"] = SeriesJson(series.Get(i));
-        out.Append("results.json", ResultsJsonJob(j, i + 1 == jobs.size()));
-      }
-    }
+    for (std::size_t i = 0; i < jobs.size(); ++i) out.Append("results.json", ResultsJsonJob(jobs[i]) + (i + 1 < jobs.size() ? ",\n" : "\n ]"));
     out.Append("results.json", ResultsJsonTail(after));
   }
   out.Write("leaderboard.md", LeaderboardMarkdown(results, series));
@@ -793,9 +785,7 @@ void RunWriter::Add(std::size_t index, const JobResult& job) {
     else st.out.Append("results.json", ",\n");
     J full = jj;
     full["series"] = SeriesJson(ser);
-    std::string piece = ResultsJsonJob(full, true);
-    piece.resize(piece.size() - 3);  // without the list's closing "\n ]": more jobs may follow
-    st.out.Append("results.json", piece);
+    st.out.Append("results.json", ResultsJsonJob(full));  // the list closes in Finish: more jobs may follow
     st.timing.Add(jj);
     jj.erase("timing");  // the raw timings are pooled; the leaderboard needs the summary only
     const std::string dataset = jj["dataset"].get<std::string>();

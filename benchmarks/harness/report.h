@@ -68,8 +68,6 @@ std::string LeaderboardMarkdown(const nlohmann::ordered_json& results, const Ser
 /// output folder and swaps it into place (core/output.h: the folder is checked
 /// when `out` is made, before any work, and replaced only if mubench wrote it).
 void WriteRunFolder(const nlohmann::ordered_json& results, OutputFolder& out);
-/// The same with the jobs' series kept apart (results' jobs without "series").
-void WriteRunFolder(const nlohmann::ordered_json& results, const SeriesSource& series, OutputFolder& out);
 /// The same into `dir` (refused unless empty, absent or a results folder, or `force`).
 void WriteRunFolder(const nlohmann::ordered_json& results, const std::string& dir, bool force = false);
 
