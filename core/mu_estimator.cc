@@ -14,11 +14,33 @@ std::string_view ToString(MuStatus s) {
   return "diverged";
 }
 
-std::string_view RoadClassOf(double mu) {
-  if (mu >= 0.75) return "dry";
-  if (mu >= 0.4) return "wet";
-  if (mu >= 0.12) return "snow";
-  return "ice";
+std::string_view RoadClassOf(double mu) { return kRoadClassNames[static_cast<std::size_t>(RoadClassIndex(mu))]; }
+
+int RoadClassIndex(double mu) {
+  for (int i = 0; i < kRoadClasses - 1; ++i)
+    if (mu >= kRoadClassLower[static_cast<std::size_t>(i)]) return i;
+  return kRoadClasses - 1;
+}
+
+int RoadStateIndex(const MuEstimate& e) {
+  if (e.road_p && e.status == MuStatus::kConverged) {
+    int best = 0;
+    for (int i = 1; i < kRoadClasses; ++i)
+      if ((*e.road_p)[static_cast<std::size_t>(i)] > (*e.road_p)[static_cast<std::size_t>(best)]) best = i;
+    return best;
+  }
+  if (e.status == MuStatus::kConverged && e.mu && std::isfinite(*e.mu)) return RoadClassIndex(*e.mu);
+  if (e.status == MuStatus::kLowerBound && e.mu_lower && std::isfinite(*e.mu_lower)) {
+    const int lo = RoadClassIndex(*e.mu_lower);
+    if (lo == 0) return 0;  // the bound alone reaches the dry limit
+    if (e.mu_upper && std::isfinite(*e.mu_upper) && RoadClassIndex(*e.mu_upper) == lo) return lo;
+  }
+  return -1;
+}
+
+std::string_view RoadStateOf(const MuEstimate& e) {
+  const int i = RoadStateIndex(e);
+  return i < 0 ? std::string_view() : kRoadClassNames[static_cast<std::size_t>(i)];
 }
 
 bool IsUsable(const TireSample& s, double alpha_min_rad) {

@@ -2,6 +2,7 @@
 // The interface every mu_max estimator implements (DESIGN.md, Architecture).
 // An estimator sees one tire at a time: the samples of its observer
 // (truth, measured hub forces, EKF, UKF) in time order.
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <optional>
@@ -38,6 +39,15 @@ std::string_view ToString(MuStatus s);
 /// Road class of a friction value: dry >= 0.75 > wet >= 0.4 > snow >= 0.12 > ice.
 std::string_view RoadClassOf(double mu);
 
+/// The road classes in the order of `MuEstimate::road_p`, and their limits:
+/// class i holds mu in [kRoadClassLower[i], kRoadClassUpper[i]).
+inline constexpr int kRoadClasses = 4;
+inline constexpr std::array<std::string_view, kRoadClasses> kRoadClassNames = {"dry", "wet", "snow", "ice"};
+inline constexpr std::array<double, kRoadClasses> kRoadClassLower = {0.75, 0.4, 0.12, 0.0};
+inline constexpr std::array<double, kRoadClasses> kRoadClassUpper = {1e9, 0.75, 0.4, 0.12};
+/// Index of mu's class in kRoadClassNames (0 dry ... 3 ice).
+int RoadClassIndex(double mu);
+
 struct MuEstimate {
   std::optional<double> mu;        ///< present exactly when status is kConverged
   MuStatus status = MuStatus::kNoData;
@@ -57,7 +67,22 @@ struct MuEstimate {
   /// Wall time of that solve, and of the solver's fit alone within it (ns; 0
   /// when none). Timings, not results: `estimate` does not write them.
   double solve_ns = 0.0, fit_ns = 0.0;
+  /// Road-state probabilities in the order of kRoadClassNames (dry, wet,
+  /// snow, ice), summing to 1, for estimators that have them (multi-model).
+  std::optional<std::array<double, kRoadClasses>> road_p;
+  /// This update's change test fired: the estimator found that the road
+  /// changed and dropped what it knew of the old one.
+  bool road_change = false;
 };
+
+/// The road state an estimate reports (docs/metrics.md, "Road state"): when
+/// converged, the most probable class where the estimator gives
+/// probabilities, else the class of mu; with a bound only, the class its
+/// interval [mu_lower, mu_upper or infinity) lies in when it lies in one (a
+/// bound of 0.75 or more: dry); else -1 (unknown).
+int RoadStateIndex(const MuEstimate& e);
+/// kRoadClassNames[RoadStateIndex(e)], or "" when unknown.
+std::string_view RoadStateOf(const MuEstimate& e);
 
 class MuEstimator {
  public:
