@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "core/dataset_io.h"
 #include "core/error.h"
 #include "core/force_source.h"
+#include "core/grip_margin.h"
 #include "core/sensor_sample.h"
 #include "estimators/observers/observer_registry.h"
 #include "core/wheels.h"
@@ -23,6 +25,7 @@ namespace {
 struct EstimateArgs {
   std::string dataset, estimator = "lm", forces = "truth", wheel = "fl", out;
   std::vector<std::string> sets, observer_sets;
+  GripOptions grip;
 };
 
 std::string Num(const std::optional<double>& v) {
@@ -45,7 +48,20 @@ Action AddEstimate(CLI::App& app) {
   app.add_option("--out", a->out, "Output CSV (one row per sample and wheel)")->required();
   app.add_option("--set", a->sets, "Estimator option KEY=VALUE (repeatable; mubench list --json shows them)");
   app.add_option("--observer-set", a->observer_sets, "Option KEY=VALUE of the --forces observer (repeatable; e.g. q_mu=0.01)");
+  app.add_option("--warn-share", a->grip.warn_share, "Grip warning when mu_used reaches this share of mu_lower (1)")->capture_default_str();
+  app.add_option("--drive-share-front", a->grip.drive_share_front,
+                 "Share of traction on the front axle, where Fx comes from ax (1; 1 = front-wheel drive)")->capture_default_str();
+  app.add_option("--brake-share-front", a->grip.brake_share_front,
+                 "Share of braking on the front axle, where Fx comes from ax (1)")->capture_default_str();
   return [a] {
+    {
+      std::string err;
+      if (!a->grip.IsValid(&err)) {
+        std::string flag = err.substr(0, err.find(' '));
+        std::replace(flag.begin(), flag.end(), '_', '-');
+        throw InputError("--" + flag + ": " + err);
+      }
+    }
     OptionMap options;
     for (const auto& s : a->sets) {
       auto [k, v] = SplitKeyValue(s, "--set");
@@ -85,28 +101,21 @@ Action AddEstimate(CLI::App& app) {
         out.str("");
       }
     };
-    out << "t,wheel,mu,status,mu_lower,mu_upper,road_state,mu_used,margin,true_mu,iterations,final_cost,mean_force_error_n,"
-           "samples_used,samples_skipped,fresh\n";
-    // road_state: the class of the estimate; with a bound only, "dry" when the
-    // bound alone reaches the dry limit, else empty (the class is not known).
-    auto road_state = [](const MuEstimate& e) -> std::string {
-      if (e.status == MuStatus::kConverged && e.mu) return std::string(RoadClassOf(*e.mu));
-      if (e.mu_lower && *e.mu_lower >= 0.75) return "dry";
-      return "";
-    };
+    out << "t,wheel,mu,status,mu_lower,mu_upper,road_state,p_dry,p_wet,p_snow,p_ice,mu_used,margin,warning,road_change,true_mu,"
+           "iterations,final_cost,mean_force_error_n,samples_used,samples_skipped,fresh\n";
+    // road_state by the class limits (RoadStateOf); mu_used, margin and the
+    // warning by core/grip_margin.h; p_* where the estimator has them.
     auto write = [&](double t, int w, const MuEstimate& e, double tm, std::optional<double> used) {
-      std::optional<double> margin;
-      if (used && e.mu_lower) margin = *e.mu_lower - *used;
+      const GripMargin g = GripMarginOf(e, used, a->grip.warn_share);
       out << Num(t) << ',' << kWheelNames[w] << ',' << Num(e.mu) << ',' << ToString(e.status) << ',' << Num(e.mu_lower) << ','
-          << Num(e.mu_upper) << ',' << road_state(e) << ',' << Num(used) << ',' << Num(margin) << ','
-          << (std::isnan(tm) ? "" : Num(tm)) << ',' << e.iterations << ',' << Num(e.final_cost) << ','
-          << Num(e.mean_force_error_n) << ',' << e.samples_used << ',' << e.samples_skipped << ',' << (e.fresh ? 1 : 0) << '\n';
+          << Num(e.mu_upper) << ',' << RoadStateOf(e) << ',';
+      for (int c = 0; c < kRoadClasses; ++c)
+        out << (e.road_p ? Num((*e.road_p)[static_cast<std::size_t>(c)]) : std::string()) << ',';
+      out << Num(g.mu_used) << ',' << Num(g.margin) << ',' << (g.margin ? (g.warning ? "1" : "0") : "") << ','
+          << (e.road_change ? 1 : 0) << ',' << (std::isnan(tm) ? "" : Num(tm)) << ',' << e.iterations << ','
+          << Num(e.final_cost) << ',' << Num(e.mean_force_error_n) << ',' << e.samples_used << ',' << e.samples_skipped << ','
+          << (e.fresh ? 1 : 0) << '\n';
       spill();
-    };
-    // Friction in use: the combined force over the load (empty where unknown).
-    auto used_of = [](const TireSample& s) -> std::optional<double> {
-      if (!(s.fz_n > 0) || !std::isfinite(s.fy_n)) return std::nullopt;
-      return std::hypot(s.fy_n, std::isfinite(s.fx_n) ? s.fx_n : 0.0) / s.fz_n;
     };
     if (vehicle) {
       // Joint state-and-friction filters read the sensors; --forces does not apply.
@@ -125,16 +134,20 @@ Action AddEstimate(CLI::App& app) {
       (void)TireSamplesFromColumns(ds, a->forces == "truth" ? "true_" : "", wheels.front());  // names a missing column
     const std::vector<TireStates> states = RunObserver(*observer, ds);
     std::vector<std::vector<TireSample>> samples;
-    std::vector<std::vector<double>> truth;
+    std::vector<std::vector<double>> truth, fx;
     std::vector<std::unique_ptr<MuEstimator>> est;
     for (int w : wheels) {
       samples.push_back(TireSamplesFromStates(ds, states, w));
+      std::vector<double> source_fx(states.size());
+      for (std::size_t i = 0; i < states.size(); ++i) source_fx[i] = states[i].tires[static_cast<std::size_t>(w)].fx_n;
+      fx.push_back(GripFx(ds, w, source_fx, a->grip));
       truth.push_back(TrueMu(ds, w));
       est.push_back(CreateEstimator(a->estimator, options));
     }
     for (std::size_t i = 0; i < ds.rows(); ++i) {
       for (std::size_t k = 0; k < wheels.size(); ++k) {
-        write(samples[k][i].t_s, wheels[k], est[k]->Update(samples[k][i]), truth[k][i], used_of(samples[k][i]));
+        const TireSample& sk = samples[k][i];
+        write(sk.t_s, wheels[k], est[k]->Update(sk), truth[k][i], MuUsed(sk.fy_n, fx[k][i], sk.fz_n));
       }
     }
     }

@@ -10,6 +10,10 @@
 
 namespace mubench {
 
+namespace {
+double Sq(double x) { return x * x; }
+}  // namespace
+
 void SolverBounds::Bind(OptionBinder& b) {
   b.Add("mu_init", &mu_init, "initial mu of the iteration (the seed uses 0.01)");
   b.Add("mu_min", &mu_min, "lower bound of mu");
@@ -29,6 +33,11 @@ void SlidingWindowOptions::Bind(OptionBinder& b) {
   b.Add("step", &step, "samples between fits (the seed: 2000)");
   b.Add("alpha_min_rad", &alpha_min_rad, "samples with |alpha| below this are skipped (rad)");
   b.Add("min_samples", &min_samples, "usable samples a window needs for a fit");
+  b.Add("change_detection", &change_detection, "CUSUM road-change test on the fit's force errors: drop the samples before a change and refit at once");
+  b.Add("change_drift", &change_drift, "CUSUM drift: normalised force error a sample must exceed to count");
+  b.Add("change_threshold", &change_threshold, "CUSUM threshold: summed normalised excess that signals a road change");
+  b.Add("change_model_error", &change_model_error, "share of the predicted force added to the fit's RMS error as model error");
+  b.Add("change_floor", &change_floor, "least force error scale of the change test, as a share of Fz");
 }
 
 bool SlidingWindowOptions::IsValid(std::string* error) const {
@@ -40,6 +49,12 @@ bool SlidingWindowOptions::IsValid(std::string* error) const {
   if (step < 1) return fail(fmt::format("step must be at least 1, found {}", step));
   if (!(alpha_min_rad >= 0 && alpha_min_rad < 0.5)) return fail(fmt::format("alpha_min_rad must be in [0, 0.5), found {}", alpha_min_rad));
   if (min_samples < 1) return fail("min_samples must be at least 1");
+  if (!(change_drift >= 0 && change_drift <= 100)) return fail(fmt::format("change_drift must be in [0, 100], found {}", change_drift));
+  if (!(change_threshold > 0 && change_threshold <= 1e6))
+    return fail(fmt::format("change_threshold must be in (0, 1e6], found {}", change_threshold));
+  if (!(change_model_error >= 0 && change_model_error <= 10))
+    return fail(fmt::format("change_model_error must be in [0, 10], found {}", change_model_error));
+  if (!(change_floor > 0 && change_floor <= 1)) return fail(fmt::format("change_floor must be in (0, 1], found {}", change_floor));
   return true;
 }
 
@@ -56,6 +71,113 @@ void SlidingWindowEstimator::ClearWindow() {
   in_window_ = 0;
   std::fill(usable_.begin(), usable_.end(), 0);
   solver_->Reset();
+  ref_ok_ = false;
+  g_up_ = g_down_ = 0;
+  refilling_ = refit_due_ = false;
+}
+
+void SlidingWindowEstimator::SetReference() {
+  ref_ok_ = false;
+  g_up_ = g_down_ = 0;
+  up_start_ = down_start_ = count_;
+  // A fit to a short window (just after a change) generalises poorly to the
+  // samples that follow; the test waits for half a second of samples.
+  const std::size_t least = static_cast<std::size_t>(std::min<long long>(wo_.window, kWarmUpBoundEvery));
+  if (!wo_.change_detection || !last_fit_.ok || !std::isfinite(last_fit_.mu) || !std::isfinite(last_fit_.stiffness_scale) ||
+      window_.size() < least)
+    return;
+  ref_two_sided_ = last_.status == MuStatus::kConverged && last_.mu.has_value();
+  if (ref_two_sided_) {
+    ref_mu_ = *last_.mu;
+  } else if (last_.status == MuStatus::kLowerBound && last_.mu_lower && *last_.mu_lower > 0) {
+    ref_mu_ = *last_.mu_lower;
+  } else {
+    return;
+  }
+  ref_k_ = last_fit_.stiffness_scale;
+  ref_sigma_ = std::sqrt(2.0 * std::max(last_fit_.cost, 0.0) / static_cast<double>(window_.size()));
+  ref_ok_ = std::isfinite(ref_sigma_);
+}
+
+bool SlidingWindowEstimator::ChangeTest(const DugoffTerm& t, long long* first) {
+  const double model = DugoffWindow::Model(t, ref_mu_, ref_k_);
+  const double scale = std::sqrt(ref_sigma_ * ref_sigma_ + Sq(wo_.change_model_error * model) + Sq(wo_.change_floor * t.a));
+  // A force above the reference is judged on the lateral force alone, one
+  // below it on the combined force: grip that braking or traction takes
+  // lowers the lateral force without any change of road.
+  const double z_up = (t.y - model) / scale;
+  const double z_down = (t.f - model) / scale;
+  // count_ is the index of the sample after this one: a sum that leaves zero
+  // here dates the change to this sample, count_ - 1.
+  if (g_up_ <= 0) up_start_ = count_ - 1;
+  if (g_down_ <= 0) down_start_ = count_ - 1;
+  g_up_ = ref_two_sided_ ? std::max(0.0, g_up_ + z_up - wo_.change_drift) : 0.0;
+  g_down_ = std::max(0.0, g_down_ - z_down - wo_.change_drift);
+  if (g_up_ > wo_.change_threshold) {
+    *first = up_start_;
+    return true;
+  }
+  if (g_down_ > wo_.change_threshold) {
+    *first = down_start_;
+    return true;
+  }
+  return false;
+}
+
+bool SlidingWindowEstimator::ConfirmsChange(const MuEstimate& before, const MuEstimate& after) {
+  // After a converged estimate: any other road state (a class, or none).
+  if (before.status == MuStatus::kConverged) {
+    const int b = RoadStateIndex(before);
+    return !(b >= 0 && RoadStateIndex(after) == b);
+  }
+  // After a bound b: the new road shows clearly less grip than b did, a
+  // converged interval below it or a bound under kConfirmShare of it.
+  if (!before.mu_lower || !(*before.mu_lower > 0)) return false;
+  const double b = *before.mu_lower;
+  if (after.status == MuStatus::kConverged) return after.mu_upper && *after.mu_upper < b;
+  return after.mu_lower && *after.mu_lower < kConfirmShare * b;
+}
+
+void SlidingWindowEstimator::RestartFrom(long long first) {
+  const long long span = std::min<long long>(count_, wo_.window);
+  const long long keep = std::clamp<long long>(count_ - first, 1, span);
+  std::vector<char> flags(static_cast<std::size_t>(keep));
+  std::size_t usable = 0;
+  for (long long i = 0; i < keep; ++i) {
+    flags[static_cast<std::size_t>(i)] = usable_[static_cast<std::size_t>((count_ - keep + i) % wo_.window)];
+    usable += static_cast<std::size_t>(flags[static_cast<std::size_t>(i)]);
+  }
+  std::vector<DugoffTerm> kept(usable);
+  for (std::size_t i = 0; i < usable; ++i)
+    kept[i] = terms_[static_cast<std::size_t>((term_count_ - static_cast<long long>(usable) + static_cast<long long>(i)) % wo_.window)];
+  ClearWindow();
+  std::size_t next = 0;
+  for (const char f : flags) {
+    usable_[static_cast<std::size_t>(count_ % wo_.window)] = f;
+    if (f) {
+      terms_[static_cast<std::size_t>(term_count_ % wo_.window)] = kept[next++];
+      ++term_count_;
+      ++in_window_;
+    }
+    ++count_;
+  }
+  refilling_ = count_ < wo_.window;
+  refit_due_ = true;
+}
+
+MuEstimate SlidingWindowEstimator::PartialBound() {
+  BuildWindow();
+  MuEstimate e;
+  e.fresh = true;
+  e.samples_used = window_.size();
+  e.samples_skipped = skipped_;
+  if (window_.empty()) {
+    e.status = MuStatus::kNoData;
+    return e;
+  }
+  e.status = MuStatus::kLowerBound;
+  e.mu_lower = LowerBoundOf(window_.terms().data(), window_.size(), eo_.bound_quantile, WarmUpNoise(window_), ws_);
+  return e;
 }
 
 void SlidingWindowEstimator::BuildWindow() {
@@ -87,25 +209,64 @@ MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
   const bool ok = IsUsable(s, wo_.alpha_min_rad);
   if (count_ >= wo_.window) in_window_ -= static_cast<std::size_t>(usable_[slot]);  // the sample leaving the window
   usable_[slot] = ok;
+  bool change = false;
+  long long first = 0;
   if (ok) {
-    terms_[static_cast<std::size_t>(term_count_ % wo_.window)] = DugoffWindow::TermOf(s);
+    const DugoffTerm& term = terms_[static_cast<std::size_t>(term_count_ % wo_.window)] = DugoffWindow::TermOf(s);
     ++term_count_;
     ++in_window_;
+    ++count_;
+    change = ref_ok_ && ChangeTest(term, &first);
   } else {
     ++skipped_;
+    ++count_;
   }
-  ++count_;
-  if (count_ >= wo_.window && (count_ - wo_.window) % wo_.step == 0) {
+  auto timed_fit = [&] {
     const auto t0 = std::chrono::steady_clock::now();
     last_ = FitWindow();
+    SetReference();
     last_.solved = true;
     last_.solve_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
     MuEstimate e = last_;
     last_.solved = false;  // the repeats between fits did not solve
     last_.solve_ns = last_.fit_ns = 0;
     return e;
+  };
+  if (change) {
+    // The road changed under the tire: what the window knew of the old road
+    // is dropped and the estimate withdrawn; refit at once if the samples
+    // since the change allow it.
+    const MuEstimate before = last_;
+    RestartFrom(first);
+    MuEstimate e;
+    if (in_window_ >= static_cast<std::size_t>(wo_.min_samples)) {
+      refit_due_ = false;
+      e = timed_fit();
+    } else {
+      last_ = PartialBound();
+      e = last_;
+    }
+    // A change of road is what the refit confirms; a refit that shows the
+    // same road only revised the estimate.
+    e.road_change = ConfirmsChange(before, e);
+    return e;
   }
-  if (count_ < wo_.window && count_ % kWarmUpBoundEvery == 0) {
+  if (count_ >= wo_.window && (count_ - wo_.window) % wo_.step == 0) {
+    refilling_ = refit_due_ = false;
+    return timed_fit();
+  }
+  if (refilling_ && count_ < wo_.window &&
+      (count_ % kWarmUpBoundEvery == 0 || (refit_due_ && in_window_ >= static_cast<std::size_t>(wo_.min_samples)))) {
+    // The window restarted at a change: fit what it holds, so the new road's
+    // estimate does not wait for a whole window.
+    if (in_window_ >= static_cast<std::size_t>(wo_.min_samples)) {
+      refit_due_ = false;
+      return timed_fit();
+    }
+    last_ = PartialBound();
+    return last_;
+  }
+  if (!refilling_ && count_ < wo_.window && count_ % kWarmUpBoundEvery == 0) {
     // Before the first window is full: what the samples so far show, a bound.
     if (in_window_ >= static_cast<std::size_t>(wo_.min_samples)) {
       BuildWindow();
@@ -121,6 +282,7 @@ MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
   MuEstimate e = last_;
   e.fresh = false;
   e.samples_skipped = skipped_;
+  e.road_change = false;
   return e;
 }
 
@@ -149,6 +311,7 @@ MuEstimate SlidingWindowEstimator::FitWindow() {
   e.samples_used = n;
   e.samples_skipped = skipped_;
   if (n < static_cast<std::size_t>(wo_.min_samples)) {
+    last_fit_ = WindowFit{};  // no fit: nothing for the change test to refer to
     if (n > 0) e.mu_lower = LowerBoundOf(terms, n, eo_.bound_quantile, 0.0, ws_);
     e.status = MuStatus::kNoData;
     return e;

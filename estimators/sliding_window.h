@@ -15,6 +15,22 @@
 // fresh = false. A sample
 // marked `discontinuity` (its observer re-initialised) empties the window and
 // withdraws the last estimate: the window restarts with that sample.
+//
+// Road-change detection (option change_detection, docs/estimators.md): after
+// each fit, every new usable sample's force error against a reference tire,
+// in units of the fit's RMS error widened by a model-error share of the
+// predicted force and a floor, feeds one-sided CUSUM tests (Page 1954). After
+// a converged fit the reference is the fitted tire (mu and stiffness scale)
+// and both tests run: a force above it or below it is a change. After a
+// bound, the reference is the Dugoff tire at the bound (the least grip the
+// data allow) and only the test for a force below it runs: more excitation
+// on the same road gives more force than that tire, a lower-grip road less.
+// When a test passes its threshold, the road changed: the samples before the
+// change (where that test's sum last left zero) are dropped, the estimate is
+// withdrawn and the window refit at once on the samples since; while the
+// window refills it is refit every kWarmUpBoundEvery samples, then on the
+// usual schedule. The estimate of that update carries road_change = true
+// when the refit confirms another road (ConfirmsChange).
 #include <memory>
 #include <vector>
 
@@ -29,10 +45,18 @@ struct SlidingWindowOptions {
   int step = 2000;             ///< samples between fits
   double alpha_min_rad = 1e-3; ///< |alpha| below this is skipped (the seed's singularity test)
   int min_samples = 20;        ///< usable samples a window needs for a fit
+  bool change_detection = true;   ///< CUSUM road-change test on the fit's force errors (false: the seed's fixed windows)
+  double change_drift = 1.5;      ///< CUSUM drift: normalised error that a sample must exceed to count (1)
+  double change_threshold = 25.0; ///< CUSUM threshold: summed normalised excess that signals a change (1)
+  double change_model_error = 0.15;  ///< share of the predicted force added to the fit's RMS error as model error (1)
+  double change_floor = 0.02;     ///< least force error scale, as a share of Fz (1): a fit to noise-free forces is not exact on a new sample
 
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
 };
+
+/// A detection after a bound b is confirmed by a new bound below this share of b.
+inline constexpr double kConfirmShare = 0.8;
 
 /// Before the first window is full, a bound is reported every this many samples.
 inline constexpr long long kWarmUpBoundEvery = 213;
@@ -57,6 +81,19 @@ class SlidingWindowEstimator : public MuEstimator {
   /// window_ = the usable terms of the last `samples` samples, oldest first.
   void BuildWindow();
   void ClearWindow();
+  /// Sets the change test's reference to the last fit (when it is usable).
+  void SetReference();
+  /// Feeds the change test one usable term; true when it signals a change,
+  /// with *first the count_ index of the first sample of the new road.
+  bool ChangeTest(const DugoffTerm& t, long long* first);
+  /// Whether the refit after a detection shows another road than the estimate
+  /// before it: a converged estimate's class left, or a bound's grip clearly
+  /// undercut (docs/estimators.md). An unconfirmed detection only refits.
+  static bool ConfirmsChange(const MuEstimate& before, const MuEstimate& after);
+  /// Keeps only the samples from count_ index `first` on: the window restarts with them.
+  void RestartFrom(long long first);
+  /// What a refilling window shows when it is too short for a fit: a bound.
+  MuEstimate PartialBound();
 
   std::unique_ptr<WindowSolver> solver_;
   SlidingWindowOptions wo_;
@@ -72,6 +109,14 @@ class SlidingWindowEstimator : public MuEstimator {
   std::size_t skipped_ = 0;
   DugoffWindow window_;
   ExcitationWorkspace ws_;
+  // The change test: the reference tire (from the last fit) and the sums.
+  bool ref_ok_ = false;
+  bool ref_two_sided_ = false;  ///< converged reference: a force above it is a change too
+  double ref_mu_ = 0, ref_k_ = 1, ref_sigma_ = 0;
+  double g_up_ = 0, g_down_ = 0;         ///< CUSUM sums: force above / below the reference tire's
+  long long up_start_ = 0, down_start_ = 0;  ///< count_ index where each sum last left zero
+  bool refilling_ = false;  ///< the window restarted at a detected change and is not full yet
+  bool refit_due_ = false;  ///< a refit is owed as soon as the refilling window has min_samples
   MuEstimate last_;
   WindowFit last_fit_;
   ExcitationVerdict last_verdict_;

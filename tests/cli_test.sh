@@ -239,7 +239,7 @@ expect 0 "snow" -- "$MUBENCH" inspect --dataset "$TMP/f"
 # mubench estimate
 "$MUBENCH" simulate --scenario chicane --road snow --set duration_s=5 --out "$TMP/snow" 2>/dev/null
 expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/snow" --estimator lm --forces truth --wheel fl --out "$TMP/est.csv"
-if head -1 "$TMP/est.csv" | grep -q '^t,wheel,mu,status,mu_lower,mu_upper,road_state,mu_used,margin,true_mu' && grep -q ',fl,0\.[0-9]*,converged,' "$TMP/est.csv"; then
+if head -1 "$TMP/est.csv" | grep -q '^t,wheel,mu,status,mu_lower,mu_upper,road_state,p_dry,p_wet,p_snow,p_ice,mu_used,margin,warning,road_change,true_mu' && grep -q ',fl,0\.[0-9]*,converged,' "$TMP/est.csv"; then
   passes=$((passes + 1))
 else
   echo "FAIL: estimate output lacks the spec's columns or a converged estimate"; head -3 "$TMP/est.csv"; fails=$((fails + 1))
