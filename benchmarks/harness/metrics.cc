@@ -244,6 +244,7 @@ JobMetrics Score(const JobResult& r) {
     m.coverage_low = lo;
     m.coverage_high = hi;
   }
+  m.road = ScoreRoad(r);
   return m;
 }
 
@@ -281,6 +282,7 @@ nlohmann::ordered_json ToJson(const JobMetrics& m) {
   j["conformance"] = {{"low_answers", m.conformance.low_answers}, {"low_wrong", m.conformance.low_wrong},
                       {"low_uncovered", m.conformance.low_uncovered}, {"near_answers", m.conformance.near_answers},
                       {"near_mae", OptJ(m.conformance.near_mae)}};
+  j["road"] = ToJson(m.road);
   J segs = J::array();
   for (const auto& s : m.segments) {
     J o;

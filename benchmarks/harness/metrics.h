@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "benchmarks/harness/road_metrics.h"
 #include "benchmarks/harness/runner.h"
 
 namespace mubench {
@@ -90,6 +91,7 @@ struct JobMetrics {
   std::optional<double> coverage, coverage_low, coverage_high, interval_width;  ///< coverage with its 95 % Wilson interval
   std::size_t windows = 0;
   Conformance conformance;
+  RoadMetrics road;  ///< road state, road changes, grip margin (not in the composite)
   double score = 0;  ///< composite, 0-100
 };
 

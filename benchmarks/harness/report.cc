@@ -553,6 +553,80 @@ std::string CrossTireTable(const J& results) {
   return md;
 }
 
+namespace {
+
+// Road state, road changes and grip warnings per estimator x force source,
+// pooled over datasets and wheels (benchmarks/harness/road_metrics.h).
+std::string RoadTable(const J& results) {
+  struct Row {
+    std::size_t jobs = 0, state_n = 0, changes = 0, observable = 0, long_n = 0, long_det = 0, long_est = 0, short_n = 0,
+                short_det = 0, false_n = 0, warnings = 0, critical = 0;
+    double state_right = 0, brier_sum = 0, delay_s = 0, delay_m = 0, hold = 0, hold_max = 0, uniform_s = 0, warn_right = 0,
+           warn_false = 0, critical_warned = 0;
+    std::size_t brier_n = 0, delay_n = 0, hold_n = 0;
+  };
+  std::map<std::pair<std::string, std::string>, Row> rows;
+  bool any = false;
+  auto num = [](const J& o, const char* k) { return o.contains(k) && o[k].is_number() ? o[k].get<double>() : NAN; };
+  auto cnt = [](const J& o, const char* k) { return o.contains(k) && o[k].is_number_unsigned() ? o[k].get<std::size_t>() : std::size_t{0}; };
+  for (const auto& j : results["jobs"]) {
+    if (!j.contains("road") || !j["road"].is_object()) continue;
+    const J& o = j["road"];
+    any = true;
+    Row& r = rows[{j["estimator"].get<std::string>(), j["force"].get<std::string>()}];
+    ++r.jobs;
+    const std::size_t sn = cnt(o, "state_samples");
+    r.state_n += sn;
+    if (std::isfinite(num(o, "state_accuracy"))) r.state_right += num(o, "state_accuracy") * static_cast<double>(sn);
+    if (std::isfinite(num(o, "brier"))) r.brier_sum += num(o, "brier") * static_cast<double>(sn), r.brier_n += sn;
+    r.changes += cnt(o, "changes");
+    r.observable += cnt(o, "observable_changes");
+    r.long_n += cnt(o, "long_changes");
+    r.long_det += cnt(o, "long_detected_1s");
+    r.long_est += cnt(o, "long_estimated_2s");
+    r.short_n += cnt(o, "short_changes");
+    r.short_det += cnt(o, "short_detected");
+    if (std::isfinite(num(o, "delay_s"))) r.delay_s += num(o, "delay_s"), r.delay_m += num(o, "delay_m"), ++r.delay_n;
+    if (std::isfinite(num(o, "holdover_s"))) r.hold += num(o, "holdover_s"), ++r.hold_n;
+    if (std::isfinite(num(o, "holdover_max_s"))) r.hold_max = std::max(r.hold_max, num(o, "holdover_max_s"));
+    r.false_n += cnt(o, "false_changes");
+    if (std::isfinite(num(o, "uniform_s"))) r.uniform_s += num(o, "uniform_s");
+    const std::size_t w = cnt(o, "warnings");
+    r.warnings += w;
+    if (std::isfinite(num(o, "warn_right"))) r.warn_right += num(o, "warn_right") * static_cast<double>(w);
+    if (std::isfinite(num(o, "warn_false"))) r.warn_false += num(o, "warn_false") * static_cast<double>(w);
+    const std::size_t c = cnt(o, "critical");
+    r.critical += c;
+    if (std::isfinite(num(o, "critical_warned"))) r.critical_warned += num(o, "critical_warned") * static_cast<double>(c);
+  }
+  if (!any) return "";
+  auto share = [](double k, std::size_t n) { return n ? fmt::format("{:.3f}", k / static_cast<double>(n)) : std::string("-"); };
+  std::string md =
+      "\n## Road state, road changes and grip warnings (per estimator and force source, pooled over datasets and wheels; docs/metrics.md)\n\n"
+      "State acc.: share of observable samples (truth not within 0.05 of a class limit) whose reported road state is right. "
+      "Changes: true changes of class, observable (the new road's utilisation passes 0.6) / long (3 s or more of new road): "
+      "detected within 1 s of the onset, estimate within 0.05 within 2 s; short ones detected at all. Delay and hold-over: "
+      "mean of the jobs' medians. False: change events more than 5 s after any true change, per 10 min of such driving. "
+      "Warnings: grip warnings (mu_used >= 0.8 mu_lower) right (truth's utilisation >= 0.8) / false (< 0.6), and the share "
+      "of samples at >= 0.8 utilisation that were warned.\n\n"
+      "| estimator | forces | state acc. (n) | Brier | changes: observable / long | long: detected 1 s / estimate 2 s | short detected | delay (s / m) | hold-over (s, max) | false / 10 min (min driven) | warnings right / false (n) | critical warned |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [k, r] : rows) {
+    md += fmt::format("| {} | {} | {} ({}) | {} | {} / {} | {} / {} | {} / {} | {} | {} | {} | {} | {} / {} ({}) | {} |\n", MdCell(k.first),
+                      MdCell(k.second), share(r.state_right, r.state_n), r.state_n,
+                      r.brier_n ? fmt::format("{:.3f}", r.brier_sum / static_cast<double>(r.brier_n)) : std::string("-"),
+                      r.observable, r.long_n, r.long_det, r.long_est, r.short_det, r.short_n,
+                      r.delay_n ? fmt::format("{:.2f} / {:.1f}", r.delay_s / static_cast<double>(r.delay_n), r.delay_m / static_cast<double>(r.delay_n)) : std::string("-"),
+                      r.hold_n ? fmt::format("{:.2f}, {:.2f}", r.hold / static_cast<double>(r.hold_n), r.hold_max) : std::string("-"),
+                      r.uniform_s > 0 ? fmt::format("{:.2f}", static_cast<double>(r.false_n) * 600.0 / r.uniform_s) : std::string("-"),
+                      fmt::format("{:.1f}", r.uniform_s / 60.0), share(r.warn_right, r.warnings), share(r.warn_false, r.warnings),
+                      r.warnings, share(r.critical_warned, r.critical));
+  }
+  return md;
+}
+
+}  // namespace
+
 std::string LeaderboardMarkdown(const J& results) { return LeaderboardMarkdown(results, SeriesSource(results)); }
 
 std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_source) {
@@ -665,6 +739,7 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
     }
     md += "\n";
   }
+  md += RoadTable(results);
   md += CrossTireTable(results);
   if (results["suite"] == "paper") {
     md += "\n## Next to the seed paper (front-left wheel; seed Table I: estimate, mean force error; Table II: windows 1, 2)\n\n";

@@ -15,6 +15,7 @@
 #include "core/dataset_io.h"
 #include "core/error.h"
 #include "core/force_source.h"
+#include "core/grip_margin.h"
 #include "core/sensor_sample.h"
 #include "datasets/simulator.h"
 #include "estimators/observers/observer_registry.h"
@@ -218,8 +219,25 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
       r.samples.resize(n);
       r.timing.samples = n;
       const auto& t = p->ds.Get("t");
+      const auto inst = InstantUtilisation(p->ds, job.wheel);
+      const std::vector<double>* speed = p->ds.Find("true_vx");
+      if (!speed) speed = p->ds.Find("vx");
+      std::vector<double> used;  // friction in use from the estimator's input (empty: none)
       auto record = [&](std::size_t i, const MuEstimate& e) {
         r.samples[i] = {t[i], e.mu, e.mu_lower, e.mu_upper, e.status, truth[i], util[i], e.fresh, e.mean_force_error_n, near[i]};
+        SampleRecord& x = r.samples[i];
+        x.road_state = static_cast<signed char>(RoadStateIndex(e));
+        x.road_change = e.road_change;
+        if (e.road_p) {
+          x.has_p = true;
+          for (int c = 0; c < kRoadClasses; ++c) x.p[static_cast<std::size_t>(c)] = static_cast<float>((*e.road_p)[static_cast<std::size_t>(c)]);
+        }
+        if (!inst.empty()) x.true_use = static_cast<float>(inst[i]);
+        if (speed) x.speed_mps = static_cast<float>((*speed)[i]);
+        if (!used.empty() && std::isfinite(used[i])) {
+          x.mu_used = static_cast<float>(used[i]);
+          x.warning = GripMarginOf(e, used[i], GripOptions{}.warn_share).warning;
+        }
       };
       if (job.force == "sensors") {
         const int wheel = job.wheel;
@@ -230,7 +248,16 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
         };
         TimeRuns(make, p->sensors, [wheel](const auto& all4) -> const MuEstimate& { return all4[wheel]; }, ro.repetitions, r.timing, record);
       } else {
-        const auto samples = TireSamplesFromStates(p->ds, p->forces.at(job.force), job.wheel);
+        const auto& states = p->forces.at(job.force);
+        const auto samples = TireSamplesFromStates(p->ds, states, job.wheel);
+        {
+          std::vector<double> source_fx(states.size());
+          for (std::size_t i = 0; i < states.size(); ++i) source_fx[i] = states[i].tires[static_cast<std::size_t>(job.wheel)].fx_n;
+          const auto fx = GripFx(p->ds, job.wheel, source_fx, GripOptions{});
+          used.assign(samples.size(), kNaN);
+          for (std::size_t i = 0; i < samples.size(); ++i)
+            if (const auto u = MuUsed(samples[i].fy_n, fx[i], samples[i].fz_n)) used[i] = *u;
+        }
         r.timing.observer_ns = p->observer_ns.at(job.force);
         const std::function<std::unique_ptr<MuEstimator>()> make = [&] { return CreateEstimator(job.est->name, job.est->options); };
         TimeRuns(make, samples, [](const MuEstimate& e) -> const MuEstimate& { return e; }, ro.repetitions, r.timing, record);

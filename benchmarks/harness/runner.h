@@ -6,6 +6,7 @@
 // dataset with its observers' outputs is built when its first job starts and
 // freed after its last, so memory is bounded by the jobs in flight, not by the
 // suite's size.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -29,6 +30,15 @@ struct SampleRecord {
   bool fresh;
   std::optional<double> force_error_n;
   double near_limit = NAN;  ///< share of the last 2000 samples above 0.9 utilisation (NaN unknown)
+  // Road state and grip margin (benchmarks/harness/road_metrics.h).
+  signed char road_state = -1;     ///< RoadStateIndex of the estimate (-1 none)
+  bool road_change = false;        ///< the estimator's change test fired and was confirmed
+  bool has_p = false;              ///< p holds the estimator's road-state probabilities
+  std::array<float, kRoadClasses> p{};
+  float true_use = NAN;            ///< instantaneous true combined utilisation (NaN unknown)
+  float speed_mps = NAN;           ///< vehicle speed (true_vx, else vx; NaN unknown)
+  float mu_used = NAN;             ///< friction in use from the estimator's input forces (NaN unknown)
+  bool warning = false;            ///< grip warning: mu_used >= warn_share mu_lower
 };
 
 struct JobResult {
