@@ -76,6 +76,11 @@ class SlidingWindowEstimator : public MuEstimator {
   const WindowFit& last_fit() const { return last_fit_; }
   const ExcitationVerdict& last_verdict() const { return last_verdict_; }
 
+  /// Whether the refit after a detection shows another road than the estimate
+  /// before it: a converged estimate's class left, or a bound's grip clearly
+  /// undercut (docs/estimators.md). An unconfirmed detection only refits.
+  static bool ConfirmsChange(const MuEstimate& before, const MuEstimate& after);
+
  private:
   MuEstimate FitWindow();
   /// window_ = the usable terms of the last `samples` samples, oldest first.
@@ -86,10 +91,6 @@ class SlidingWindowEstimator : public MuEstimator {
   /// Feeds the change test one usable term; true when it signals a change,
   /// with *first the count_ index of the first sample of the new road.
   bool ChangeTest(const DugoffTerm& t, long long* first);
-  /// Whether the refit after a detection shows another road than the estimate
-  /// before it: a converged estimate's class left, or a bound's grip clearly
-  /// undercut (docs/estimators.md). An unconfirmed detection only refits.
-  static bool ConfirmsChange(const MuEstimate& before, const MuEstimate& after);
   /// Keeps only the samples from count_ index `first` on: the window restarts with them.
   void RestartFrom(long long first);
   /// What a refilling window shows when it is too short for a fit: a bound.

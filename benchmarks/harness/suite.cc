@@ -30,7 +30,8 @@ forces: [truth, linear_kf, ekf, ukf]
 wheels: [fl]
 estimators:
   - {name: lm}
-  - {name: lm, label: lm-seed, options: {excitation: "false"}}
+  - {name: lm, label: lm-seed, options: {excitation: "false", change_detection: "false"}}
+  - {name: lm, label: lm-no-detection, options: {change_detection: "false"}}
   - {name: ceres_lm}
   - {name: nlopt}
   - {name: exact}
