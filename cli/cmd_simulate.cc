@@ -71,6 +71,8 @@ Action AddSimulate(CLI::App& app) {
       cfg.roads.clear();
       for (const auto& r : SplitComma(a->road)) cfg.roads.push_back(ParseRoadState(r, "--road"));
       cfg.mu_right.clear();
+      cfg.road_start_m.clear();  // --road replaces the file's road layout too
+      cfg.distance_m = 0.0;
       cfg.mode = RoadMode::kSingle;
     }
     if (a->concat) cfg.mode = RoadMode::kConcat;

@@ -1,7 +1,9 @@
 #include "datasets/scenario_file.h"
 
+#include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -62,6 +64,56 @@ class FileContext {
 
 }  // namespace
 
+RoadLayout ParseStretches(const YAML::Node& node, const std::string& path) {
+  FileContext ctx(path);
+  if (!node.IsSequence() || node.size() == 0)
+    ctx.Fail(node, "key 'stretches': expected a list of stretches, e.g. [{road: dry}, {at_m: 150, road: ice}]");
+  RoadLayout out;
+  bool split = false;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node st = node[i];
+    if (!st.IsMap()) ctx.Fail(st, fmt::format("key 'stretches[{}]': expected a map {{at_m: M, road: R, mu_right: X}}", i));
+    std::optional<double> at, right;
+    std::optional<RoadState> road;
+    for (const auto& kv : st) {
+      const std::string k = kv.first.Scalar();
+      const std::string key = fmt::format("stretches[{}].{}", i, k);
+      if (k == "at_m") {
+        at = ctx.Number(kv.second, key);
+        if (!std::isfinite(*at)) ctx.Fail(kv.second, fmt::format("key '{}': expected a finite distance (m)", key));
+      } else if (k == "road") {
+        const std::string text = ctx.String(kv.second, key);
+        try {
+          road = ParseRoadState(text, fmt::format("key '{}'", key));
+        } catch (const InputError& e) {
+          ctx.Fail(kv.second, e.what());
+        }
+      } else if (k == "mu_right") {
+        right = ctx.Number(kv.second, key);
+        if (!(*right > 0.0) || *right > 2.0) ctx.Fail(kv.second, fmt::format("key '{}': expected a friction in (0, 2], found {}", key, *right));
+      } else {
+        ctx.Fail(kv.first, fmt::format("unknown key '{}'; valid: at_m, road, mu_right", key));
+      }
+    }
+    if (!road) ctx.Fail(st, fmt::format("key 'stretches[{}].road': required key is missing", i));
+    if (i == 0) {
+      if (at && *at != 0.0) ctx.Fail(st["at_m"], fmt::format("key 'stretches[0].at_m': the first stretch starts at 0 m, found {}", *at));
+      at = 0.0;
+    } else if (!at) {
+      ctx.Fail(st, fmt::format("key 'stretches[{}].at_m': required key is missing (where the stretch begins, m)", i));
+    } else if (!(*at > out.start_m.back())) {
+      ctx.Fail(st["at_m"], fmt::format("key 'stretches[{}].at_m': expected a distance beyond the previous stretch's {} m, found {}", i,
+                                       out.start_m.back(), *at));
+    }
+    out.roads.push_back(*road);
+    out.start_m.push_back(*at);
+    out.mu_right.push_back(right.value_or(road->mu));
+    split = split || right.has_value();
+  }
+  if (!split) out.mu_right.clear();
+  return out;
+}
+
 SimulationConfig LoadSimulationFile(const std::string& path, const std::string& vehicle_preset) {
   FileContext ctx(path);
   YAML::Node root;
@@ -100,6 +152,8 @@ SimulationConfig LoadSimulationFile(const std::string& path, const std::string& 
   }
   std::map<std::string, std::vector<double>> per_road;
   std::map<std::string, YAML::Node> per_road_node;
+  // Where the road keys stand, for the checks after the loop.
+  std::optional<YAML::Node> stretches_node, roads_node, mode_node, mu_right_node, distance_node;
 
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
@@ -122,7 +176,19 @@ SimulationConfig LoadSimulationFile(const std::string& path, const std::string& 
           cfg.scenario_params[k] = ctx.Number(p.second, "params." + k);
         }
       }
+    } else if (key == "stretches") {
+      stretches_node.emplace(v);
+      const RoadLayout layout = ParseStretches(v, path);
+      cfg.roads = layout.roads;
+      cfg.road_start_m = layout.start_m;
+      cfg.mu_right = layout.mu_right;
+    } else if (key == "distance_m") {
+      distance_node.emplace(v);
+      cfg.distance_m = ctx.Number(v, key);
+      if (!std::isfinite(cfg.distance_m) || !(cfg.distance_m > 0.0))
+        ctx.Fail(v, fmt::format("key 'distance_m': expected a positive length (m), found {}", cfg.distance_m));
     } else if (key == "roads" || key == "road") {
+      roads_node.emplace(v);
       cfg.roads.clear();
       if (v.IsSequence()) {
         for (const auto& r : v) cfg.roads.push_back(ParseRoadState(ctx.String(r, key), fmt::format("{}:{}:{}", path, r.Mark().line + 1, r.Mark().column + 1)));
@@ -132,6 +198,7 @@ SimulationConfig LoadSimulationFile(const std::string& path, const std::string& 
       if (cfg.roads.empty()) ctx.Fail(v, "key 'roads': expected at least one road");
       if (cfg.roads.size() > 1 && cfg.mode == RoadMode::kSingle) cfg.mode = RoadMode::kConcat;
     } else if (key == "mu_right") {
+      mu_right_node.emplace(v);
       if (!v.IsSequence()) ctx.Fail(v, "key 'mu_right': expected a list of numbers, one per road");
       cfg.mu_right.clear();
       for (const auto& r : v) {
@@ -140,6 +207,7 @@ SimulationConfig LoadSimulationFile(const std::string& path, const std::string& 
         cfg.mu_right.push_back(mu);
       }
     } else if (key == "mode") {
+      mode_node.emplace(v);
       const std::string m = ctx.String(v, key);
       if (m == "single") cfg.mode = RoadMode::kSingle;
       else if (m == "concat") cfg.mode = RoadMode::kConcat;
@@ -245,9 +313,22 @@ SimulationConfig LoadSimulationFile(const std::string& path, const std::string& 
         if (!(n->sigma >= 0.0)) ctx.Fail(p.second, fmt::format("key 'sensors.{}.sigma': expected a non-negative number", p.first.Scalar()));
       }
     } else {
-      ctx.Fail(kv.first, fmt::format("unknown key '{}'; valid: scenario, params, roads, mu_right, mode, seed, rate_hz, "
+      ctx.Fail(kv.first, fmt::format("unknown key '{}'; valid: scenario, params, roads, mu_right, mode, stretches, distance_m, seed, rate_hz, "
                                      "internal_rate_hz, noise, name, vehicle_preset, vehicle, vehicle_mismatch, chassis, tire, driver, sensors", key));
     }
+  }
+  // A road layout at given distances is one continuous drive; it replaces roads and mu_right.
+  if (stretches_node) {
+    if (roads_node) ctx.Fail(*roads_node, "key 'roads': 'stretches' gives the roads; use one of them");
+    if (mu_right_node) ctx.Fail(*mu_right_node, "key 'mu_right': with 'stretches', give mu_right per stretch");
+    if (mode_node && cfg.mode != RoadMode::kContinuous)
+      ctx.Fail(*mode_node, "key 'mode': 'stretches' make one continuous drive; mode must be continuous or absent");
+    cfg.mode = RoadMode::kContinuous;
+    if (distance_node && !(cfg.distance_m > cfg.road_start_m.back()))
+      ctx.Fail(*distance_node, fmt::format("key 'distance_m': expected a length beyond the last stretch's start ({} m), found {}",
+                                          cfg.road_start_m.back(), cfg.distance_m));
+  } else if (distance_node) {
+    ctx.Fail(*distance_node, "key 'distance_m': needs 'stretches' (a road layout at given distances)");
   }
   for (const auto& [k, values] : per_road) {
     if (values.size() != cfg.roads.size() || cfg.mode != RoadMode::kConcat)

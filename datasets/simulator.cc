@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -163,8 +164,11 @@ struct RunInfo {
   std::vector<std::size_t> crossing_samples;  // first sample at or past each stretch start
 };
 
+// Drives the scenario for its duration, or until the cg's odometer reaches
+// `stop_m` (the sample at or past it is not recorded).
 RunInfo RunOnce(const SimulationConfig& cfg, const Scenario& sc, const Road& road, const TireModel& tf,
-                const TireModel& tr, std::size_t sample_offset, int substeps, Recorder& rec) {
+                const TireModel& tr, std::size_t sample_offset, int substeps, Recorder& rec,
+                double stop_m = std::numeric_limits<double>::infinity()) {
   const double rate = cfg.rate_hz;
   const double dt = 1.0 / (rate * substeps);
   VehicleModel model(cfg.vehicle, cfg.chassis, tf, tr, road);
@@ -177,8 +181,13 @@ RunInfo RunOnce(const SimulationConfig& cfg, const Scenario& sc, const Road& roa
   RunInfo info;
   const auto& stretches = road.stretches();
   std::size_t next_stretch = 1;
+  std::size_t recorded = n;
   for (std::size_t i = 0; i < n; ++i) {
     const double t_local = static_cast<double>(i) / rate;
+    if (s.distance_m >= stop_m) {
+      recorded = i;
+      break;
+    }
     while (next_stretch < stretches.size() && s.distance_m >= stretches[next_stretch].start_m) {
       info.crossing_samples.push_back(i);
       ++next_stretch;
@@ -197,7 +206,7 @@ RunInfo RunOnce(const SimulationConfig& cfg, const Scenario& sc, const Road& roa
     if (!std::isfinite(s.vx) || !std::isfinite(s.vy) || !std::isfinite(s.r) || !std::isfinite(s.phi))
       throw std::runtime_error(fmt::format("simulation of '{}' became non-finite at t = {} s", sc.name, t_local));
   }
-  while (info.crossing_samples.size() + 1 < stretches.size()) info.crossing_samples.push_back(n);
+  while (info.crossing_samples.size() + 1 < stretches.size()) info.crossing_samples.push_back(recorded);
   return info;
 }
 
@@ -281,7 +290,39 @@ Dataset Simulate(const SimulationConfig& cfg) {
   std::string roads_text;
   for (const auto& r : cfg.roads) roads_text += (roads_text.empty() ? "" : "-") + r.name;
 
-  if (cfg.mode == RoadMode::kContinuous) {
+  if (!cfg.road_start_m.empty() || cfg.distance_m != 0.0) {
+    if (cfg.mode != RoadMode::kContinuous)
+      throw InputError("stretches: road layouts at given distances need a continuous drive");
+    if (cfg.road_start_m.size() != cfg.roads.size())
+      throw InputError(fmt::format("stretches: one start per road expected ({} roads, {} starts)", cfg.roads.size(), cfg.road_start_m.size()));
+    if (cfg.road_start_m.front() != 0.0) throw InputError("stretches: the first stretch starts at 0 m");
+    for (std::size_t i = 1; i < cfg.road_start_m.size(); ++i)
+      if (!std::isfinite(cfg.road_start_m[i]) || !(cfg.road_start_m[i] > cfg.road_start_m[i - 1]))
+        throw InputError(fmt::format("stretches: at_m must increase, found {} after {}", cfg.road_start_m[i], cfg.road_start_m[i - 1]));
+    if (!std::isfinite(cfg.distance_m) || cfg.distance_m < 0.0 || (cfg.distance_m > 0.0 && !(cfg.distance_m > cfg.road_start_m.back())))
+      throw InputError(fmt::format("distance_m: expected a length beyond the last stretch's start ({} m), found {}", cfg.road_start_m.back(),
+                                   cfg.distance_m));
+  }
+
+  RunInfo info;  // of the continuous drive
+  if (cfg.mode == RoadMode::kContinuous && !cfg.road_start_m.empty()) {
+    // Stretches at given distances: the scenario repeated until the cg has
+    // covered the drive's length (one spare run for a car slower than its
+    // reference, e.g. ploughing on ice).
+    const Scenario one = BuildScenario(cfg.scenario, cfg.scenario_params, 1);
+    if (!(one.run_length_m > 0.0)) throw InputError(fmt::format("stretches: scenario '{}' covers no distance", cfg.scenario));
+    const double length_m = cfg.distance_m > 0.0 ? cfg.distance_m : cfg.road_start_m.back() + one.run_length_m;
+    const double runs = std::ceil(length_m / one.run_length_m - 1e-9);
+    CheckSamples(runs * one.duration_s * cfg.rate_hz);
+    if ((runs + 1.0) * one.duration_s > 86400.0)
+      throw InputError(fmt::format("distance_m: {} m is {} runs of scenario '{}', more than 24 h", length_m, runs, cfg.scenario));
+    const Scenario sc = BuildScenario(cfg.scenario, cfg.scenario_params, static_cast<int>(runs) + 1);
+    std::vector<RoadStretch> stretches;
+    for (std::size_t i = 0; i < cfg.roads.size(); ++i)
+      stretches.push_back({i == 0 ? -1e12 : cfg.road_start_m[i], cfg.roads[i].mu, mu_right(i), cfg.roads[i].name});
+    const Road road(stretches);
+    info = RunOnce(cfg, sc, road, *tf, *tr, 0, substeps, rec, length_m);
+  } else if (cfg.mode == RoadMode::kContinuous) {
     const Scenario sc = BuildScenario(cfg.scenario, cfg.scenario_params, static_cast<int>(cfg.roads.size()));
     CheckSamples(sc.duration_s * cfg.rate_hz);
     const double run_m = sc.run_length_m;  // one run of the scenario per road
@@ -289,7 +330,9 @@ Dataset Simulate(const SimulationConfig& cfg) {
     for (std::size_t i = 0; i < cfg.roads.size(); ++i)
       stretches.push_back({i == 0 ? -1e12 : run_m * static_cast<double>(i), cfg.roads[i].mu, mu_right(i), cfg.roads[i].name});
     const Road road(stretches);
-    const RunInfo info = RunOnce(cfg, sc, road, *tf, *tr, 0, substeps, rec);
+    info = RunOnce(cfg, sc, road, *tf, *tr, 0, substeps, rec);
+  }
+  if (cfg.mode == RoadMode::kContinuous) {
     const std::size_t n = ds.rows();
     for (std::size_t i = 0; i < cfg.roads.size(); ++i) {
       const std::size_t first = i == 0 ? 0 : info.crossing_samples[i - 1];
@@ -360,6 +403,16 @@ Dataset Simulate(const SimulationConfig& cfg) {
     src["road_params"] = per_road;
   }
   src["mode"] = cfg.mode == RoadMode::kContinuous ? "continuous" : cfg.mode == RoadMode::kConcat ? "concat" : "single";
+  if (!cfg.road_start_m.empty()) {
+    nlohmann::ordered_json layout = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < cfg.roads.size(); ++i) {
+      nlohmann::ordered_json st = {{"at_m", cfg.road_start_m[i]}, {"road", cfg.roads[i].name}, {"mu", cfg.roads[i].mu}};
+      if (!cfg.mu_right.empty()) st["mu_right"] = cfg.mu_right[i];
+      layout.push_back(st);
+    }
+    src["stretches"] = layout;
+    if (cfg.distance_m > 0.0) src["distance_m"] = cfg.distance_m;
+  }
   src["tire_model"] = cfg.tire_model;
   src["tire_stiffness_scale"] = cfg.tire.stiffness_scale;
   src["tire_load_sensitivity_p"] = AxleTireParams(cfg, true).load_sensitivity_p;

@@ -46,6 +46,14 @@ struct SimulationConfig {
   /// Optional mu-split: friction under the right-hand wheels per road (same length as roads).
   std::vector<double> mu_right;
   RoadMode mode = RoadMode::kSingle;
+  /// With kContinuous: where each road begins (m along the drive, the cg's
+  /// odometer), one per road, the first at 0, strictly increasing (scenario
+  /// files: `stretches`). Empty: equal distances, one run of the scenario per road.
+  std::vector<double> road_start_m;
+  /// With road_start_m: the length of the drive (m). The scenario is repeated
+  /// as often as it takes and the drive ends when the cg has covered this
+  /// distance. 0: the last road's start plus one run of the scenario.
+  double distance_m = 0.0;
   VehicleParams vehicle;
   ChassisParams chassis;
   std::string tire_model = "magic_formula";  ///< the family (TireModelNames)

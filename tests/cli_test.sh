@@ -190,6 +190,16 @@ suite_case "unknown scenario" "datasets:
   - {scenario: hairpin}"
 suite_case "need mode concat" "datasets:
   - {scenario: chicane, roads: [dry, ice], mode: single}"
+suite_case "key 'stretches\[1\].at_m': expected a distance beyond" "datasets:
+  - {scenario: chicane, stretches: [{road: dry}, {at_m: 0, road: ice}]}"
+# Road layouts at given distances (docs/simulator.md, Roads).
+printf 'scenario: chicane\nstretches:\n  - {road: dry}\n  - {at_m: 150, road: mud}\n' >"$TMP/st.yaml"
+expect 2 "st.yaml:4:23: key 'stretches\[1\].road'" -- "$MUBENCH" simulate --scenario "$TMP/st.yaml" --out "$TMP/x"
+printf 'scenario: chicane\nstretches:\n  - {road: dry}\n  - {at_m: 150, road: ice}\n  - {at_m: 120, road: dry}\n' >"$TMP/st.yaml"
+expect 2 "st.yaml:5:12: key 'stretches\[2\].at_m'" -- "$MUBENCH" simulate --scenario "$TMP/st.yaml" --out "$TMP/x"
+printf 'scenario: chicane\nnoise: none\nstretches: [{road: dry}, {at_m: 100, road: ice, mu_right: 0.9}]\ndistance_m: 150\n' >"$TMP/st.yaml"
+expect 0 "" -- "$MUBENCH" simulate --scenario "$TMP/st.yaml" --out "$TMP/st"
+expect 0 '"stretches"' -- cat "$TMP/st.json"
 printf 'name: t\nforces: [truth]\nestimators:\n  - {name: lm, options: [window, 5]}\ndatasets:\n  - {scenario: chicane}\n' >"$TMP/case.yaml"
 expect 2 "expected a map of KEY: VALUE" -- "$MUBENCH" run --suite "$TMP/case.yaml" --out "$TMP/case-out"
 printf 'name: t\nforces: [truth]\nestimators: [lm]\ndatasets:\n  - {scenario: chicane}\n' >"$TMP/case.yaml"

@@ -1,6 +1,9 @@
 // The harness: suites, parallel runs equal to serial ones, shards that merge
 // into the single-machine result, and the gate (passes on an identical run,
 // fails on injected accuracy and latency regressions and on missing jobs).
+#include <map>
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include "benchmarks/harness/gate.h"
@@ -56,13 +59,16 @@ const J& TinyResults() {
 }
 
 TEST(Harness, BuiltinSuitesLoad) {
-  for (const char* name : {"paper", "quick", "full"}) {
+  for (const char* name : {"paper", "quick", "roads", "full"}) {
     const Suite s = LoadSuite(name);
     EXPECT_EQ(s.name, name);
     EXPECT_FALSE(s.datasets.empty());
     EXPECT_FALSE(s.estimators.empty());
   }
   EXPECT_GT(LoadSuite("full").datasets.size(), 50u);
+  bool listed = false;
+  for (const auto& [name, description] : BuiltinSuites()) listed = listed || name == "roads";
+  EXPECT_TRUE(listed);
   EXPECT_THROW(LoadSuite("nonesuch.yaml"), InputError);
   testing::TempDir dir;
   testing::WriteText(dir / "bad.yaml", "name: x\ndatasets: [{scenario: chicane}]\nestimators: [{name: lm, options: {windw: 3}}]\n");
@@ -73,6 +79,46 @@ TEST(Harness, BuiltinSuitesLoad) {
     EXPECT_NE(std::string(e.what()).find("windw"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(":3:"), std::string::npos) << e.what();
   }
+}
+
+TEST(Harness, RoadsSuiteDrivesOverStretches) {
+  const Suite s = LoadSuite("roads");
+  std::map<std::string, const SuiteDataset*> by_label;
+  for (const auto& d : s.datasets) by_label[d.label] = &d;
+  for (const char* label : {"dry-ice", "ice-dry", "wet-snow", "snow-wet", "ice-patches-on-dry", "snow-patches-on-wet", "mu-split-dry-ice",
+                            "mixed-country-road", "uniform-dry", "uniform-wet", "uniform-snow", "uniform-ice"})
+    EXPECT_TRUE(by_label.count(label)) << label;
+  const SuiteDataset& di = *by_label.at("dry-ice");
+  EXPECT_EQ(di.mode, "continuous");
+  EXPECT_EQ(di.roads, (std::vector<std::string>{"dry", "ice"}));
+  EXPECT_EQ(di.road_start_m, (std::vector<double>{0, 313}));
+  EXPECT_DOUBLE_EQ(di.distance_m, 626);
+  EXPECT_EQ(by_label.at("mu-split-dry-ice")->mu_right, (std::vector<double>{0.9, 0.05, 0.9}));
+  EXPECT_EQ(by_label.at("ice-patches-on-dry")->roads.size(), 9u);
+  std::set<std::string> labels;
+  for (const auto& e : s.estimators) labels.insert(e.label);
+  for (const char* e : {"lm", "lm-seed", "exact", "exact_incremental", "lm_joint", "rls"}) EXPECT_TRUE(labels.count(e)) << e;
+  EXPECT_EQ(s.wheels, (std::vector<std::string>{"fl", "rl"}));
+}
+
+TEST(Harness, SuiteStretchesAreCheckedWithTheirLine) {
+  auto error_of = [](const std::string& datasets) {
+    try {
+      ParseSuite("name: t\nestimators: [{name: rls}]\ndatasets:\n" + datasets, "t.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of("  - {scenario: chicane, stretches: [{road: dry}, {at_m: 5, road: mud}]}\n").find("t.yaml:4:66: key 'stretches[1].road'"),
+            std::string::npos);
+  EXPECT_NE(error_of("  - {scenario: chicane, roads: [dry], stretches: [{road: dry}]}\n").find("key 'roads': 'stretches' gives"),
+            std::string::npos);
+  EXPECT_NE(error_of("  - {scenario: chicane, mode: single, stretches: [{road: dry}]}\n").find("key 'mode'"), std::string::npos);
+  EXPECT_NE(error_of("  - {scenario: chicane, distance_m: 100}\n").find("key 'distance_m': needs 'stretches'"), std::string::npos);
+  EXPECT_NE(error_of("  - {scenario: chicane, stretches: [{road: dry}, {at_m: 50, road: ice}], distance_m: 40}\n").find("key 'distance_m'"),
+            std::string::npos);
+  EXPECT_EQ(error_of("  - {scenario: chicane, stretches: [{road: dry}, {at_m: 50, road: ice}], distance_m: 140}\n"), "");
 }
 
 TEST(Harness, ParallelRunEqualsSerialRun) {

@@ -254,6 +254,81 @@ TEST(Simulator, ContinuousDriveChangesRoadUnderFrontWheelsFirst) {
   EXPECT_LT(boundary, static_cast<double>(rear));
 }
 
+// The cg's odometer at each sample (the simulator integrates |v| with RK4;
+// the rectangle rule at 426 Hz is within a few centimetres here).
+std::vector<double> Odometer(const Dataset& ds) {
+  const auto& vx = ds.Get("true_vx");
+  const auto& vy = ds.Get("true_vy");
+  std::vector<double> d(ds.rows(), 0.0);
+  for (std::size_t i = 1; i < d.size(); ++i)
+    d[i] = d[i - 1] + 0.5 * (std::hypot(vx[i - 1], vy[i - 1]) + std::hypot(vx[i], vy[i])) / 426.0;
+  return d;
+}
+
+TEST(Simulator, StretchesChangeEachWheelsRoadAtTheirDistance) {
+  SimulationConfig cfg = CleanConfig("chicane");
+  cfg.mode = RoadMode::kContinuous;
+  cfg.roads = {ParseRoadState("dry", "t"), ParseRoadState("ice", "t"), ParseRoadState("wet", "t"), ParseRoadState("dry", "t")};
+  cfg.road_start_m = {0.0, 200.0, 230.0, 400.0};
+  cfg.mu_right = {0.9, 0.05, 0.2, 0.9};  // the wet stretch is a mu-split: snow on the right
+  cfg.distance_m = 450.0;  // three runs of the chicane (156.5 m each)
+  const Dataset ds = Simulate(cfg);
+  const auto d = Odometer(ds);
+  // The drive ends where asked: the last sample is within one sample's travel of 450 m.
+  EXPECT_NEAR(d.back(), 450.0, 0.1);
+  EXPECT_GT(ds.rows(), 2u * 4000u);  // more than two runs of the scenario
+  const double a = cfg.vehicle.cg_to_front_axle_m, b = cfg.vehicle.cg_to_rear_axle_m;
+  // First sample at or after `from` where the column holds `mu`.
+  auto first = [&](const char* col, double mu, std::size_t from = 0) {
+    const auto& m = ds.Get(col);
+    for (std::size_t i = from; i < m.size(); ++i)
+      if (m[i] == mu) return i;
+    return m.size();
+  };
+  for (const char* side : {"l", "r"}) {
+    const std::string f = std::string("true_mu_f") + side, r = std::string("true_mu_r") + side;
+    const std::size_t f_ice = first(f.c_str(), 0.05), r_ice = first(r.c_str(), 0.05);
+    ASSERT_LT(r_ice, ds.rows());
+    // A wheel reaches the stretch when the cg is its axle's distance short of it.
+    EXPECT_NEAR(d[f_ice] + a, 200.0, 0.1) << side;
+    EXPECT_NEAR(d[r_ice] - b, 200.0, 0.1) << side;
+    EXPECT_LT(f_ice, r_ice);  // front before rear
+    EXPECT_LT(d[f_ice - 1] + a, 200.0);
+    const double third = side[0] == 'l' ? 0.6 : 0.2;
+    const std::size_t f3 = first(f.c_str(), third, f_ice), r3 = first(r.c_str(), third, r_ice);
+    EXPECT_NEAR(d[f3] + a, 230.0, 0.1) << side;
+    EXPECT_NEAR(d[r3] - b, 230.0, 0.1) << side;
+    const std::size_t f4 = first(f.c_str(), 0.9, f3), r4 = first(r.c_str(), 0.9, r3);
+    EXPECT_NEAR(d[f4] + a, 400.0, 0.1) << side;
+    EXPECT_NEAR(d[r4] - b, 400.0, 0.1) << side;
+  }
+  // One segment per stretch, starting where the cg crosses; the mu-split has no single mu.
+  ASSERT_EQ(ds.meta.segments.size(), 4u);
+  const double starts[] = {0.0, 200.0, 230.0, 400.0};
+  for (int k = 0; k < 4; ++k) {
+    const auto i = static_cast<std::size_t>(std::llround(ds.meta.segments[k].start_s * 426.0));
+    EXPECT_NEAR(d[i], starts[k], 0.1) << k;
+    EXPECT_EQ(ds.meta.segments[k].road, cfg.roads[k].name);
+  }
+  EXPECT_DOUBLE_EQ(ds.meta.segments[1].mu, 0.05);
+  EXPECT_TRUE(std::isnan(ds.meta.segments[2].mu));
+  EXPECT_NEAR(ds.meta.segments[3].end_s, static_cast<double>(ds.rows() - 1) / 426.0, 1e-9);
+  EXPECT_EQ(ds.meta.source["stretches"].size(), 4u);
+  EXPECT_EQ(ds.meta.source["distance_m"], 450.0);
+
+  // Without distance_m the drive is one run of the scenario past the last start.
+  cfg.distance_m = 0.0;
+  EXPECT_NEAR(Odometer(Simulate(cfg)).back(), 400.0 + 156.5, 0.1);
+  // Bad layouts are input errors.
+  cfg.road_start_m = {0.0, 200.0, 200.0, 400.0};
+  EXPECT_THROW(Simulate(cfg), InputError);
+  cfg.road_start_m = {0.0, 200.0};
+  EXPECT_THROW(Simulate(cfg), InputError);
+  cfg.road_start_m = {0.0, 200.0, 230.0, 400.0};
+  cfg.mode = RoadMode::kConcat;
+  EXPECT_THROW(Simulate(cfg), InputError);
+}
+
 TEST(Simulator, MuSplitRoadGivesEachSideItsFriction) {
   SimulationConfig cfg = CleanConfig("straight");
   cfg.mu_right = {0.2};

@@ -35,6 +35,9 @@ Dataset Build(const SuiteDataset& d) {
   for (const auto& r : d.roads) cfg.roads.push_back(ParseRoadState(r, "suite dataset " + d.label));
   cfg.mode = d.mode == "continuous" ? RoadMode::kContinuous : d.mode == "concat" && d.roads.size() > 1 ? RoadMode::kConcat : RoadMode::kSingle;
   cfg.road_params = d.road_params;
+  cfg.road_start_m = d.road_start_m;
+  cfg.mu_right = d.mu_right;
+  cfg.distance_m = d.distance_m;
   cfg.seed = d.seed;
   cfg.noise = d.noise;
   if (d.noise && d.noise_profile != "default") {

@@ -14,6 +14,7 @@
 #include "datasets/road.h"
 #include "core/tire_presets.h"
 #include "datasets/scenario.h"
+#include "datasets/scenario_file.h"
 #include "datasets/vehicle_presets.h"
 #include "estimators/registry.h"
 #include "estimators/observers/observer_registry.h"
@@ -122,6 +123,58 @@ estimators:
   - {name: exact}
   - {name: rls}
   - {name: ukf_mu}
+)";
+
+const char* kRoads = R"(name: roads
+description: road-change detection - continuous drives whose road changes under the car at given distances (dry to ice, ice to dry, wet to snow, snow to wet, ice and snow patches of 20 to 200 m, a mu-split stretch, a five-minute country road with many changes) and uniform country roads of 150 s for false-change rates, truth, linear_kf and ukf forces, six estimators, front-left and rear-left
+datasets:
+  # One change each, 2 chicane runs (313 m, 18.8 s) before and after. At the
+  # default 4 m/s^2 dry is unobservable (45 % of the grip), wet observable,
+  # snow and ice saturate; the `-hard` chicane (amplitude 2 m, 6 m/s^2) makes dry observable.
+  - {label: dry-ice, scenario: chicane, stretches: [{road: dry}, {at_m: 313, road: ice}], distance_m: 626, seed: 21}
+  - {label: ice-dry, scenario: chicane, stretches: [{road: ice}, {at_m: 313, road: dry}], distance_m: 626, seed: 22}
+  - {label: ice-dry-hard, scenario: chicane, params: {amplitude_m: 2.0}, stretches: [{road: ice}, {at_m: 313, road: dry}], distance_m: 626, seed: 23}
+  - {label: dry-wet-hard, scenario: chicane, params: {amplitude_m: 2.0}, stretches: [{road: dry}, {at_m: 313, road: wet}], distance_m: 626, seed: 24}
+  - {label: wet-snow, scenario: chicane, stretches: [{road: wet}, {at_m: 313, road: snow}], distance_m: 626, seed: 25}
+  - {label: snow-wet, scenario: chicane, stretches: [{road: snow}, {at_m: 313, road: wet}], distance_m: 626, seed: 26}
+  # Patches of 20, 50, 100 and 200 m, each 20 m into a chicane run (in its
+  # first bend), 313 m apart.
+  - label: ice-patches-on-dry
+    scenario: chicane
+    stretches: [{road: dry}, {at_m: 333, road: ice}, {at_m: 353, road: dry}, {at_m: 646, road: ice}, {at_m: 696, road: dry},
+                {at_m: 959, road: ice}, {at_m: 1059, road: dry}, {at_m: 1272, road: ice}, {at_m: 1472, road: dry}]
+    distance_m: 1800
+    seed: 27
+  - label: snow-patches-on-wet
+    scenario: chicane
+    stretches: [{road: wet}, {at_m: 333, road: snow}, {at_m: 353, road: wet}, {at_m: 646, road: snow}, {at_m: 696, road: wet},
+                {at_m: 959, road: snow}, {at_m: 1059, road: wet}, {at_m: 1272, road: snow}, {at_m: 1472, road: wet}]
+    distance_m: 1800
+    seed: 28
+  # mu-split: left wheels on dry, right wheels on ice for 313 m, then uniform dry.
+  - {label: mu-split-dry-ice, scenario: chicane, stretches: [{road: dry}, {at_m: 313, road: dry, mu_right: 0.05}, {at_m: 626, road: dry}], distance_m: 939, seed: 29}
+  # Five minutes of country road (70 km/h) with twelve changes.
+  - label: mixed-country-road
+    scenario: country_road
+    stretches: [{road: dry}, {at_m: 500, road: wet}, {at_m: 1100, road: dry}, {at_m: 1600, road: snow}, {at_m: 1900, road: dry},
+                {at_m: 2500, road: ice}, {at_m: 2600, road: dry}, {at_m: 3100, road: wet}, {at_m: 3700, road: snow},
+                {at_m: 4000, road: wet}, {at_m: 4600, road: dry}, {at_m: 5200, road: ice}, {at_m: 5250, road: dry}]
+    distance_m: 5800
+    seed: 30
+  # Uniform roads (no change) at speeds a driver would choose on them.
+  - {label: uniform-dry, scenario: country_road, roads: [dry], mode: single, seed: 31, params: {duration_s: 150}}
+  - {label: uniform-wet, scenario: country_road, roads: [wet], mode: single, seed: 32, params: {duration_s: 150}}
+  - {label: uniform-snow, scenario: country_road, roads: [snow], mode: single, seed: 33, params: {duration_s: 150, speed_kmh: 50}}
+  - {label: uniform-ice, scenario: country_road, roads: [ice], mode: single, seed: 34, params: {duration_s: 150, speed_kmh: 25, speed_swing_kmh: 5}}
+forces: [truth, linear_kf, ukf]
+wheels: [fl, rl]
+estimators:
+  - {name: lm}
+  - {name: lm, label: lm-seed, options: {excitation: "false"}}
+  - {name: exact}
+  - {name: exact_incremental}
+  - {name: lm_joint}
+  - {name: rls}
 )";
 
 const char* kFull = R"(name: full
@@ -301,6 +354,15 @@ Suite Parse(const std::string& text, const std::string& path) {
               }
             }
             if (ds.roads.empty()) Fail(x, path, "key 'roads': expected at least one road");
+          } else if (k == "stretches") {
+            const RoadLayout layout = ParseStretches(x, path);
+            ds.roads.clear();
+            for (const auto& r : layout.roads) ds.roads.push_back(r.name);
+            ds.road_start_m = layout.start_m;
+            ds.mu_right = layout.mu_right;
+          } else if (k == "distance_m") {
+            ds.distance_m = Number(x, path, k);
+            if (!(ds.distance_m > 0.0)) Fail(x, path, fmt::format("key 'distance_m': expected a positive length (m), found {}", ds.distance_m));
           } else if (k == "params") {
             if (!x.IsMap()) Fail(x, path, "key 'params': expected a map");
             for (const auto& p : x) {
@@ -317,17 +379,29 @@ Suite Parse(const std::string& text, const std::string& path) {
             }
           } else {
             Fail(f.first, path,
-                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, tire, vehicle, vehicle_mismatch, params", k));
+                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, stretches, distance_m, mode, seed, noise, tire, vehicle, vehicle_mismatch, params", k));
           }
         }
         if (!ds.file.empty()) {
-          for (const char* sim : {"scenario", "roads", "mode", "seed", "noise", "tire", "vehicle", "vehicle_mismatch", "params"})
+          for (const char* sim : {"scenario", "roads", "stretches", "distance_m", "mode", "seed", "noise", "tire", "vehicle", "vehicle_mismatch", "params"})
             if (given.count(sim))
               Fail(d, path, fmt::format("dataset '{}': 'file' and '{}' exclude each other (a file is read, not simulated)", ds.file, sim));
           // Relative to the suite file, not to the working folder.
           const auto dir = std::filesystem::path(path).parent_path();
           if (std::filesystem::path(ds.file).is_relative() && !dir.empty() && path.find("built-in") == std::string::npos)
             ds.file = (dir / ds.file).string();
+        }
+        // A road layout at given distances is one continuous drive.
+        if (given.count("stretches")) {
+          if (given.count("roads")) Fail(d["roads"], path, "key 'roads': 'stretches' gives the roads; use one of them");
+          if (given.count("mode") && ds.mode != "continuous")
+            Fail(d["mode"], path, "key 'mode': 'stretches' make one continuous drive; mode must be continuous or absent");
+          ds.mode = "continuous";
+          if (ds.distance_m > 0.0 && !(ds.distance_m > ds.road_start_m.back()))
+            Fail(d["distance_m"], path, fmt::format("key 'distance_m': expected a length beyond the last stretch's start ({} m), found {}",
+                                                    ds.road_start_m.back(), ds.distance_m));
+        } else if (given.count("distance_m")) {
+          Fail(d["distance_m"], path, "key 'distance_m': needs 'stretches' (a road layout at given distances)");
         }
         if (!ds.road_params.empty() && (ds.road_params.size() != ds.roads.size() || ds.mode != "concat"))
           Fail(d, path, fmt::format("dataset '{}': a list in params needs mode concat and one value per road", ds.label));
@@ -394,7 +468,7 @@ Suite ParseSuite(const std::string& text, const std::string& where) { return Par
 
 std::vector<std::pair<std::string, std::string>> BuiltinSuites() {
   std::vector<std::pair<std::string, std::string>> out;
-  for (const char* t : {kPaper, kQuick, kTires, kTiresQuick, kFull}) {
+  for (const char* t : {kPaper, kQuick, kTires, kTiresQuick, kRoads, kFull}) {
     const Suite s = Parse(t, "built-in");
     out.push_back({s.name, s.description});
   }
@@ -407,8 +481,9 @@ Suite LoadSuite(const std::string& name_or_file) {
   if (name_or_file == "full") return Parse(kFull, "built-in suite 'full'");
   if (name_or_file == "tires") return Parse(kTires, "built-in suite 'tires'");
   if (name_or_file == "tires-quick") return Parse(kTiresQuick, "built-in suite 'tires-quick'");
+  if (name_or_file == "roads") return Parse(kRoads, "built-in suite 'roads'");
   std::ifstream in(name_or_file);
-  if (!in) throw InputError(fmt::format("{}: cannot open file (built-in suites: paper, quick, tires, tires-quick, full)", name_or_file));
+  if (!in) throw InputError(fmt::format("{}: cannot open file (built-in suites: paper, quick, tires, tires-quick, roads, full)", name_or_file));
   std::stringstream ss;
   ss << in.rdbuf();
   return Parse(ss.str(), name_or_file);

@@ -19,6 +19,9 @@ struct SuiteDataset {
   std::vector<std::map<std::string, double>> road_params;  ///< per-road parameters (concat; from a list value)
   std::vector<std::string> roads = {"dry"};
   std::string mode = "concat";             ///< single, concat, continuous
+  std::vector<double> road_start_m;        ///< from `stretches`: where each road begins (m), continuous; empty: equal distances
+  std::vector<double> mu_right;            ///< from `stretches`: right-hand friction per road, or empty
+  double distance_m = 0.0;                 ///< with stretches: the drive's length (m); 0: last start + one run
   std::uint64_t seed = 1;
   bool noise = true;
   std::string noise_profile = "default";   ///< default or realistic (when noise)
