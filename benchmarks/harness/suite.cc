@@ -379,7 +379,7 @@ Suite Parse(const std::string& text, const std::string& path) {
             }
           } else {
             Fail(f.first, path,
-                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, stretches, distance_m, mode, seed, noise, tire, vehicle, vehicle_mismatch, params", k));
+                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, tire, vehicle, vehicle_mismatch, params, stretches, distance_m", k));
           }
         }
         if (!ds.file.empty()) {
