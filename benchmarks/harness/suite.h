@@ -1,7 +1,9 @@
 #pragma once
 // Suites: datasets x force sources x estimators x wheels (YAML). Built-in:
-// `paper` (the seed's protocol), `quick` (the CI subset), `full` (every
-// scenario x road x noise x seeds, concatenated and continuous).
+// `paper` (the seed's protocol), `quick` (the CI subset), `tires` and
+// `tires-quick` (cross-tire conformance), `roads` (road changes under the car
+// at given distances, uniform roads), `full` (every scenario x road x noise x
+// seeds, concatenated and continuous).
 #include <cstdint>
 #include <map>
 #include <string>
