@@ -293,6 +293,7 @@ Dataset Simulate(const SimulationConfig& cfg) {
   if (!cfg.road_start_m.empty() || cfg.distance_m != 0.0) {
     if (cfg.mode != RoadMode::kContinuous)
       throw InputError("stretches: road layouts at given distances need a continuous drive");
+    if (cfg.road_start_m.empty()) throw InputError("distance_m: needs stretches (a road layout at given distances)");
     if (cfg.road_start_m.size() != cfg.roads.size())
       throw InputError(fmt::format("stretches: one start per road expected ({} roads, {} starts)", cfg.roads.size(), cfg.road_start_m.size()));
     if (cfg.road_start_m.front() != 0.0) throw InputError("stretches: the first stretch starts at 0 m");

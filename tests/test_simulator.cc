@@ -327,6 +327,10 @@ TEST(Simulator, StretchesChangeEachWheelsRoadAtTheirDistance) {
   cfg.road_start_m = {0.0, 200.0, 230.0, 400.0};
   cfg.mode = RoadMode::kConcat;
   EXPECT_THROW(Simulate(cfg), InputError);
+  cfg.mode = RoadMode::kContinuous;
+  cfg.road_start_m.clear();
+  cfg.distance_m = 300.0;  // a length without a layout
+  EXPECT_THROW(Simulate(cfg), InputError);
 }
 
 TEST(Simulator, MuSplitRoadGivesEachSideItsFriction) {
