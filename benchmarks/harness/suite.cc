@@ -171,7 +171,8 @@ forces: [truth, linear_kf, ukf]
 wheels: [fl, rl]
 estimators:
   - {name: lm}
-  - {name: lm, label: lm-seed, options: {excitation: "false"}}
+  - {name: lm, label: lm-seed, options: {excitation: "false", change_detection: "false"}}
+  - {name: lm, label: lm-no-detection, options: {change_detection: "false"}}
   - {name: exact}
   - {name: exact_incremental}
   - {name: lm_joint}
