@@ -307,6 +307,16 @@ void BM_OnlineStep(benchmark::State& state, const char* name) {
 BENCHMARK_CAPTURE(BM_OnlineStep, gradient_descent, "gradient_descent");
 BENCHMARK_CAPTURE(BM_OnlineStep, rls, "rls");
 
+// imm: one step per sample and wheel (the mode bank's mixing, four EKFs and
+// the probabilities), cycling through the wet chicane (measured forces);
+// with the bound over its 2000-sample memory every 426 samples (amortised),
+// and with the bound pushed out of the run (the step alone).
+void BM_ImmPerSample(benchmark::State& state, const char* assess_every) {
+  RunUpdates(state, *CreateEstimator("imm", {{"assess_every", assess_every}}));
+}
+BENCHMARK_CAPTURE(BM_ImmPerSample, wet_chicane_measured, "426");
+BENCHMARK_CAPTURE(BM_ImmPerSample, wet_chicane_measured_step_only, "1000000000");
+
 // One assessment of the online excitation test over a full memory (2000
 // samples); amortised over online_assess_every = 426 samples it is
 // `per_sample_ns` per sample.

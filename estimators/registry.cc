@@ -7,6 +7,7 @@
 #include "estimators/exact.h"
 #include "estimators/exact_incremental.h"
 #include "estimators/gradient_descent.h"
+#include "estimators/imm.h"
 #include "estimators/lm.h"
 #include "estimators/lm_joint.h"
 #include "estimators/nlopt_fit.h"
@@ -51,6 +52,8 @@ const std::vector<EstimatorInfo>& Estimators() {
        Describe<GradientDescentOptions>(), CreateGradientDescent, nullptr},
       {"rls", "online recursive least squares on Dugoff's linear-in-parameters form (after Liu, Peng 1996)", "online",
        Describe<RlsOptions>(), CreateRls, nullptr},
+      {"imm", "interacting multiple models over dry, wet, snow and ice Dugoff modes with Markov switching: road-state probabilities and mu (Blom, Bar-Shalom 1988)",
+       "online", Describe<ImmOptions>(), CreateImm, nullptr},
       {"ekf_mu", "the ekf observer's friction state per axle, claimed where the excitation test passes (joint estimation, sensors only)",
        "vehicle", Describe<FilterMuOptions>(), nullptr, CreateFilterMu<false>},
       {"ukf_mu", "the ukf observer's friction state per axle, claimed where the excitation test passes (joint estimation, sensors only)",

@@ -1,0 +1,376 @@
+#include "estimators/imm.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace mubench {
+
+void ImmOptions::Bind(OptionBinder& b) {
+  b.Add("alpha_min_rad", &alpha_min_rad, "samples with |alpha| below this are skipped (rad)");
+  b.Add("mu_dry", &mu_dry, "nominal (initial) friction of the dry mode");
+  b.Add("mu_wet", &mu_wet, "nominal friction of the wet mode");
+  b.Add("mu_snow", &mu_snow, "nominal friction of the snow mode");
+  b.Add("mu_ice", &mu_ice, "nominal friction of the ice mode");
+  b.Add("dry_max", &dry_max, "upper end of the dry mode's friction interval");
+  b.Add("ice_min", &ice_min, "lower end of the ice mode's friction interval");
+  b.Add("initial_std", &initial_std, "initial standard deviation of each mode's mu (capped by the class width)");
+  b.Add("mu_walk", &mu_walk, "random walk of each mode's mu (1/sqrt(s))");
+  b.Add("k_min", &k_min, "lowest cornering-stiffness scale a mode may take (true / nominal)");
+  b.Add("k_max", &k_max, "highest cornering-stiffness scale a mode may take");
+  b.Add("k_std", &k_std, "initial standard deviation of the stiffness scale");
+  b.Add("k_walk", &k_walk, "random walk of the stiffness scale (1/sqrt(s))");
+  b.Add("sojourn_s", &sojourn_s, "mean time on one road state: the Markov chain's switching rate (s)");
+  b.Add("sample_dt_s", &sample_dt_s, "sample spacing where the time stamps give none (s)");
+  b.Add("noise_n", &noise_n, "force measurement noise, one standard deviation (N)");
+  b.Add("model_error", &model_error, "relative force error of the Dugoff tire against a real tire");
+  b.Add("evidence_z", &evidence_z, "two modes' predictions must differ by more than this many sigma to be evidence");
+  b.Add("dead_band", &dead_band, "residuals within this many sigma cost no likelihood");
+  b.Add("correlation_samples", &correlation_samples, "consecutive samples per independent residual (tempers the likelihood)");
+  b.Add("p_converged", &p_converged, "probability of the most likely mode needed for converged");
+  b.Add("min_evidence", &min_evidence, "samples separating the top mode from each neighbour needed for converged");
+  b.Add("hold_samples", &hold_samples, "samples that evidence counts for (one seed window)");
+  b.Add("bound_memory", &bound_memory, "usable samples the lower bound looks back over");
+  b.Add("assess_every", &assess_every, "usable samples between two computations of the bound");
+  b.Add("bound_quantile", &bound_quantile, "quantile of (|F| - 2 noise) / Fz taken as the lower bound");
+}
+
+bool ImmOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  const std::array<std::pair<const char*, double>, 4> nominal = {
+      {{"mu_dry", mu_dry}, {"mu_wet", mu_wet}, {"mu_snow", mu_snow}, {"mu_ice", mu_ice}}};
+  if (!(dry_max > kRoadClassLower[0] && dry_max <= 5)) return fail(fmt::format("dry_max must be in (0.75, 5], found {}", dry_max));
+  if (!(ice_min > 0 && ice_min < kRoadClassUpper[3])) return fail(fmt::format("ice_min must be in (0, 0.12), found {}", ice_min));
+  for (int j = 0; j < kRoadClasses; ++j) {
+    const double lo = j == 3 ? ice_min : kRoadClassLower[static_cast<std::size_t>(j)];
+    const double hi = j == 0 ? dry_max : kRoadClassUpper[static_cast<std::size_t>(j)];
+    const auto& [key, v] = nominal[static_cast<std::size_t>(j)];
+    if (!(v >= lo && v <= hi)) return fail(fmt::format("{} must lie in the {} interval [{}, {}], found {}", key, kRoadClassNames[static_cast<std::size_t>(j)], lo, hi, v));
+  }
+  if (!(alpha_min_rad >= 0 && alpha_min_rad < 0.5)) return fail(fmt::format("alpha_min_rad must be in [0, 0.5), found {}", alpha_min_rad));
+  if (!(initial_std > 0)) return fail(fmt::format("initial_std must be positive, found {}", initial_std));
+  if (!(mu_walk >= 0 && std::isfinite(mu_walk))) return fail(fmt::format("mu_walk must be >= 0, found {}", mu_walk));
+  if (!(k_min > 0 && k_min <= 1 && k_max >= 1 && k_max <= 10))
+    return fail(fmt::format("k_min must be in (0, 1] and k_max in [1, 10], found {}, {}", k_min, k_max));
+  if (!(k_std >= 0 && std::isfinite(k_std))) return fail(fmt::format("k_std must be >= 0, found {}", k_std));
+  if (!(k_walk >= 0 && std::isfinite(k_walk))) return fail(fmt::format("k_walk must be >= 0, found {}", k_walk));
+  if (!(sojourn_s > 0 && std::isfinite(sojourn_s))) return fail(fmt::format("sojourn_s must be positive, found {}", sojourn_s));
+  if (!(sample_dt_s > 0 && sample_dt_s < 1)) return fail(fmt::format("sample_dt_s must be in (0, 1), found {}", sample_dt_s));
+  if (!(noise_n > 0 && std::isfinite(noise_n))) return fail(fmt::format("noise_n must be positive, found {}", noise_n));
+  if (!(model_error >= 0 && model_error < 1)) return fail(fmt::format("model_error must be in [0, 1), found {}", model_error));
+  if (!(evidence_z > 0 && std::isfinite(evidence_z))) return fail(fmt::format("evidence_z must be positive, found {}", evidence_z));
+  if (!(dead_band >= 0 && std::isfinite(dead_band))) return fail(fmt::format("dead_band must be >= 0, found {}", dead_band));
+  if (!(correlation_samples >= 1 && std::isfinite(correlation_samples)))
+    return fail(fmt::format("correlation_samples must be >= 1, found {}", correlation_samples));
+  if (!(p_converged > 0.5 && p_converged < 1)) return fail(fmt::format("p_converged must be in (0.5, 1), found {}", p_converged));
+  if (min_evidence < 1 || min_evidence > 100000) return fail(fmt::format("min_evidence must be in [1, 100000], found {}", min_evidence));
+  if (hold_samples < min_evidence) return fail(fmt::format("hold_samples must be >= min_evidence, found {}", hold_samples));
+  if (bound_memory < 1 || bound_memory > 10000000) return fail(fmt::format("bound_memory must be in [1, 1e7], found {}", bound_memory));
+  if (assess_every < 1) return fail(fmt::format("assess_every must be >= 1, found {}", assess_every));
+  if (!(bound_quantile > 0 && bound_quantile <= 1)) return fail(fmt::format("bound_quantile must be in (0, 1], found {}", bound_quantile));
+  return true;
+}
+
+ImmEstimator::ImmEstimator(const ImmOptions& o) : o_(o) {
+  nominal_ = {o.mu_dry, o.mu_wet, o.mu_snow, o.mu_ice};
+  for (int j = 0; j < kModes; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    lo_[u] = j == kModes - 1 ? o.ice_min : kRoadClassLower[u];
+    hi_[u] = j == 0 ? o.dry_max : kRoadClassUpper[u];
+  }
+  ring_.resize(2 * static_cast<std::size_t>(o.bound_memory));
+  Reset();
+}
+
+void ImmEstimator::ResetModes() {
+  for (int j = 0; j < kModes; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    const double sd = std::min(o_.initial_std, hi_[u] - lo_[u]);
+    m_[u] = {nominal_[u], 1.0, sd * sd, 0.0, o_.k_std * o_.k_std};
+    prob_[u] = 1.0 / kModes;
+    decisive_[u].assign(static_cast<std::size_t>(o_.min_evidence), -(1LL << 60));
+    decisive_next_[u] = 0;
+  }
+  confident_mode_ = -1;
+}
+
+void ImmEstimator::Reset() {
+  ResetModes();
+  index_ = usable_ = 0;
+  skipped_ = 0;
+  any_usable_ = false;
+  has_last_t_ = false;
+  ring_next_ = ring_size_ = 0;
+  since_bound_ = 0;
+  bound_ = 0.0;
+  last_f_ = step_ms_ = 0.0;
+  abs_error_ = 0.0;
+}
+
+double ImmEstimator::Predict(const DugoffTerm& t, double mu, double k, double* dy_dmu, double* dy_dk) {
+  // Friction circle: the lateral grip left beside |Fx| is sqrt(mu^2 - (Fx/Fz)^2).
+  const double r = t.fx / t.a;
+  const double floor = 1e-3 * mu;
+  double mu_eff = mu, dmu_eff = 1.0;
+  if (r > 0) {
+    const double m2 = mu * mu - r * r;
+    if (m2 > floor * floor) {
+      mu_eff = std::sqrt(m2);
+      dmu_eff = mu / mu_eff;
+    } else {
+      mu_eff = floor;  // the mode cannot carry the longitudinal force: it predicts (almost) no lateral force
+      dmu_eff = 0.0;
+    }
+  }
+  *dy_dmu = DugoffWindow::ModelDmu(t, mu_eff, k) * dmu_eff;
+  *dy_dk = DugoffWindow::ModelDk(t, mu_eff, k);
+  return DugoffWindow::Model(t, mu_eff, k);
+}
+
+MuEstimate ImmEstimator::Update(const TireSample& s) {
+  MuEstimate e;
+  e.fresh = true;
+  const long long i = index_++;
+  if (s.discontinuity) {
+    // The source re-initialised: what came before does not belong with this.
+    const std::size_t skipped = skipped_;
+    Reset();
+    skipped_ = skipped;
+    index_ = i + 1;
+  }
+  if (!IsUsable(s, o_.alpha_min_rad)) {
+    ++skipped_;
+    return Finish(e, i);
+  }
+  const DugoffTerm t = DugoffWindow::TermOf(s);
+  double dt = o_.sample_dt_s;
+  if (has_last_t_ && std::isfinite(s.t_s) && s.t_s > last_t_ && s.t_s - last_t_ < 1.0) dt = s.t_s - last_t_;
+  if (std::isfinite(s.t_s)) {
+    last_t_ = s.t_s;
+    has_last_t_ = true;
+  }
+  // The bound's memory and its noise (RMS step-to-step change of |F| over sqrt 2).
+  ring_[ring_next_] = t;
+  ring_[ring_next_ + static_cast<std::size_t>(o_.bound_memory)] = t;
+  if (++ring_next_ == static_cast<std::size_t>(o_.bound_memory)) ring_next_ = 0;
+  if (ring_size_ < static_cast<std::size_t>(o_.bound_memory)) ++ring_size_;
+  if (any_usable_) {
+    const double d = t.f - last_f_;
+    const double g = 1.0 / std::min<double>(static_cast<double>(usable_), o_.bound_memory);
+    step_ms_ += g * (d * d - step_ms_);
+  }
+  last_f_ = t.f;
+  any_usable_ = true;
+  ++usable_;
+  ++since_bound_;
+
+  const double sigma2 = o_.noise_n * o_.noise_n + std::pow(o_.model_error * std::abs(t.y), 2);
+  const double sigma = std::sqrt(sigma2);
+  // 2. Evidence: adjacent modes whose predictions differ by more than evidence_z sigma.
+  std::array<double, kModes> y{};
+  for (int j = 0; j < kModes; ++j) {
+    double hm, hk;
+    y[static_cast<std::size_t>(j)] = Predict(t, m_[static_cast<std::size_t>(j)].mu, m_[static_cast<std::size_t>(j)].k, &hm, &hk);
+  }
+  std::array<bool, kModes - 1> separated{};
+  bool evidence = false;
+  for (int j = 0; j + 1 < kModes; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    separated[u] = std::abs(y[u] - y[u + 1]) > o_.evidence_z * sigma;
+    evidence = evidence || separated[u];
+  }
+
+  // 3. Mixing (only on evidence: elsewhere the probabilities hold).
+  std::array<Mode, kModes> mixed = m_;
+  std::array<double, kModes> c = prob_;
+  if (evidence) {
+    const double leave = -std::expm1(-dt / o_.sojourn_s);  // probability of leaving a mode within dt
+    const double stay = 1.0 - leave, move = leave / (kModes - 1);
+    for (int j = 0; j < kModes; ++j) {
+      const auto uj = static_cast<std::size_t>(j);
+      double cj = 0;
+      std::array<double, kModes> w{};
+      for (int k = 0; k < kModes; ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        w[uk] = (k == j ? stay : move) * prob_[uk];
+        cj += w[uk];
+      }
+      c[uj] = cj;
+      if (!(cj > 0)) continue;
+      Mode x{0, 0, 0, 0, 0};
+      for (int k = 0; k < kModes; ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        w[uk] /= cj;
+        x.mu += w[uk] * m_[uk].mu;
+        x.k += w[uk] * m_[uk].k;
+      }
+      for (int k = 0; k < kModes; ++k) {
+        const auto uk = static_cast<std::size_t>(k);
+        const double dm = m_[uk].mu - x.mu, dk = m_[uk].k - x.k;
+        x.pmm += w[uk] * (m_[uk].pmm + dm * dm);
+        x.pmk += w[uk] * (m_[uk].pmk + dm * dk);
+        x.pkk += w[uk] * (m_[uk].pkk + dk * dk);
+      }
+      // Back into the mode's box; the spread can be no wider than the box.
+      x.mu = std::clamp(x.mu, lo_[uj], hi_[uj]);
+      x.k = std::clamp(x.k, o_.k_min, o_.k_max);
+      const double wm = hi_[uj] - lo_[uj], wk = o_.k_max - o_.k_min;
+      x.pmm = std::min(x.pmm, wm * wm);
+      x.pkk = std::min(x.pkk, wk * wk);
+      const double lim = std::sqrt(x.pmm * x.pkk);
+      x.pmk = std::clamp(x.pmk, -lim, lim);
+      mixed[uj] = x;
+    }
+  }
+
+  // 4. Mode-matched EKFs and the likelihoods.
+  const double qm = o_.mu_walk * o_.mu_walk * dt, qk = o_.k_walk * o_.k_walk * dt;
+  const double r_meas = sigma2 * o_.correlation_samples;  // correlated residuals: each counts 1/correlation_samples
+  std::array<double, kModes> loglik{};
+  double best_ll = -INFINITY;
+  for (int j = 0; j < kModes; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    Mode x = mixed[u];
+    x.pmm += qm;
+    x.pkk += qk;
+    double hm, hk;
+    const double yj = Predict(t, x.mu, x.k, &hm, &hk);
+    const double r = t.y - yj;
+    const double phm = x.pmm * hm + x.pmk * hk, phk = x.pmk * hm + x.pkk * hk;  // P H'
+    const double hph = hm * phm + hk * phk;
+    const double z = std::abs(r) / std::sqrt(sigma2 + hph);
+    const double excess = std::max(0.0, z - o_.dead_band);
+    loglik[u] = -0.5 * excess * excess / o_.correlation_samples;
+    best_ll = std::max(best_ll, loglik[u]);
+    const double sv = hph + r_meas;
+    if (sv > 0 && hph > 0) {
+      x.mu += phm / sv * r;
+      x.k += phk / sv * r;
+      x.pmm -= phm * phm / sv;
+      x.pmk -= phm * phk / sv;
+      x.pkk -= phk * phk / sv;
+    }
+    x.mu = std::clamp(x.mu, lo_[u], hi_[u]);
+    x.k = std::clamp(x.k, o_.k_min, o_.k_max);
+    x.pmm = std::max(x.pmm, 1e-12);
+    x.pkk = std::max(x.pkk, 1e-12);
+    m_[u] = x;
+  }
+  if (evidence) {
+    double sum = 0;
+    for (int j = 0; j < kModes; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      prob_[u] = c[u] * std::exp(loglik[u] - best_ll);
+      sum += prob_[u];
+    }
+    for (auto& p : prob_) p /= sum;
+    // Decisive for mode j: separated from each of its neighbours.
+    for (int j = 0; j < kModes; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      const bool from_above = j == 0 || separated[u - 1];
+      const bool from_below = j == kModes - 1 || separated[u];
+      if (from_above && from_below) {
+        decisive_[u][static_cast<std::size_t>(decisive_next_[u])] = i;
+        decisive_next_[u] = (decisive_next_[u] + 1) % o_.min_evidence;
+      }
+    }
+  }
+  // Mean |force error| of the mixture's prediction (over about bound_memory samples).
+  double ymix = 0;
+  for (int j = 0; j < kModes; ++j) ymix += prob_[static_cast<std::size_t>(j)] * y[static_cast<std::size_t>(j)];
+  const double g = 1.0 / std::min<double>(static_cast<double>(usable_), o_.bound_memory);
+  abs_error_ += g * (std::abs(ymix - t.y) - abs_error_);
+
+  if (since_bound_ >= o_.assess_every || usable_ == 1) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const DugoffTerm* first = ring_.data() + (ring_size_ < static_cast<std::size_t>(o_.bound_memory) ? 0 : ring_next_);
+    bound_ = LowerBoundOf(first, ring_size_, o_.bound_quantile, std::sqrt(step_ms_ / 2.0), ws_);
+    since_bound_ = 0;
+    e.solved = true;
+    e.solve_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return Finish(e, i);
+}
+
+MuEstimate ImmEstimator::Finish(MuEstimate e, long long i) {
+  e.samples_used = static_cast<std::size_t>(usable_);
+  e.samples_skipped = skipped_;
+  if (!any_usable_) {
+    e.status = MuStatus::kNoData;
+    return e;
+  }
+  bool finite = std::isfinite(bound_) && std::isfinite(abs_error_);
+  double sum = 0;
+  for (int j = 0; j < kModes; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    const Mode& x = m_[u];
+    finite = finite && std::isfinite(prob_[u]) && prob_[u] >= 0 && std::isfinite(x.mu) && std::isfinite(x.k) && std::isfinite(x.pmm) &&
+             std::isfinite(x.pmk) && std::isfinite(x.pkk);
+    sum += prob_[u];
+  }
+  if (!finite || !(sum > 0.5 && sum < 1.5)) {
+    // Numerical trouble: report it and start the bank again from the prior.
+    ResetModes();
+    if (!std::isfinite(bound_)) bound_ = 0.0;
+    if (!std::isfinite(abs_error_)) abs_error_ = 0.0;
+    e.status = MuStatus::kDiverged;
+    e.road_p = prob_;
+    return e;
+  }
+  e.road_p = prob_;
+  e.mean_force_error_n = abs_error_;
+  int top = 0;
+  for (int j = 1; j < kModes; ++j)
+    if (prob_[static_cast<std::size_t>(j)] > prob_[static_cast<std::size_t>(top)]) top = j;
+  const auto ut = static_cast<std::size_t>(top);
+  // Road change: the most probable mode differs from the last confident one.
+  if (confident_mode_ >= 0 && top != confident_mode_) {
+    e.road_change = true;
+    confident_mode_ = -1;
+  }
+  if (prob_[ut] >= o_.p_converged) confident_mode_ = top;
+  // The oldest of the top mode's last min_evidence decisive samples is recent.
+  const long long oldest = decisive_[ut][static_cast<std::size_t>(decisive_next_[ut])];
+  const bool evidenced = i - oldest < o_.hold_samples;
+  e.mu_lower = bound_;
+  if (!(evidenced && prob_[ut] >= o_.p_converged)) {
+    e.status = MuStatus::kLowerBound;
+    return e;
+  }
+  // Combination: the mixture's mean and variance; each mode's variance is
+  // inflated by correlation_samples (the EKF took correlated residuals as
+  // independent ones, which shrinks it too fast).
+  double mean = 0, var = 0;
+  for (int j = 0; j < kModes; ++j) mean += prob_[static_cast<std::size_t>(j)] * m_[static_cast<std::size_t>(j)].mu;
+  for (int j = 0; j < kModes; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    const double d = m_[u].mu - mean;
+    var += prob_[u] * (o_.correlation_samples * m_[u].pmm + d * d);
+  }
+  const double sd = std::sqrt(var);
+  // The reported mu lies in the most probable mode's class, so that its class
+  // and the most probable mode agree; the interval holds it and the bound.
+  const double mu = std::clamp(mean, lo_[ut], std::nextafter(hi_[ut], 0.0));
+  double lo = std::max(mean - 1.645 * sd, bound_);
+  double hi = mean + 1.645 * sd;
+  lo = std::min(lo, mu);
+  hi = std::max(hi, mu);
+  e.status = MuStatus::kConverged;
+  e.mu = mu;
+  e.mu_lower = std::max(0.0, lo);
+  e.mu_upper = hi;
+  return e;
+}
+
+std::unique_ptr<MuEstimator> CreateImm(const OptionMap& options) {
+  return std::make_unique<ImmEstimator>(ParseOptions<ImmOptions>(options, "imm"));
+}
+
+}  // namespace mubench
