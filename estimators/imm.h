@@ -60,10 +60,10 @@ struct ImmOptions {
   double k_walk = 0.01;               ///< random walk of the stiffness scale (1 / sqrt(s))
   double sojourn_s = 10.0;            ///< mean time on one road state (s): the Markov chain's switching rate
   double sample_dt_s = 1.0 / 426.0;   ///< sample spacing used where the time stamps do not give one (s)
-  double noise_n = 30.0;              ///< force measurement noise (N, one standard deviation)
-  double model_error = 0.1;           ///< relative force error of the Dugoff tire against a real tire (1)
-  double evidence_z = 1.0;            ///< predictions of two modes must differ by more than this many sigma
-  double dead_band = 1.0;             ///< residuals within this many sigma cost no likelihood
+  double noise_n = 100.0;             ///< force measurement noise (N, one standard deviation)
+  double model_error = 0.15;          ///< relative force error of the Dugoff tire against a real tire (1)
+  double evidence_z = 1.5;            ///< predictions of two modes must differ by more than this many sigma
+  double dead_band = 1.5;             ///< residuals within this many sigma cost no likelihood
   double correlation_samples = 10.0;  ///< consecutive samples per independent residual
   double p_converged = 0.9;           ///< probability of the most likely mode needed for `converged` (1)
   int min_evidence = 20;              ///< samples separating the top mode from each neighbour needed for `converged`
