@@ -26,11 +26,20 @@ void ImmOptions::Bind(OptionBinder& b) {
   b.Add("k_walk", &k_walk, "random walk of the stiffness scale (1/sqrt(s))");
   b.Add("sojourn_s", &sojourn_s, "mean time on one road state: the Markov chain's switching rate (s)");
   b.Add("sample_dt_s", &sample_dt_s, "sample spacing where the time stamps give none (s)");
+  b.Add("residual_noise", &residual_noise, "share of the best mode's RMS residual counted as noise on top of noise_n");
   b.Add("noise_n", &noise_n, "force measurement noise, one standard deviation (N)");
-  b.Add("model_error", &model_error, "relative force error of the Dugoff tire against a real tire");
+  b.Add("model_error", &model_error, "relative force error of the Dugoff tire against a real tire at the peak of the transition bump");
+  b.Add("transition_center", &transition_center, "slip demand over the mode's grip at the peak of the transition bump");
+  b.Add("transition_width", &transition_width, "width of the transition bump in ln(slip demand over grip)");
+  b.Add("plateau_floor", &plateau_floor, "lowest force a real tire gives on the plateau, as a share of mu Fz (sliding)");
+  b.Add("plateau_onset", &plateau_onset, "slip demand over grip where the plateau term reaches half its value");
+  b.Add("model_error_linear", &model_error_linear, "relative model error in the linear range (fading out towards the plateau)");
+  b.Add("friction_margin", &friction_margin, "relative margin above a mode's friction mu_eff Fz before a force rules the mode out");
   b.Add("evidence_z", &evidence_z, "two modes' predictions must differ by more than this many sigma to be evidence");
   b.Add("dead_band", &dead_band, "residuals within this many sigma cost no likelihood");
   b.Add("correlation_samples", &correlation_samples, "consecutive samples per independent residual (tempers the likelihood)");
+  b.Add("misfit_samples", &misfit_samples, "decay (samples) of the peak misfit: distance of the force outside a mode's band, in noise");
+  b.Add("misfit_z", &misfit_z, "peak misfit of the most probable mode above which it claims nothing");
   b.Add("p_converged", &p_converged, "probability of the most likely mode needed for converged");
   b.Add("min_evidence", &min_evidence, "samples separating the top mode from each neighbour needed for converged");
   b.Add("hold_samples", &hold_samples, "samples that evidence counts for (one seed window)");
@@ -64,11 +73,22 @@ bool ImmOptions::IsValid(std::string* error) const {
   if (!(sojourn_s > 0 && std::isfinite(sojourn_s))) return fail(fmt::format("sojourn_s must be positive, found {}", sojourn_s));
   if (!(sample_dt_s > 0 && sample_dt_s < 1)) return fail(fmt::format("sample_dt_s must be in (0, 1), found {}", sample_dt_s));
   if (!(noise_n > 0 && std::isfinite(noise_n))) return fail(fmt::format("noise_n must be positive, found {}", noise_n));
+  if (!(residual_noise >= 0 && residual_noise <= 10)) return fail(fmt::format("residual_noise must be in [0, 10], found {}", residual_noise));
   if (!(model_error >= 0 && model_error < 1)) return fail(fmt::format("model_error must be in [0, 1), found {}", model_error));
+  if (!(plateau_floor > 0 && plateau_floor <= 1)) return fail(fmt::format("plateau_floor must be in (0, 1], found {}", plateau_floor));
+  if (!(model_error_linear >= 0 && model_error_linear < 1))
+    return fail(fmt::format("model_error_linear must be in [0, 1), found {}", model_error_linear));
+  if (!(friction_margin >= 0 && friction_margin < 1)) return fail(fmt::format("friction_margin must be in [0, 1), found {}", friction_margin));
+  if (!(transition_center > 0 && transition_center < 100))
+    return fail(fmt::format("transition_center must be in (0, 100), found {}", transition_center));
+  if (!(transition_width > 0 && transition_width < 10)) return fail(fmt::format("transition_width must be in (0, 10), found {}", transition_width));
+  if (!(plateau_onset > 0 && plateau_onset < 100)) return fail(fmt::format("plateau_onset must be in (0, 100), found {}", plateau_onset));
   if (!(evidence_z > 0 && std::isfinite(evidence_z))) return fail(fmt::format("evidence_z must be positive, found {}", evidence_z));
   if (!(dead_band >= 0 && std::isfinite(dead_band))) return fail(fmt::format("dead_band must be >= 0, found {}", dead_band));
   if (!(correlation_samples >= 1 && std::isfinite(correlation_samples)))
     return fail(fmt::format("correlation_samples must be >= 1, found {}", correlation_samples));
+  if (!(misfit_z > 0 && std::isfinite(misfit_z))) return fail(fmt::format("misfit_z must be positive, found {}", misfit_z));
+  if (!(misfit_samples >= 1 && misfit_samples <= 1e6)) return fail(fmt::format("misfit_samples must be in [1, 1e6], found {}", misfit_samples));
   if (!(p_converged > 0.5 && p_converged < 1)) return fail(fmt::format("p_converged must be in (0.5, 1), found {}", p_converged));
   if (min_evidence < 1 || min_evidence > 100000) return fail(fmt::format("min_evidence must be in [1, 100000], found {}", min_evidence));
   if (hold_samples < min_evidence) return fail(fmt::format("hold_samples must be >= min_evidence, found {}", hold_samples));
@@ -78,7 +98,7 @@ bool ImmOptions::IsValid(std::string* error) const {
   return true;
 }
 
-ImmEstimator::ImmEstimator(const ImmOptions& o) : o_(o) {
+ImmEstimator::ImmEstimator(const ImmOptions& o) : o_(o), misfit_decay_(std::exp(-1.0 / o.misfit_samples)) {
   nominal_ = {o.mu_dry, o.mu_wet, o.mu_snow, o.mu_ice};
   for (int j = 0; j < kModes; ++j) {
     const auto u = static_cast<std::size_t>(j);
@@ -95,8 +115,13 @@ void ImmEstimator::ResetModes() {
     const double sd = std::min(o_.initial_std, hi_[u] - lo_[u]);
     m_[u] = {nominal_[u], 1.0, sd * sd, 0.0, o_.k_std * o_.k_std};
     prob_[u] = 1.0 / kModes;
-    decisive_[u].assign(static_cast<std::size_t>(o_.min_evidence), -(1LL << 60));
-    decisive_next_[u] = 0;
+    misfit_[u] = 0.0;
+    for (std::size_t r = 2 * u; r <= 2 * u + 1; ++r) {
+      // The dry mode has no neighbour above, the ice mode none below: always separated there.
+      const bool none = (j == 0 && r == 0) || (j == kModes - 1 && r == 2 * u + 1);
+      decisive_[r].assign(static_cast<std::size_t>(o_.min_evidence), none ? (1LL << 60) : -(1LL << 60));
+      decisive_next_[r] = 0;
+    }
   }
   confident_mode_ = -1;
 }
@@ -112,9 +137,17 @@ void ImmEstimator::Reset() {
   bound_ = 0.0;
   last_f_ = step_ms_ = 0.0;
   abs_error_ = 0.0;
+  resid_ms_ = 0.0;
 }
 
-double ImmEstimator::Predict(const DugoffTerm& t, double mu, double k, double* dy_dmu, double* dy_dk) {
+double ImmEstimator::RelativeModelError(double s) const {
+  if (!(s > 0)) return o_.model_error_linear;
+  const double l = std::log(s / o_.transition_center) / o_.transition_width;
+  const double q = s / o_.plateau_onset, q4 = q * q * q * q;
+  return o_.model_error_linear / (1.0 + q4) + o_.model_error * std::exp(-0.5 * l * l);
+}
+
+double ImmEstimator::Predict(const DugoffTerm& t, double mu, double k, double* dy_dmu, double* dy_dk, double* mu_eff_out) {
   // Friction circle: the lateral grip left beside |Fx| is sqrt(mu^2 - (Fx/Fz)^2).
   const double r = t.fx / t.a;
   const double floor = 1e-3 * mu;
@@ -129,6 +162,7 @@ double ImmEstimator::Predict(const DugoffTerm& t, double mu, double k, double* d
       dmu_eff = 0.0;
     }
   }
+  if (mu_eff_out) *mu_eff_out = mu_eff;
   *dy_dmu = DugoffWindow::ModelDmu(t, mu_eff, k) * dmu_eff;
   *dy_dk = DugoffWindow::ModelDk(t, mu_eff, k);
   return DugoffWindow::Model(t, mu_eff, k);
@@ -171,19 +205,44 @@ MuEstimate ImmEstimator::Update(const TireSample& s) {
   ++usable_;
   ++since_bound_;
 
-  const double sigma2 = o_.noise_n * o_.noise_n + std::pow(o_.model_error * std::abs(t.y), 2);
-  const double sigma = std::sqrt(sigma2);
-  // 2. Evidence: adjacent modes whose predictions differ by more than evidence_z sigma.
-  std::array<double, kModes> y{};
+  // 1./2. Every mode's prediction and its band [lo, hi]: the model error
+  // where this mode sees the sample on its curve, except that no tire gives
+  // more than its friction, so the band ends at mu_eff Fz (1 + friction_margin)
+  // above. The noise comes on top. Adjacent modes are separated when the
+  // higher one's band lies above the lower one's by more than evidence_z
+  // noise; a mode is ruled out when the force lies above its band by more than
+  // dead_band noise (beyond its friction: model-free physics). A force below a
+  // mode's band rules nothing out alone (a softer or earlier-bending tire, or a
+  // biased force measurement, gives that too: the stiffness trap); it costs
+  // likelihood only on samples that are evidence.
+  // The noise: the measurement noise and the best mode's recent RMS residual
+  // (what no mode explains: force measurement error, a tire shape no mode has).
+  const double noise2 = o_.noise_n * o_.noise_n + o_.residual_noise * o_.residual_noise * resid_ms_;
+  const double noise = std::sqrt(noise2);
+  std::array<double, kModes> y{}, lo{}, hi{}, err{};
   for (int j = 0; j < kModes; ++j) {
-    double hm, hk;
-    y[static_cast<std::size_t>(j)] = Predict(t, m_[static_cast<std::size_t>(j)].mu, m_[static_cast<std::size_t>(j)].k, &hm, &hk);
+    const auto u = static_cast<std::size_t>(j);
+    double hm, hk, mu_eff;
+    y[u] = Predict(t, m_[u].mu, m_[u].k, &hm, &hk, &mu_eff);
+    const double ay = std::abs(y[u]);
+    // On the plateau (weight q^4 / (1 + q^4), q = s / plateau_onset) a real
+    // tire gives between plateau_floor mu_eff Fz (sliding) and mu_eff Fz.
+    const double sj = m_[u].k * t.x / mu_eff, q = sj / o_.plateau_onset, q4 = q * q * q * q;
+    err[u] = RelativeModelError(sj) * ay + q4 / (1.0 + q4) * std::max(0.0, ay - o_.plateau_floor * mu_eff * t.a);
+    lo[u] = y[u] - err[u];
+    hi[u] = std::max(y[u], std::min(y[u] + err[u], mu_eff * t.a * (1.0 + o_.friction_margin)));
   }
   std::array<bool, kModes - 1> separated{};
+  std::array<bool, kModes> out{};
   bool evidence = false;
+  for (int j = 0; j < kModes; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    out[u] = t.y - hi[u] > o_.dead_band * noise;
+    evidence = evidence || out[u];
+  }
   for (int j = 0; j + 1 < kModes; ++j) {
     const auto u = static_cast<std::size_t>(j);
-    separated[u] = std::abs(y[u] - y[u + 1]) > o_.evidence_z * sigma;
+    separated[u] = lo[u] - hi[u + 1] > o_.evidence_z * noise || out[u] != out[u + 1];
     evidence = evidence || separated[u];
   }
 
@@ -232,7 +291,6 @@ MuEstimate ImmEstimator::Update(const TireSample& s) {
 
   // 4. Mode-matched EKFs and the likelihoods.
   const double qm = o_.mu_walk * o_.mu_walk * dt, qk = o_.k_walk * o_.k_walk * dt;
-  const double r_meas = sigma2 * o_.correlation_samples;  // correlated residuals: each counts 1/correlation_samples
   std::array<double, kModes> loglik{};
   double best_ll = -INFINITY;
   for (int j = 0; j < kModes; ++j) {
@@ -245,11 +303,14 @@ MuEstimate ImmEstimator::Update(const TireSample& s) {
     const double r = t.y - yj;
     const double phm = x.pmm * hm + x.pmk * hk, phk = x.pmk * hm + x.pkk * hk;  // P H'
     const double hph = hm * phm + hk * phk;
-    const double z = std::abs(r) / std::sqrt(sigma2 + hph);
+    // Distance of the force outside this mode's band, in noise and state spread.
+    const double outside = std::max({0.0, lo[u] - (y[u] - yj) - t.y, t.y - (hi[u] - (y[u] - yj))});
+    const double z = outside / std::sqrt(noise2 + hph);
     const double excess = std::max(0.0, z - o_.dead_band);
+    misfit_[u] = std::max(z, misfit_[u] * misfit_decay_);
     loglik[u] = -0.5 * excess * excess / o_.correlation_samples;
     best_ll = std::max(best_ll, loglik[u]);
-    const double sv = hph + r_meas;
+    const double sv = hph + (noise2 + err[u] * err[u]) * o_.correlation_samples;  // correlated residuals: each counts 1/correlation_samples
     if (sv > 0 && hph > 0) {
       x.mu += phm / sv * r;
       x.k += phk / sv * r;
@@ -271,22 +332,24 @@ MuEstimate ImmEstimator::Update(const TireSample& s) {
       sum += prob_[u];
     }
     for (auto& p : prob_) p /= sum;
-    // Decisive for mode j: separated from each of its neighbours.
-    for (int j = 0; j < kModes; ++j) {
-      const auto u = static_cast<std::size_t>(j);
-      const bool from_above = j == 0 || separated[u - 1];
-      const bool from_below = j == kModes - 1 || separated[u];
-      if (from_above && from_below) {
-        decisive_[u][static_cast<std::size_t>(decisive_next_[u])] = i;
-        decisive_next_[u] = (decisive_next_[u] + 1) % o_.min_evidence;
+    // Separation of mode j from its neighbour above and below.
+    for (int j = 0; j + 1 < kModes; ++j) {
+      if (!separated[static_cast<std::size_t>(j)]) continue;
+      for (const std::size_t r : {static_cast<std::size_t>(2 * j + 1), static_cast<std::size_t>(2 * j + 2)}) {
+        decisive_[r][static_cast<std::size_t>(decisive_next_[r])] = i;
+        decisive_next_[r] = (decisive_next_[r] + 1) % o_.min_evidence;
       }
     }
   }
+  // The best mode's squared residual (over about bound_memory samples).
+  double best_r2 = INFINITY;
+  for (int j = 0; j < kModes; ++j) best_r2 = std::min(best_r2, (t.y - y[static_cast<std::size_t>(j)]) * (t.y - y[static_cast<std::size_t>(j)]));
   // Mean |force error| of the mixture's prediction (over about bound_memory samples).
   double ymix = 0;
   for (int j = 0; j < kModes; ++j) ymix += prob_[static_cast<std::size_t>(j)] * y[static_cast<std::size_t>(j)];
   const double g = 1.0 / std::min<double>(static_cast<double>(usable_), o_.bound_memory);
   abs_error_ += g * (std::abs(ymix - t.y) - abs_error_);
+  resid_ms_ += g * (best_r2 - resid_ms_);
 
   if (since_bound_ >= o_.assess_every || usable_ == 1) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -306,12 +369,12 @@ MuEstimate ImmEstimator::Finish(MuEstimate e, long long i) {
     e.status = MuStatus::kNoData;
     return e;
   }
-  bool finite = std::isfinite(bound_) && std::isfinite(abs_error_);
+  bool finite = std::isfinite(bound_) && std::isfinite(abs_error_) && std::isfinite(resid_ms_);
   double sum = 0;
   for (int j = 0; j < kModes; ++j) {
     const auto u = static_cast<std::size_t>(j);
     const Mode& x = m_[u];
-    finite = finite && std::isfinite(prob_[u]) && prob_[u] >= 0 && std::isfinite(x.mu) && std::isfinite(x.k) && std::isfinite(x.pmm) &&
+    finite = finite && std::isfinite(misfit_[u]) && std::isfinite(prob_[u]) && prob_[u] >= 0 && std::isfinite(x.mu) && std::isfinite(x.k) && std::isfinite(x.pmm) &&
              std::isfinite(x.pmk) && std::isfinite(x.pkk);
     sum += prob_[u];
   }
@@ -320,6 +383,7 @@ MuEstimate ImmEstimator::Finish(MuEstimate e, long long i) {
     ResetModes();
     if (!std::isfinite(bound_)) bound_ = 0.0;
     if (!std::isfinite(abs_error_)) abs_error_ = 0.0;
+    if (!std::isfinite(resid_ms_)) resid_ms_ = 0.0;
     e.status = MuStatus::kDiverged;
     e.road_p = prob_;
     return e;
@@ -336,9 +400,16 @@ MuEstimate ImmEstimator::Finish(MuEstimate e, long long i) {
     confident_mode_ = -1;
   }
   if (prob_[ut] >= o_.p_converged) confident_mode_ = top;
-  // The oldest of the top mode's last min_evidence decisive samples is recent.
-  const long long oldest = decisive_[ut][static_cast<std::size_t>(decisive_next_[ut])];
-  const bool evidenced = i - oldest < o_.hold_samples;
+  // The oldest of the last min_evidence samples separating the top mode from
+  // each neighbour is recent.
+  const long long above = decisive_[2 * ut][static_cast<std::size_t>(decisive_next_[2 * ut])];
+  const long long below = decisive_[2 * ut + 1][static_cast<std::size_t>(decisive_next_[2 * ut + 1])];
+  // A claim also needs the top mode to fit the recent samples (any sample,
+  // evidence or not; a peak of the distance outside its band, decaying over
+  // misfit_samples, stays below misfit_z): after a road change without
+  // evidence the old mode's misfit ends the claim at once rather than after
+  // hold_samples.
+  const bool evidenced = i - std::min(above, below) < o_.hold_samples && misfit_[ut] <= o_.misfit_z;
   e.mu_lower = bound_;
   if (!(evidenced && prob_[ut] >= o_.p_converged)) {
     e.status = MuStatus::kLowerBound;
@@ -355,9 +426,10 @@ MuEstimate ImmEstimator::Finish(MuEstimate e, long long i) {
     var += prob_[u] * (o_.correlation_samples * m_[u].pmm + d * d);
   }
   const double sd = std::sqrt(var);
-  // The reported mu lies in the most probable mode's class, so that its class
-  // and the most probable mode agree; the interval holds it and the bound.
-  const double mu = std::clamp(mean, lo_[ut], std::nextafter(hi_[ut], 0.0));
+  // The reported mu is the most probable mode's (in its class, so that its
+  // class and the most probable mode agree; the mixture mean would be pulled
+  // across a class limit by a runner-up); the interval holds it and the bound.
+  const double mu = std::clamp(m_[ut].mu, lo_[ut], std::nextafter(hi_[ut], 0.0));
   double lo = std::max(mean - 1.645 * sd, bound_);
   double hi = mean + 1.645 * sd;
   lo = std::min(lo, mu);

@@ -50,7 +50,7 @@ struct ImmOptions {
   double mu_wet = 0.6;                ///< nominal friction of the wet mode (1)
   double mu_snow = 0.2;               ///< nominal friction of the snow mode (1)
   double mu_ice = 0.05;               ///< nominal friction of the ice mode (1)
-  double dry_max = 1.3;               ///< upper end of the dry mode's interval (1)
+  double dry_max = 1.5;               ///< upper end of the dry mode's interval (1)
   double ice_min = 0.02;              ///< lower end of the ice mode's interval (1)
   double initial_std = 0.1;           ///< initial standard deviation of each mode's mu (1), capped by the class width
   double mu_walk = 0.02;              ///< random walk of each mode's mu (1 / sqrt(s))
@@ -60,11 +60,26 @@ struct ImmOptions {
   double k_walk = 0.01;               ///< random walk of the stiffness scale (1 / sqrt(s))
   double sojourn_s = 10.0;            ///< mean time on one road state (s): the Markov chain's switching rate
   double sample_dt_s = 1.0 / 426.0;   ///< sample spacing used where the time stamps do not give one (s)
+  double residual_noise = 1.0;        ///< share of the best mode's RMS residual counted as noise on top of noise_n (1)
   double noise_n = 100.0;             ///< force measurement noise (N, one standard deviation)
-  double model_error = 0.15;          ///< relative force error of the Dugoff tire against a real tire (1)
-  double evidence_z = 1.5;            ///< predictions of two modes must differ by more than this many sigma
-  double dead_band = 1.5;             ///< residuals within this many sigma cost no likelihood
+  // Relative force error of the Dugoff tire against a real tire, by where on
+  // the curve mode j sees the sample (s = k C|tan a| / (mu_eff Fz), the slip
+  // demand over the mode's grip): small in the linear range (the stiffness
+  // scale absorbs a family's stiffness), largest in the transition (families
+  // bend at different places), again small on the plateau (every family gives
+  // mu Fz at its peak down to about 0.85 mu Fz sliding).
+  double model_error = 0.3;              ///< peak of the transition bump (1)
+  double transition_center = 1.0;       ///< s at the bump's peak (1)
+  double transition_width = 0.45;       ///< the bump's width in ln s (one standard deviation)
+  double plateau_floor = 0.85;          ///< on the plateau a real tire gives between this share of mu Fz (sliding) and mu Fz (1)
+  double plateau_onset = 2.0;           ///< s where the plateau term reaches half its value (1)
+  double model_error_linear = 0.12;      ///< the error in the linear range, fading out as the plateau term rises (1)
+  double friction_margin = 0.03;         ///< margin above a mode's mu_eff Fz before a force rules the mode out (1)
+  double evidence_z = 0.25;           ///< predictions of two modes must differ by more than this many sigma
+  double dead_band = 1.0;             ///< residuals within this many sigma cost no likelihood
   double correlation_samples = 10.0;  ///< consecutive samples per independent residual
+  double misfit_samples = 200.0;      ///< decay of the peak misfit (samples): the force's distance outside a mode's band, in noise
+  double misfit_z = 2.0;              ///< the most probable mode claims nothing while its peak misfit is above this
   double p_converged = 0.9;           ///< probability of the most likely mode needed for `converged` (1)
   int min_evidence = 20;              ///< samples separating the top mode from each neighbour needed for `converged`
   int hold_samples = 2000;            ///< those samples count this long (samples; one seed window)
@@ -95,7 +110,9 @@ class ImmEstimator : public MuEstimator {
   /// Mode force prediction y (N, the direction the tire pushes) and its
   /// derivatives for a term at friction mu and stiffness scale k (the
   /// friction circle takes |Fx| first).
-  static double Predict(const DugoffTerm& t, double mu, double k, double* dy_dmu, double* dy_dk);
+  static double Predict(const DugoffTerm& t, double mu, double k, double* dy_dmu, double* dy_dk, double* mu_eff = nullptr);
+  /// The relative model error at slip demand over grip s (see ImmOptions).
+  double RelativeModelError(double s) const;
 
  private:
   struct Mode {
@@ -109,9 +126,12 @@ class ImmEstimator : public MuEstimator {
   std::array<double, kModes> lo_{}, hi_{}, nominal_{};
   std::array<Mode, kModes> m_{};
   std::array<double, kModes> prob_{};
-  // Index of the last min_evidence decisive samples per mode (a ring).
-  std::array<std::vector<long long>, kModes> decisive_;
-  std::array<int, kModes> decisive_next_{};
+  double misfit_decay_ = 1.0;
+  std::array<double, kModes> misfit_{};  // mean distance of the force outside each mode's band (noise units)
+  // Index of the last min_evidence samples separating mode j from its
+  // neighbour above (ring 2 j) and below (ring 2 j + 1).
+  std::array<std::vector<long long>, 2 * kModes> decisive_;
+  std::array<int, 2 * kModes> decisive_next_{};
   long long index_ = 0, usable_ = 0;
   std::size_t skipped_ = 0;
   bool any_usable_ = false;
@@ -126,6 +146,7 @@ class ImmEstimator : public MuEstimator {
   double last_f_ = 0.0, step_ms_ = 0.0;  // RMS step-to-step change of |F|: the noise the bound discounts
   ExcitationWorkspace ws_;
   double abs_error_ = 0.0;
+  double resid_ms_ = 0.0;  // the best mode's mean squared residual: noise no mode explains
 };
 
 std::unique_ptr<MuEstimator> CreateImm(const OptionMap& options);
