@@ -9,23 +9,27 @@
 // so that no mode can explain every road. Per usable sample:
 //   1. every mode predicts the force, y_j = Dugoff(k_j C|tan a|, Fz, mu_eff_j)
 //      with mu_eff_j = sqrt(mu_j^2 - (Fx/Fz)^2) (the lateral grip the friction
-//      circle leaves beside the longitudinal force);
-//   2. the sample is evidence between two adjacent modes (dry-wet, wet-snow,
-//      snow-ice) when their predictions differ by more than evidence_z sigma,
-//      sigma^2 = noise_n^2 + (model_error |y|)^2: the measurement noise and the
-//      error of a Dugoff tire against a real one (which bends earlier);
-//   3. only when some pair is separated: Markov mixing (mean sojourn time
-//      sojourn_s, per sample from the sample spacing) and the mode
-//      probabilities' likelihood update, with a dead band of dead_band sigma (a
-//      residual the model error can explain costs nothing) and log-likelihoods
-//      tempered by correlation_samples (consecutive samples are not
-//      independent); otherwise the probabilities hold;
+//      circle leaves beside the longitudinal force), with a band for the error
+//      of a Dugoff tire against a real one that depends on where on its curve
+//      the mode sees the sample (s = k C|tan a| / (mu_eff Fz)): small in the
+//      linear range, a bump in the transition, between plateau_floor mu Fz and
+//      mu Fz on the plateau, and never above the mode's friction; the noise is
+//      noise_n plus the best mode's RMS residual;
+//   2. adjacent modes are separated when their bands do not overlap (by
+//      evidence_z noise), or one of them is ruled out (the force above its
+//      band by dead_band noise) and the other not;
+//   3. only on such evidence: Markov mixing (mean sojourn time sojourn_s) and
+//      the likelihood update (the distance outside a mode's band beyond
+//      dead_band noise costs, tempered by correlation_samples); otherwise the
+//      probabilities hold;
 //   4. each mode's EKF update of (mu_j, k_j) (random walks mu_walk, k_walk per sqrt(s));
-//   5. combination: the mixture mean and variance of mu.
-// Status: `converged` when the most probable mode holds at least p_converged
-// and was separated from each of its neighbours by at least min_evidence
-// samples within the last hold_samples samples (so a claim holds one
-// 2000-sample window after its last evidence); else `lower_bound` with the
+//   5. combination: the mixture variance; mu is the most probable mode's.
+// docs/estimators.md gives the formulas.
+// Status: `converged` when the most probable mode holds at least p_converged,
+// was separated from each of its neighbours by at least min_evidence samples
+// within the last hold_samples samples (so a claim holds up to one
+// 2000-sample window after its last evidence) and its peak misfit is at most
+// misfit_z; else `lower_bound` with the
 // model-free bound (quantile bound_quantile of (|F| - 2 noise) / Fz over the
 // last bound_memory usable samples, computed every assess_every of them: the
 // `solved` step); `no_data` before a usable sample; `diverged` for a
@@ -75,8 +79,8 @@ struct ImmOptions {
   double plateau_onset = 2.0;           ///< s where the plateau term reaches half its value (1)
   double model_error_linear = 0.12;      ///< the error in the linear range, fading out as the plateau term rises (1)
   double friction_margin = 0.03;         ///< margin above a mode's mu_eff Fz before a force rules the mode out (1)
-  double evidence_z = 0.25;           ///< predictions of two modes must differ by more than this many sigma
-  double dead_band = 1.0;             ///< residuals within this many sigma cost no likelihood
+  double evidence_z = 0.25;           ///< bands of two adjacent modes must be this many noise apart to separate them
+  double dead_band = 1.0;             ///< distance outside a mode's band (noise units) that costs nothing; beyond it above the band, the mode is ruled out
   double correlation_samples = 10.0;  ///< consecutive samples per independent residual
   double misfit_samples = 200.0;      ///< decay of the peak misfit (samples): the force's distance outside a mode's band, in noise
   double misfit_z = 2.0;              ///< the most probable mode claims nothing while its peak misfit is above this
