@@ -38,6 +38,7 @@ estimators:
   - {name: exact}
   - {name: exact_incremental}
   - {name: lm_joint}
+  - {name: imm}
   - {name: gradient_descent}
   - {name: rls}
   - {name: ekf_mu}
@@ -102,6 +103,7 @@ estimators:
   - {name: nlopt}
   - {name: exact}
   - {name: lm_joint}
+  - {name: imm}
   - {name: gradient_descent}
   - {name: rls}
   - {name: ekf_mu}
@@ -176,6 +178,7 @@ estimators:
   - {name: exact}
   - {name: exact_incremental}
   - {name: lm_joint}
+  - {name: imm}
   - {name: rls}
 )";
 
