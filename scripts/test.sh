@@ -15,3 +15,5 @@ scripts/fuzz.sh --ci
 # --force: a build folder of a mubench older than the results marker is replaced too.
 build/release/mubench run --suite quick --jobs "$(nproc)" --out build/release/quick --force >/dev/null
 build/release/mubench gate --baseline results/baseline.json --current build/release/quick/results.json
+# The road-change suite end to end (one repetition: its timings are not gated).
+build/release/mubench run --suite roads --jobs "$(nproc)" --repetitions 1 --out build/release/roads --force >/dev/null

@@ -9,5 +9,6 @@ cmake --build --preset release
 build/release/mubench run --suite paper --jobs 2 --out results/paper >/dev/null
 build/release/mubench run --suite quick --jobs 2 --out results/quick >/dev/null
 build/release/mubench run --suite tires --jobs 2 --out results/tires >/dev/null
+build/release/mubench run --suite roads --jobs 2 --out results/roads >/dev/null
 build/release/mubench gate --update-baseline --baseline results/baseline.json --current results/quick/results.json
-echo "updated results/paper, results/quick, results/tires and results/baseline.json"
+echo "updated results/paper, results/quick, results/tires, results/roads and results/baseline.json"
