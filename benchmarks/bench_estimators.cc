@@ -133,6 +133,21 @@ void BM_WindowEstimator(benchmark::State& state, const char* name) {
 BENCHMARK_CAPTURE(BM_WindowEstimator, lm, "lm")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowEstimator, exact, "exact")->Unit(benchmark::kMicrosecond);
 
+// A window estimator's cost per sample over a long stream (fits and, with
+// change detection, its per-sample test and any refits): items = samples.
+void BM_WindowStream(benchmark::State& state, const char* name, OptionMap options) {
+  auto est = CreateEstimator(name, options);
+  const auto& s = Samples();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(est->Update(s[i]).status);
+    if (++i == s.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(BM_WindowStream, lm, "lm", {})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(BM_WindowStream, lm_no_detection, "lm", {{"change_detection", "false"}})->Unit(benchmark::kNanosecond);
+
 // The whole window update: the one Update that completes a window (builds it
 // from the ring, fits, bounds, runs the excitation test), timed alone while
 // the estimator runs through the data; `fit_us` is the solver's share.
@@ -165,6 +180,7 @@ BENCHMARK_CAPTURE(BM_WindowUpdate, lm_warm_step50, "lm", {{"step", "50"}, {"warm
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowUpdate, exact, "exact", {})->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_WindowUpdate, lm_no_detection, "lm", {{"change_detection", "false"}})->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 // The excitation test alone on one window (the bound given), and the bound.
 void BM_ExcitationTest(benchmark::State& state) {

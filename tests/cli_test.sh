@@ -258,6 +258,16 @@ expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/snow" --estimator rls --force
 rows=$(($(wc -l <"$TMP/est2.csv") - 1))
 if [ "$rows" -eq $((4 * 2130)) ]; then passes=$((passes + 1)); else echo "FAIL: expected 8520 rows, got $rows"; fails=$((fails + 1)); fi
 if grep -qi 'nan' "$TMP/est2.csv"; then echo "FAIL: NaN in estimate output"; fails=$((fails + 1)); else passes=$((passes + 1)); fi
+# Road state: imm fills p_dry ... p_ice (summing to 1) and names snow; bad grip flags are refused.
+expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/snow" --estimator imm --forces truth --wheel fl --out "$TMP/imm.csv"
+if awk -F, 'NR > 1 && $8 != "" { s = $8 + $9 + $10 + $11; if (s < 0.999 || s > 1.001) bad = 1; n++ }
+            NR > 1 && $4 == "converged" && $7 == "snow" { snow++ } END { exit !(n > 0 && !bad && snow > 0) }' "$TMP/imm.csv"; then
+  passes=$((passes + 1))
+else
+  echo "FAIL: imm's probabilities do not sum to 1 or it never names snow"; fails=$((fails + 1))
+fi
+expect 2 "warn-share" -- "$MUBENCH" estimate --dataset "$TMP/snow" --warn-share 1.5 --out "$TMP/e.csv"
+expect 2 "brake-share-front" -- "$MUBENCH" estimate --dataset "$TMP/snow" --brake-share-front -1 --out "$TMP/e.csv"
 expect 2 "unknown estimator 'magic'" -- "$MUBENCH" estimate --dataset "$TMP/snow" --estimator magic --out "$TMP/e.csv"
 expect 2 "unknown option 'windw'" -- "$MUBENCH" estimate --dataset "$TMP/snow" --set windw=5 --out "$TMP/e.csv"
 expect 2 "option 'window': expected an integer" -- "$MUBENCH" estimate --dataset "$TMP/snow" --set window=big --out "$TMP/e.csv"
