@@ -56,9 +56,10 @@ std::optional<double> MuUsed(double fy_n, double fx_n, double fz_n) {
 GripMargin GripMarginOf(const MuEstimate& e, const std::optional<double>& mu_used, double warn_share) {
   GripMargin g;
   g.mu_used = mu_used;
-  if (mu_used && e.mu_lower && std::isfinite(*e.mu_lower) && *e.mu_lower > 0) {
+  if (mu_used && e.mu_lower && std::isfinite(*e.mu_lower)) {
     g.margin = *e.mu_lower - *mu_used;
-    g.warning = *mu_used >= warn_share * *e.mu_lower;
+    // A bound of 0 knows no grip: no warning can be judged against it.
+    g.warning = *e.mu_lower > 0 && *mu_used >= warn_share * *e.mu_lower;
   }
   return g;
 }

@@ -38,7 +38,7 @@ std::optional<double> MuUsed(double fy_n, double fx_n, double fz_n);
 
 struct GripMargin {
   std::optional<double> mu_used, margin;  ///< margin = mu_lower - mu_used, where both are known
-  bool warning = false;                   ///< mu_used >= warn_share mu_lower
+  bool warning = false;                   ///< mu_used >= warn_share mu_lower (and mu_lower > 0)
 };
 
 /// The indicator for one estimate and the friction in use.

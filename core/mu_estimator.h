@@ -70,8 +70,9 @@ struct MuEstimate {
   /// Road-state probabilities in the order of kRoadClassNames (dry, wet,
   /// snow, ice), summing to 1, for estimators that have them (multi-model).
   std::optional<std::array<double, kRoadClasses>> road_p;
-  /// This update's change test fired: the estimator found that the road
-  /// changed and dropped what it knew of the old one.
+  /// The estimator found here that the road changed and dropped what it knew
+  /// of the old one: the window adapter's change test fired and its refit
+  /// confirmed another road; imm's most probable mode left a confident one.
   bool road_change = false;
 };
 

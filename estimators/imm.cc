@@ -398,6 +398,11 @@ MuEstimate ImmEstimator::Finish(MuEstimate e, long long i) {
   if (confident_mode_ >= 0 && top != confident_mode_) {
     e.road_change = true;
     confident_mode_ = -1;
+    // The old road's forces no longer bound this one's grip: the bound
+    // forgets them and is taken again from the new road's first 0.1 s.
+    ring_next_ = ring_size_ = 0;
+    bound_ = 0.0;
+    since_bound_ = std::max(0, o_.assess_every - kBoundAfterChange);
   }
   if (prob_[ut] >= o_.p_converged) confident_mode_ = top;
   // The oldest of the last min_evidence samples separating the top mode from

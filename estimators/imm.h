@@ -95,6 +95,9 @@ struct ImmOptions {
   bool IsValid(std::string* error) const;
 };
 
+/// Usable samples after a road change before the bound is taken again.
+inline constexpr int kBoundAfterChange = 43;
+
 class ImmEstimator : public MuEstimator {
  public:
   static constexpr int kModes = kRoadClasses;  ///< dry, wet, snow, ice (the order of road_p)

@@ -74,12 +74,19 @@ void SlidingWindowEstimator::ClearWindow() {
   ref_ok_ = false;
   g_up_ = g_down_ = 0;
   refilling_ = refit_due_ = false;
+  pending_.reset();
 }
 
 void SlidingWindowEstimator::SetReference() {
+  // A fit on the same road re-arms the test with what the sums have built
+  // (with a small step a sum could otherwise never grow); after a restart
+  // ClearWindow has emptied them.
+  const bool armed = ref_ok_;
   ref_ok_ = false;
-  g_up_ = g_down_ = 0;
-  up_start_ = down_start_ = count_;
+  if (!armed) {
+    g_up_ = g_down_ = 0;
+    up_start_ = down_start_ = count_;
+  }
   // A fit to a short window (just after a change) generalises poorly to the
   // samples that follow; the test waits for half a second of samples.
   const std::size_t least = static_cast<std::size_t>(std::min<long long>(wo_.window, kWarmUpBoundEvery));
@@ -88,7 +95,7 @@ void SlidingWindowEstimator::SetReference() {
     return;
   ref_two_sided_ = last_.status == MuStatus::kConverged && last_.mu.has_value();
   if (ref_two_sided_) {
-    ref_mu_ = *last_.mu;
+    ref_mu_ = last_fit_.mu;  // the fit's own mu, at which sigma is its RMS error
   } else if (last_.status == MuStatus::kLowerBound && last_.mu_lower && *last_.mu_lower > 0) {
     ref_mu_ = *last_.mu_lower;
   } else {
@@ -238,22 +245,28 @@ MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
     // since the change allow it.
     const MuEstimate before = last_;
     RestartFrom(first);
-    MuEstimate e;
     if (in_window_ >= static_cast<std::size_t>(wo_.min_samples)) {
       refit_due_ = false;
-      e = timed_fit();
-    } else {
-      last_ = PartialBound();
-      e = last_;
+      MuEstimate e = timed_fit();
+      // A change of road is what the refit confirms; a refit that shows the
+      // same road only revised the estimate.
+      e.road_change = ConfirmsChange(before, e);
+      return e;
     }
-    // A change of road is what the refit confirms; a refit that shows the
-    // same road only revised the estimate.
-    e.road_change = ConfirmsChange(before, e);
-    return e;
+    // Too few samples since the change for a fit: a bound now, and the
+    // confirmation waits for the refit.
+    pending_ = before;
+    last_ = PartialBound();
+    return last_;
   }
   if (count_ >= wo_.window && (count_ - wo_.window) % wo_.step == 0) {
     refilling_ = refit_due_ = false;
-    return timed_fit();
+    MuEstimate e = timed_fit();
+    if (pending_) {
+      e.road_change = ConfirmsChange(*pending_, e);
+      pending_.reset();
+    }
+    return e;
   }
   if (refilling_ && count_ < wo_.window &&
       (count_ % kWarmUpBoundEvery == 0 || (refit_due_ && in_window_ >= static_cast<std::size_t>(wo_.min_samples)))) {
@@ -261,7 +274,12 @@ MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
     // estimate does not wait for a whole window.
     if (in_window_ >= static_cast<std::size_t>(wo_.min_samples)) {
       refit_due_ = false;
-      return timed_fit();
+      MuEstimate e = timed_fit();
+      if (pending_) {
+        e.road_change = ConfirmsChange(*pending_, e);
+        pending_.reset();
+      }
+      return e;
     }
     last_ = PartialBound();
     return last_;

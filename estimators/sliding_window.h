@@ -29,9 +29,11 @@
 // change (where that test's sum last left zero) are dropped, the estimate is
 // withdrawn and the window refit at once on the samples since; while the
 // window refills it is refit every kWarmUpBoundEvery samples, then on the
-// usual schedule. The estimate of that update carries road_change = true
-// when the refit confirms another road (ConfirmsChange).
+// usual schedule. The estimate of the refit (at detection, or the first one
+// with min_samples samples) carries road_change = true when it confirms
+// another road (ConfirmsChange).
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/mu_estimator.h"
@@ -118,6 +120,7 @@ class SlidingWindowEstimator : public MuEstimator {
   long long up_start_ = 0, down_start_ = 0;  ///< count_ index where each sum last left zero
   bool refilling_ = false;  ///< the window restarted at a detected change and is not full yet
   bool refit_due_ = false;  ///< a refit is owed as soon as the refilling window has min_samples
+  std::optional<MuEstimate> pending_;  ///< the estimate before a detection the next refit is to confirm
   MuEstimate last_;
   WindowFit last_fit_;
   ExcitationVerdict last_verdict_;

@@ -24,6 +24,7 @@ JobResult Job(std::size_t n, const std::function<double(std::size_t)>& truth, co
     x.utilisation = use(i);
     x.true_use = static_cast<float>(use(i));
     x.speed_mps = 10.0f;
+    x.mu_used = 0.3f;
     x.fresh = false;
   }
   return r;
@@ -110,6 +111,23 @@ TEST(RoadMetrics, GripWarningsAgainstTheTruthsUtilisation) {
   EXPECT_NEAR(*m.warn_false_share, 1.0 / 3.0, 1e-12);
   EXPECT_EQ(m.critical, 2u);
   EXPECT_NEAR(*m.critical_warned_share, 0.5, 1e-12);
+  // Without the friction in use (a vehicle-level job) nothing is counted.
+  for (auto& x : job.samples) x.mu_used = NAN;
+  const RoadMetrics none = ScoreRoad(job);
+  EXPECT_EQ(none.warnings, 0u);
+  EXPECT_EQ(none.critical, 0u);
+  EXPECT_FALSE(none.critical_warned_share);
+}
+
+TEST(RoadMetrics, AChangeSeenLateIsNotAlsoAFalseChange) {
+  // Wet, then ice from 10 s, seen only from 17 s (a straight first); the
+  // estimator detects it at 17.5 s: a delay of 0.5 s and no false change.
+  auto job = Job(3000, [](std::size_t i) { return i < 1000 ? 0.6 : 0.05; },
+                 [](std::size_t i) { return i >= 1000 && i < 1700 ? 0.1 : 0.9; });
+  for (std::size_t i = 0; i < 3000; ++i) Answer(job.samples[i], i < 1750 ? 0.6 : 0.05);
+  const RoadMetrics m = ScoreRoad(job);
+  EXPECT_NEAR(*m.delay_s, 0.5, 1e-9);
+  EXPECT_EQ(m.false_changes, 0u);
 }
 
 }  // namespace

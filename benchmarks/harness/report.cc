@@ -612,7 +612,7 @@ std::string RoadTable(const J& results) {
       "| estimator | forces | state acc. (n) | Brier | changes: observable / long | long: detected 1 s / estimate 2 s | short detected | delay (s / m) | hold-over (s, max) | false / 10 min (min driven) | warnings right / false (n) | critical warned |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [k, r] : rows) {
-    md += fmt::format("| {} | {} | {} ({}) | {} | {} / {} | {} / {} | {} / {} | {} | {} | {} | {} | {} / {} ({}) | {} |\n", MdCell(k.first),
+    md += fmt::format("| {} | {} | {} ({}) | {} | {} / {} | {} / {} | {} / {} | {} | {} | {} ({}) | {} / {} ({}) | {} |\n", MdCell(k.first),
                       MdCell(k.second), share(r.state_right, r.state_n), r.state_n,
                       r.brier_n ? fmt::format("{:.3f}", r.brier_sum / static_cast<double>(r.brier_n)) : std::string("-"),
                       r.observable, r.long_n, r.long_det, r.long_est, r.short_det, r.short_n,

@@ -49,6 +49,7 @@ RoadMetrics ScoreRoad(const JobResult& r) {
     if (std::isfinite(x[i].true_mu) && std::isfinite(x[i - 1].true_mu) && RoadClassIndex(x[i].true_mu) != RoadClassIndex(x[i - 1].true_mu))
       changes.push_back(i);
   std::vector<double> delays_s, delays_m, estimates_s, holdovers;
+  std::vector<char> detection(n, 0);  // the events taken as a change's detection
   for (std::size_t k = 0; k < changes.size(); ++k) {
     const std::size_t c = changes[k], end = k + 1 < changes.size() ? changes[k + 1] : n;
     const double old_mu = x[c - 1].true_mu, new_mu = x[c].true_mu;
@@ -65,6 +66,7 @@ RoadMetrics ScoreRoad(const JobResult& r) {
     const bool is_long = x[end - 1].t - x[c].t >= C::kLongS;
     std::size_t d = c;
     while (d < end && !(event[d] && x[d].road_state != old_class)) ++d;
+    if (d < end) detection[d] = 1;
     std::size_t e = onset;
     while (e < end && !(x[e].status == MuStatus::kConverged && x[e].mu && std::abs(*x[e].mu - new_mu) <= C::kEstimateTolerance)) ++e;
     if (is_long) {
@@ -101,7 +103,7 @@ RoadMetrics ScoreRoad(const JobResult& r) {
       if (!std::isfinite(x[i].true_mu)) continue;
       if (x[i].t - last_change_t <= C::kGraceS) continue;
       if (i > 0) m.uniform_s += x[i].t - x[i - 1].t;
-      if (event[i]) ++m.false_changes;
+      if (event[i] && !detection[i]) ++m.false_changes;
     }
     if (m.uniform_s > 0) m.false_per_10min = static_cast<double>(m.false_changes) * 600.0 / m.uniform_s;
   }
@@ -128,7 +130,8 @@ RoadMetrics ScoreRoad(const JobResult& r) {
   if (brier_n) m.brier = brier / static_cast<double>(brier_n);
   // Grip warnings against the truth's utilisation.
   for (const auto& s : x) {
-    if (!std::isfinite(s.true_use)) continue;
+    // Only where the estimator's input gives the friction in use can it warn.
+    if (!std::isfinite(s.true_use) || !std::isfinite(s.mu_used)) continue;
     if (s.true_use >= C::kWarnRight) {
       ++m.critical;
       if (s.warning) ++m.critical_warned;

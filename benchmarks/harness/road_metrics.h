@@ -13,13 +13,15 @@
 //  - Hold-over: from the change, how long the estimate stays converged and
 //    closer to the old road's mu than to the new one's.
 //  - False changes: events more than kGraceS after the last true change (or
-//    on a road that never changes), per 10 minutes of such driving.
+//    on a road that never changes), other than a change's own detection, per
+//    10 minutes of such driving.
 //  - Road-state accuracy: over observable samples (the score's definition)
 //    whose truth is not within 0.05 of a class limit, the share whose
 //    reported state is the truth's class (no state counts as wrong).
 //  - Brier score of the probabilities p_dry ... p_ice over the same samples.
 //  - Grip warnings (mu_used >= warn_share mu_lower): right when the truth's
-//    utilisation is at least 0.8, false when it is below 0.6.
+//    utilisation is at least 0.8, false when it is below 0.6; over the
+//    samples whose input forces give mu_used (none for vehicle-level jobs).
 #include <cstddef>
 #include <optional>
 
