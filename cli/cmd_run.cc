@@ -38,6 +38,7 @@ Action AddRun(CLI::App& app) {
     int jobs = 2;
     int repetitions = 5;
     bool force = false;
+    long long progress_every = 100;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--suite", a->suite, "paper, quick, tires, tires-quick, roads, full or a suite FILE.yaml")->required();
@@ -47,6 +48,9 @@ Action AddRun(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--out", a->out, "Results folder (default results/SUITE); replaced only if mubench wrote it");
   app.add_flag("--force", a->force, "Replace --out even if it is a file or a non-empty folder mubench did not write");
+  app.add_option("--progress-every", a->progress_every,
+                 "Where stderr is not a terminal: a progress line every N jobs (0: none; on a terminal a bar is drawn)")
+      ->capture_default_str();
   app.add_option("--shard", a->shard, "I/N: run every N-th job starting at I (merge the shards with mubench merge)");
   return [a] {
     const Suite suite = LoadSuite(a->suite);
@@ -57,6 +61,8 @@ Action AddRun(CLI::App& app) {
       throw InputError(fmt::format("--repetitions: expected 1 to 100, found {}", a->repetitions));
     ro.repetitions = a->repetitions;
     ro.progress = isatty(2);
+    if (a->progress_every < 0) throw InputError(fmt::format("--progress-every: expected 0 or more jobs, found {}", a->progress_every));
+    ro.progress_every = static_cast<std::size_t>(a->progress_every);
     if (!a->shard.empty()) {
       const auto slash = a->shard.find('/');
       if (slash == std::string::npos) throw InputError(fmt::format("--shard: expected I/N, found '{}'", a->shard));
@@ -92,6 +98,7 @@ Action AddMerge(CLI::App& app) {
     std::vector<std::string> inputs;
     std::string out;
     bool force = false;
+    long long progress_every = 100;
   };
   auto a = std::make_shared<Args>();
   app.add_option("inputs", a->inputs, "Shard results folders or results.json files")->required();

@@ -110,6 +110,11 @@ expect 2 "working folder" -- bash -c "cd '$TMP/thesis' && '$MUBENCH' run --suite
 expect 0 "my thesis" -- cat "$TMP/thesis/thesis.tex"
 expect 2 "special file" -- "$MUBENCH" run --suite "$SUITE" --out /dev/null
 expect 0 "" -- "$MUBENCH" run --suite "$SUITE" --out "$TMP/res"
+# Not a terminal: progress as lines on stderr, every --progress-every jobs and at the end.
+if grep -q '^mubench run: [0-9]*/[0-9]* jobs, .* jobs/s, took ' "$TMP/err"; then passes=$((passes + 1)); else echo "FAIL: no progress line on stderr"; cat "$TMP/err"; fails=$((fails + 1)); fi
+expect 0 "" -- "$MUBENCH" run --suite "$SUITE" --out "$TMP/res" --progress-every 0
+if grep -q '^mubench run:' "$TMP/err"; then echo "FAIL: --progress-every 0 printed progress"; cat "$TMP/err"; fails=$((fails + 1)); else passes=$((passes + 1)); fi
+expect 2 "progress-every" -- "$MUBENCH" run --suite "$SUITE" --out "$TMP/res" --progress-every -3
 expect 0 "written_by" -- cat "$TMP/res/.mubench-results"
 echo "stale" >"$TMP/res/extra.txt"
 expect 0 "" -- "$MUBENCH" run --suite "$SUITE" --out "$TMP/res/"     # a results folder is replaced whole

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "benchmarks/harness/job_pool.h"
+#include "benchmarks/harness/progress.h"
 #include "core/dataset_io.h"
 #include "core/error.h"
 #include "core/force_source.h"
@@ -200,7 +201,7 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
 
   std::vector<DatasetSlot> slots(suite.datasets.size());
   for (const auto& j : jobs) ++slots[j.d].remaining;
-  std::atomic<std::size_t> done{0};
+  Progress progress(jobs.size(), ro.progress, ro.progress_every);
   // A job may start at most 64 per thread past the oldest unfinished one: the
   // sink writes in job order and holds whatever finished ahead of it.
   const std::size_t lookahead = 64 * static_cast<std::size_t>(ro.jobs);
@@ -268,8 +269,7 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
       sink(j, std::move(r));
     }
     Release(slot);
-    const std::size_t k = ++done;
-    if (ro.progress) std::fprintf(stderr, "\r[%zu/%zu] %s", k, jobs.size(), k == jobs.size() ? "\n" : "");
+    progress.Done();
   }, lookahead);
   return jobs.size();
 }

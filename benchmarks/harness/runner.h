@@ -51,7 +51,8 @@ struct JobResult {
 struct RunOptions {
   int jobs = 1;
   int shard_index = 0, shard_count = 1;  ///< run every shard_count-th job from shard_index
-  bool progress = false;                 ///< progress bar on stderr
+  bool progress = false;                 ///< progress bar on stderr (a terminal)
+  std::size_t progress_every = 0;        ///< without the bar: a line on stderr every this many jobs (0: none)
   int repetitions = 1;                   ///< times each job's estimator is timed (the first run gives the results)
 };
 
