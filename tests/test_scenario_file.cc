@@ -20,6 +20,18 @@ std::string ErrorOf(const std::string& path) {
   return "";
 }
 
+// Each file text's error contains its expected part and starts with the file's path.
+void ExpectErrors(const TempDir& dir, const std::vector<std::pair<std::string, std::string>>& cases) {
+  int i = 0;
+  for (const auto& [text, expected] : cases) {
+    const std::string path = dir / ("case" + std::to_string(i++) + ".yaml");
+    WriteText(path, text);
+    const std::string err = ErrorOf(path);
+    EXPECT_NE(err.find(expected), std::string::npos) << "file:\n" << text << "error: " << err << "\nexpected: " << expected;
+    EXPECT_EQ(err.rfind(path, 0), 0u) << err;
+  }
+}
+
 TEST(ScenarioFile, ReadsEverySection) {
   TempDir dir;
   WriteText(dir / "s.yaml", R"(scenario: slalom
@@ -106,14 +118,7 @@ TEST(ScenarioFile, StretchErrorsNameFileLineColumnAndKey) {
       {"scenario: chicane\ndistance_m: 100\n", ":2:13: key 'distance_m': needs 'stretches'"},
       {"scenario: chicane\nstretches: [{road: dry}]\ndistance_m: -1\n", ":3:13: key 'distance_m': expected a positive length"},
   };
-  int i = 0;
-  for (const auto& [text, expected] : cases) {
-    const std::string path = dir / ("case" + std::to_string(i++) + ".yaml");
-    WriteText(path, text);
-    const std::string err = ErrorOf(path);
-    EXPECT_NE(err.find(expected), std::string::npos) << "file:\n" << text << "error: " << err << "\nexpected: " << expected;
-    EXPECT_EQ(err.rfind(path, 0), 0u) << err;
-  }
+  ExpectErrors(dir, cases);
 }
 
 TEST(ScenarioFile, ErrorsNameFileLineAndColumn) {
@@ -131,14 +136,7 @@ TEST(ScenarioFile, ErrorsNameFileLineAndColumn) {
       {"scenario: [chicane\n", "invalid YAML"},
       {"params: {}\n", "key 'scenario': required key is missing"},
   };
-  int i = 0;
-  for (const auto& [text, expected] : cases) {
-    const std::string path = dir / ("case" + std::to_string(i++) + ".yaml");
-    WriteText(path, text);
-    const std::string err = ErrorOf(path);
-    EXPECT_NE(err.find(expected), std::string::npos) << "file:\n" << text << "error: " << err << "\nexpected: " << expected;
-    EXPECT_EQ(err.rfind(path, 0), 0u) << err;
-  }
+  ExpectErrors(dir, cases);
   EXPECT_NE(ErrorOf(dir / "missing.yaml").find("cannot open file"), std::string::npos);
 }
 
