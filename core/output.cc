@@ -299,9 +299,15 @@ void OutputFolder::Put(const std::string& relative, std::string_view bytes, cons
     if (part.empty() || part == "." || part == ".." || rel.is_absolute() || SafeFileName(part.string()) != part.string())
       throw InputError(fmt::format("{}: '{}' is not a safe file name inside the results folder", target_.string(), relative));
   const fs::path file = tmp_ / rel;
-  std::error_code ec;
-  if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
-  if (ec) Throw((target_ / rel).string(), "cannot create folder", ec.value());
+  // Folders below the temporary one at a time, never the temporary itself:
+  // once an interrupt has removed it, a late write must fail, not bring it back.
+  fs::path dir = tmp_;
+  for (auto part = rel.begin(); std::next(part) != rel.end(); ++part) {
+    dir /= *part;
+    std::error_code ec;
+    fs::create_directory(dir, ec);
+    if (ec) Throw((target_ / rel).string(), "cannot create folder", ec.value());
+  }
   std::FILE* f = std::fopen(file.c_str(), mode);
   if (!f) Throw((target_ / rel).string(), "cannot write file", errno);
   const bool ok = bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
