@@ -39,32 +39,107 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 
-# One library holds every unit along the data flow; the executable, tests and
-# benchmarks link it.
-file(GLOB MUBENCH_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_SOURCE_DIR}/core/*.cc
-  ${CMAKE_SOURCE_DIR}/datasets/*.cc
-  ${CMAKE_SOURCE_DIR}/estimators/*.cc
-  ${CMAKE_SOURCE_DIR}/estimators/observers/*.cc
-  ${CMAKE_SOURCE_DIR}/benchmarks/harness/*.cc)
-add_library(mubench_lib STATIC ${MUBENCH_SOURCES})
-target_include_directories(mubench_lib PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(mubench_lib PUBLIC
-  Eigen3::Eigen Ceres::ceres NLopt::nlopt nlohmann_json::nlohmann_json yaml-cpp fmt::fmt)
-
-# Provenance of results.json.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE MUBENCH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT MUBENCH_GIT_COMMIT)
-  set(MUBENCH_GIT_COMMIT "unknown")
+# One shared library per layer, linked in the data-flow order (DESIGN.md):
+#   core <- datasets, core <- observers <- estimators, all <- harness <- cli.
+# Shared, so that the estimator and observer registries exist once and a
+# plugin (--plugin) registers into the executable's own. --no-undefined makes
+# each layer resolve against the layers it lists, so a call against the flow
+# fails to link; scripts/check-layering.sh checks the includes.
+include(GNUInstallDirs)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN")
+# Calls inside a library are not routed through the PLT, so that -fPIC costs
+# no inlining (the per-sample paths of the estimators).
+add_compile_options(-fno-semantic-interposition)
+set(MUBENCH_GENERATED ${CMAKE_BINARY_DIR}/generated)
+if(MUBENCH_SANITIZE)
+  set(MUBENCH_BUILD_FLAVOUR "asan+ubsan")
+else()
+  set(MUBENCH_BUILD_FLAVOUR "plain")
 endif()
-set_source_files_properties(${CMAKE_SOURCE_DIR}/benchmarks/harness/report.cc PROPERTIES COMPILE_DEFINITIONS
-  "MUBENCH_GIT_COMMIT=\"${MUBENCH_GIT_COMMIT}\";MUBENCH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
+configure_file(${CMAKE_SOURCE_DIR}/core/build_config.h.in ${MUBENCH_GENERATED}/core/build_config.h @ONLY)
+
+function(mubench_layer name)
+  cmake_parse_arguments(L "" "" "DIRS;PUBLIC;PRIVATE" ${ARGN})
+  set(globs)
+  foreach(d ${L_DIRS})
+    list(APPEND globs ${CMAKE_SOURCE_DIR}/${d}/*.cc)
+  endforeach()
+  file(GLOB srcs CONFIGURE_DEPENDS ${globs})
+  add_library(mubench_${name} SHARED ${srcs})
+  set_target_properties(mubench_${name} PROPERTIES
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+    EXPORT_NAME ${name})
+  target_include_directories(mubench_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<BUILD_INTERFACE:${MUBENCH_GENERATED}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mubench>)
+  target_link_libraries(mubench_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  if(NOT MUBENCH_SANITIZE)
+    # (The sanitizers' runtimes resolve their symbols at load time.)
+    target_link_options(mubench_${name} PRIVATE -Wl,--no-undefined)
+  endif()
+  add_library(mubench::${name} ALIAS mubench_${name})
+endfunction()
+
+mubench_layer(core DIRS core PUBLIC nlohmann_json::nlohmann_json PRIVATE fmt::fmt Eigen3::Eigen)
+mubench_layer(datasets DIRS datasets PUBLIC mubench_core PRIVATE fmt::fmt Eigen3::Eigen yaml-cpp)
+mubench_layer(observers DIRS estimators/observers PUBLIC mubench_core PRIVATE fmt::fmt Eigen3::Eigen)
+mubench_layer(estimators DIRS estimators PUBLIC mubench_observers
+  PRIVATE fmt::fmt Eigen3::Eigen Ceres::ceres NLopt::nlopt ${CMAKE_DL_LIBS})
+mubench_layer(harness DIRS benchmarks/harness PUBLIC mubench_estimators mubench_datasets
+  PRIVATE fmt::fmt Eigen3::Eigen yaml-cpp)
+if(MUBENCH_SANITIZE)
+  foreach(layer core datasets observers estimators harness)
+    target_compile_options(mubench_${layer} INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(mubench_${layer} INTERFACE -fsanitize=address,undefined)
+  endforeach()
+endif()
+
+# What a plugin links: the public headers and the layers up to the estimators.
+add_library(mubench_plugin_api INTERFACE)
+target_link_libraries(mubench_plugin_api INTERFACE mubench_estimators mubench_datasets)
+set_target_properties(mubench_plugin_api PROPERTIES EXPORT_NAME mubench)
+add_library(mubench::mubench ALIAS mubench_plugin_api)
+
+# Everything, for the executable, the tests and the benchmarks (the harness's
+# own third-party headers are private to it, the tests see them through here).
+add_library(mubench_lib INTERFACE)
+target_link_libraries(mubench_lib INTERFACE mubench_harness
+  Eigen3::Eigen Ceres::ceres NLopt::nlopt yaml-cpp fmt::fmt)
 
 add_executable(mubench cli/main.cc)
 file(GLOB MUBENCH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/cmd_*.cc)
 target_sources(mubench PRIVATE ${MUBENCH_CLI_SOURCES})
 target_link_libraries(mubench PRIVATE mubench_lib CLI11::CLI11)
+
+# cmake --install: the executable, the layers' libraries, the public headers
+# (those a plugin needs: estimator, observer and plugin interfaces, options,
+# registries, dataset types; the list is checked by scripts/check-layering.sh)
+# and a CMake package: find_package(mubench CONFIG) gives mubench::mubench.
+set(MUBENCH_PUBLIC_HEADERS
+  core/dataset.h core/error.h core/mu_estimator.h core/observer.h core/options.h core/quantile.h
+  core/sensor_sample.h core/vehicle_params.h core/wheels.h
+  estimators/dugoff_window.h estimators/excitation.h estimators/plugin.h estimators/registry.h
+  estimators/sliding_window.h estimators/window_solver.h estimators/observers/observer_registry.h)
+foreach(h ${MUBENCH_PUBLIC_HEADERS})
+  get_filename_component(dir ${h} DIRECTORY)
+  install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mubench/${dir})
+endforeach()
+install(FILES ${MUBENCH_GENERATED}/core/build_config.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mubench/core)
+install(TARGETS mubench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS mubench_core mubench_datasets mubench_observers mubench_estimators mubench_harness mubench_plugin_api
+  EXPORT mubenchTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mubench)
+set(MUBENCH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/mubench)
+install(EXPORT mubenchTargets NAMESPACE mubench:: DESTINATION ${MUBENCH_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/mubenchConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/mubenchConfig.cmake INSTALL_DESTINATION ${MUBENCH_CMAKE_DIR})
+# A plugin must match the version exactly (the ABI tag checks it again at load time).
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/mubenchConfigVersion.cmake COMPATIBILITY ExactVersion)
+install(FILES ${CMAKE_BINARY_DIR}/mubenchConfig.cmake ${CMAKE_BINARY_DIR}/mubenchConfigVersion.cmake
+  DESTINATION ${MUBENCH_CMAKE_DIR})
 
 enable_testing()
 if(MUBENCH_BUILD_TESTS)

@@ -16,6 +16,7 @@
 #include "core/sensor_sample.h"
 #include "estimators/observers/observer_registry.h"
 #include "core/wheels.h"
+#include "estimators/filter_mu.h"
 #include "estimators/registry.h"
 
 namespace mubench::cli {

@@ -33,11 +33,17 @@ Action AddList(CLI::App& app) {
     for (const auto& [n, d] : TireModelNames()) tires.push_back({{"name", n}, {"description", d}});
     Json estimators = Json::array();
     for (const auto& e : Estimators())
+    {
       estimators.push_back({{"name", e.name}, {"kind", e.kind}, {"description", e.description}, {"options", e.options()}});
+      if (!e.origin.empty()) estimators.back()["origin"] = e.origin;
+    }
     out["estimators"] = estimators;
     Json observers = Json::array();
     for (const auto& o : Observers())
+    {
       observers.push_back({{"name", o.name}, {"description", o.description}, {"options", o.options()}});
+      if (!o.origin.empty()) observers.back()["origin"] = o.origin;
+    }
     out["observers"] = observers;
     Json suites = Json::array();
     for (const auto& [n, d] : BuiltinSuites()) suites.push_back({{"name", n}, {"description", d}});
@@ -61,8 +67,10 @@ Action AddList(CLI::App& app) {
       std::cout << out.dump(2) << "\n";
       return 0;
     }
-    for (const auto& e : Estimators()) std::cout << fmt::format("estimator  {:<20} {} ({})\n", e.name, e.description, e.kind);
-    for (const auto& o : Observers()) std::cout << fmt::format("observer   {:<20} {}\n", o.name, o.description);
+    const auto from = [](const std::string& origin) { return origin.empty() ? std::string() : fmt::format(" [{}]", origin); };
+    for (const auto& e : Estimators())
+      std::cout << fmt::format("estimator  {:<20} {} ({}){}\n", e.name, e.description, e.kind, from(e.origin));
+    for (const auto& o : Observers()) std::cout << fmt::format("observer   {:<20} {}{}\n", o.name, o.description, from(o.origin));
     for (const auto& s : BuiltinScenarios()) std::cout << fmt::format("scenario   {:<20} {}\n", s.name, s.description);
     for (const auto& r : NamedRoadStates())
       std::cout << fmt::format("road       {:<20} mu = {} (or give any number)\n", r.name, r.mu);

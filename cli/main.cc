@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "core/output.h"
 #include "core/error.h"
+#include "estimators/plugin_loader.h"
 
 namespace mubench::cli {
 
@@ -51,6 +52,12 @@ int main(int argc, char** argv) {
   CLI::App app{"mubench: a benchmark for tire/road friction (mu_max) estimators"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
+  std::vector<std::string> plugins;
+  app.add_option("--plugin", plugins,
+                 "Load an out-of-tree estimator or observer (a shared library, docs/plugins.md); repeatable. "
+                 "MUBENCH_PLUGIN_PATH (':'-separated files or folders of *.so) is loaded first")
+      ->type_name("PATH.so");
+  app.fallthrough();
   std::map<CLI::App*, cli::Action> actions;
   std::map<std::string, CLI::App*> actions_by_name;
   auto add = [&](const char* name, const char* desc, cli::Action (*fn)(CLI::App&)) {
@@ -86,6 +93,8 @@ int main(int argc, char** argv) {
   // Ctrl-C or a TERM during a write removes the output's temporaries.
   InstallSignalCleanup();
   try {
+    LoadPluginsFromEnvironment();
+    for (const auto& p : plugins) LoadPlugin(p);
     for (auto& [sub, action] : actions)
       if (sub->parsed()) return action();
   } catch (const InputError& e) {

@@ -1,3 +1,4 @@
+#include <cctype>
 #include "core/options.h"
 
 #include <charconv>
@@ -77,6 +78,14 @@ nlohmann::ordered_json OptionBinder::Describe() const {
     out.push_back(o);
   }
   return out;
+}
+
+bool IsValidRegistryName(const std::string& name) {
+  if (name.empty() || name.size() > 64) return false;
+  for (char c : name)
+    if (!(std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '_' || c == '-'))
+      return false;
+  return true;
 }
 
 }  // namespace mubench

@@ -41,6 +41,9 @@ using OptionMap = std::map<std::string, std::string>;
 template <class Options>
 Options ParseOptions(const OptionMap& values, const std::string& owner);
 
+/// A registry name (estimators, observers): 1-64 characters of a-z, 0-9, '_' and '-'.
+bool IsValidRegistryName(const std::string& name);
+
 }  // namespace mubench
 
 #include "core/error.h"

@@ -1,5 +1,7 @@
 #include "estimators/registry.h"
 
+#include "estimators/filter_mu.h"
+
 #include <fmt/format.h>
 
 #include "core/error.h"
@@ -34,8 +36,10 @@ std::unique_ptr<FilterMuEstimator> CreateFilterMu(const OptionMap& options) {
 
 }  // namespace
 
-const std::vector<EstimatorInfo>& Estimators() {
-  static const std::vector<EstimatorInfo> list = {
+namespace {
+
+std::vector<EstimatorInfo>& Registry() {
+  static std::vector<EstimatorInfo> list = {
       {"lm", "the seed's Levenberg-Marquardt on the Dugoff model over a sliding window (Ghandour et al. 2010)", "window",
        Describe<LmOptions>(), CreateLm, nullptr},
       {"ceres_lm", "the seed's cost through Ceres (autodiff, bounded Levenberg-Marquardt)", "window", Describe<CeresLmOptions>(),
@@ -60,6 +64,24 @@ const std::vector<EstimatorInfo>& Estimators() {
        "vehicle", Describe<FilterMuOptions>(), nullptr, CreateFilterMu<true>},
   };
   return list;
+}
+
+}  // namespace
+
+const std::vector<EstimatorInfo>& Estimators() { return Registry(); }
+
+void RegisterEstimator(EstimatorInfo info) {
+  if (!IsValidRegistryName(info.name))
+    throw InputError(fmt::format("estimator name '{}' is not valid: 1-64 characters of a-z, 0-9, '_' and '-'", info.name));
+  if (const EstimatorInfo* taken = FindEstimator(info.name))
+    throw InputError(fmt::format("estimator '{}' is already registered ({})", info.name,
+                                 taken->origin.empty() ? "built in" : "by " + taken->origin));
+  const bool vehicle = info.kind == "vehicle";
+  if (info.kind != "window" && info.kind != "online" && !vehicle)
+    throw InputError(fmt::format("estimator '{}': kind '{}' is not window, online or vehicle", info.name, info.kind));
+  if (!info.options || (vehicle ? !info.create_vehicle || info.create : !info.create || info.create_vehicle))
+    throw InputError(fmt::format("estimator '{}': needs its options and exactly the create function of its kind", info.name));
+  Registry().push_back(std::move(info));
 }
 
 const EstimatorInfo* FindEstimator(const std::string& name) {

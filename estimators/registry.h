@@ -1,6 +1,6 @@
 #pragma once
 // Every mu_max estimator, by name. Adding one: its own header, source and test,
-// and one line in registry.cc.
+// and one line in registry.cc; or out of tree, a plugin (estimators/plugin.h).
 #include <functional>
 #include <memory>
 #include <string>
@@ -10,9 +10,10 @@
 
 #include "core/mu_estimator.h"
 #include "core/options.h"
-#include "estimators/filter_mu.h"
 
 namespace mubench {
+
+class FilterMuEstimator;  // estimators/filter_mu.h
 
 struct EstimatorInfo {
   std::string name;
@@ -23,9 +24,16 @@ struct EstimatorInfo {
   std::function<std::unique_ptr<MuEstimator>(const OptionMap&)> create;
   /// Vehicle-level estimators (kind "vehicle"): sensors in, one estimate per wheel out.
   std::function<std::unique_ptr<FilterMuEstimator>(const OptionMap&)> create_vehicle;
+  /// Where it comes from: empty when built in, else "plugin PATH".
+  std::string origin = {};
 };
 
+/// Every estimator: the built-in ones, then those plugins registered, in order.
 const std::vector<EstimatorInfo>& Estimators();
+/// Adds an estimator (a plugin's, estimators/plugin.h). InputError when the
+/// name is taken or not valid (1-64 of a-z 0-9 _ -), or the kind and create
+/// functions do not match. Not thread-safe: register before running anything.
+void RegisterEstimator(EstimatorInfo info);
 const EstimatorInfo* FindEstimator(const std::string& name);
 /// Creates by name; an unknown name or option is an InputError listing what is valid.
 std::unique_ptr<MuEstimator> CreateEstimator(const std::string& name, const OptionMap& options = {});

@@ -12,3 +12,12 @@ gtest_discover_tests(mubench_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 add_test(NAME cli.contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mubench> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(cli.contract PROPERTIES TIMEOUT 300)
+
+# Out-of-tree plugins: install, build examples/plugin against the prefix, run it.
+add_test(NAME plugin.out_of_tree
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+set_tests_properties(plugin.out_of_tree PROPERTIES TIMEOUT 600)
+
+# Includes follow the data flow (one library per layer); the check catches planted violations.
+add_test(NAME layering.check COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layering.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME layering.self_test COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layering.sh --self-test)

@@ -2,6 +2,7 @@
 // (issue: exact recovery, honest bounds, bad input, a step change of mu, and the
 // real case of Magic-Formula truth from the simulator).
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 
@@ -11,6 +12,8 @@
 #include "core/error.h"
 #include "core/force_source.h"
 #include "datasets/simulator.h"
+#include "estimators/filter_mu.h"
+#include "estimators/plugin_loader.h"
 #include "estimators/registry.h"
 #include "tests/estimator_data.h"
 
@@ -200,7 +203,15 @@ TEST_P(Conformance, MagicFormulaTruthNoConfidentWrongNumberInTheLinearRange) {
   EXPECT_GT(near_converged, 0) << GetParam() << ": never estimates, even near the limit";
 }
 
+// Plugins named by MUBENCH_PLUGIN_PATH join the suite like built-in
+// estimators (tests/plugin_test.sh runs it so on the example plugin).
 std::vector<std::string> AllEstimators() {
+  try {
+    LoadPluginsFromEnvironment();
+  } catch (const InputError& e) {
+    std::cerr << "mubench conformance: " << e.what() << "\n";
+    std::exit(2);
+  }
   std::vector<std::string> names;
   for (const auto& e : Estimators())
     if (e.create) names.push_back(e.name);  // vehicle-level ones have their own test
@@ -208,7 +219,12 @@ std::vector<std::string> AllEstimators() {
 }
 
 INSTANTIATE_TEST_SUITE_P(Registered, Conformance, ::testing::ValuesIn(AllEstimators()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& info) {
+                           std::string name = info.param;  // a test name is [A-Za-z0-9_]
+                           for (char& c : name)
+                             if (c == '-') c = '_';
+                           return name;
+                         });
 
 TEST(Registry, EveryEstimatorHasOptionsAndRejectsUnknownOnes) {
   for (const auto& e : Estimators()) {

@@ -9,6 +9,7 @@
 #include "core/force_source.h"
 #include "core/sensor_sample.h"
 #include "datasets/simulator.h"
+#include "estimators/filter_mu.h"
 #include "estimators/registry.h"
 
 namespace mubench {

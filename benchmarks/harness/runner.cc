@@ -20,6 +20,7 @@
 #include "core/sensor_sample.h"
 #include "datasets/simulator.h"
 #include "estimators/observers/observer_registry.h"
+#include "estimators/filter_mu.h"
 #include "estimators/registry.h"
 
 namespace mubench {

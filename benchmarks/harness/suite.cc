@@ -16,6 +16,7 @@
 #include "datasets/scenario.h"
 #include "datasets/scenario_file.h"
 #include "datasets/vehicle_presets.h"
+#include "estimators/filter_mu.h"
 #include "estimators/registry.h"
 #include "estimators/observers/observer_registry.h"
 

@@ -36,8 +36,10 @@ std::function<std::unique_ptr<Observer>(const OptionMap&)> ColumnFactory(const c
 
 }  // namespace
 
-const std::vector<ObserverInfo>& Observers() {
-  static const std::vector<ObserverInfo> list = {
+namespace {
+
+std::vector<ObserverInfo>& Registry() {
+  static std::vector<ObserverInfo> list = {
       {"truth", "the dataset's true_fy/fz/alpha_* columns (simulator truth)", [] { return nlohmann::ordered_json::array(); },
        ColumnFactory("truth", true)},
       {"measured", "the dataset's fy/fz/alpha_* columns (dynamometric hubs or another simulator)",
@@ -58,6 +60,22 @@ const std::vector<ObserverInfo>& Observers() {
        KalmanFactory<UkfObserver>("ukf")},
   };
   return list;
+}
+
+}  // namespace
+
+const std::vector<ObserverInfo>& Observers() { return Registry(); }
+
+void RegisterObserver(ObserverInfo info) {
+  if (!IsValidRegistryName(info.name))
+    throw InputError(fmt::format("observer name '{}' is not valid: 1-64 characters of a-z, 0-9, '_' and '-'", info.name));
+  for (const auto& o : Registry())
+    if (o.name == info.name)
+      throw InputError(fmt::format("observer '{}' is already registered ({})", info.name,
+                                   o.origin.empty() ? "built in" : "by " + o.origin));
+  if (!info.options || !info.create)
+    throw InputError(fmt::format("observer '{}': needs its options and its create function", info.name));
+  Registry().push_back(std::move(info));
 }
 
 std::unique_ptr<Observer> CreateObserver(const std::string& name, const OptionMap& options) {
