@@ -61,6 +61,15 @@ endif()
 set_source_files_properties(${CMAKE_SOURCE_DIR}/benchmarks/harness/report.cc PROPERTIES COMPILE_DEFINITIONS
   "MUBENCH_GIT_COMMIT=\"${MUBENCH_GIT_COMMIT}\";MUBENCH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 
+# Run history and dashboard (docs/history.md): the history is SQLite; the
+# commit's date goes into results.json's provenance beside its hash.
+find_package(SQLite3 REQUIRED)
+target_link_libraries(mubench_lib PUBLIC SQLite::SQLite3)
+execute_process(COMMAND git log -1 --format=%cI WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE MUBENCH_GIT_COMMIT_DATE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+set_property(SOURCE ${CMAKE_SOURCE_DIR}/benchmarks/harness/report.cc APPEND PROPERTY COMPILE_DEFINITIONS
+  "MUBENCH_GIT_COMMIT_DATE=\"${MUBENCH_GIT_COMMIT_DATE}\"")
+
 add_executable(mubench cli/main.cc)
 file(GLOB MUBENCH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/cmd_*.cc)
 target_sources(mubench PRIVATE ${MUBENCH_CLI_SOURCES})

@@ -21,6 +21,8 @@ Action AddRun(CLI::App& app);
 Action AddMerge(CLI::App& app);
 Action AddGate(CLI::App& app);
 Action AddTires(CLI::App& app);
+Action AddHistory(CLI::App& app);
+Action AddReport(CLI::App& app);
 
 /// Prints a warning line to stderr.
 void Warn(const std::string& message);

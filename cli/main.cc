@@ -66,6 +66,8 @@ int main(int argc, char** argv) {
   add("run", "Run a suite and write results.json, leaderboards and plots", cli::AddRun);
   add("merge", "Merge the results of shards into one results folder", cli::AddMerge);
   add("gate", "Compare a run with a baseline; exit 1 on a regression", cli::AddGate);
+  add("history", "Store runs in a history database; show metrics over commits; check for step changes", cli::AddHistory);
+  add("report", "Write a run's dashboard: one static HTML page (leaderboard, plots, trends)", cli::AddReport);
   add("tires", "Characterise the tire truths (peak slip, fall-off, load) and plot their curves as SVG", cli::AddTires);
   if (argc > 1 && argv[1][0] != '-' && !actions_by_name.count(argv[1])) {
     std::string valid;

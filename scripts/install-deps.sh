@@ -4,6 +4,7 @@ set -euo pipefail
 PKGS=(build-essential cmake ninja-build pkg-config git
       libeigen3-dev libceres-dev libnlopt-cxx-dev libbenchmark-dev libgtest-dev libgmock-dev
       libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libfmt-dev
+      libsqlite3-dev  # the run history (docs/history.md)
       clang)  # clang: the libFuzzer targets (tests/fuzz, scripts/fuzz.sh)
 missing=()
 for p in "${PKGS[@]}"; do

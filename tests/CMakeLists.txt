@@ -12,3 +12,9 @@ gtest_discover_tests(mubench_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 add_test(NAME cli.contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mubench> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(cli.contract PROPERTIES TIMEOUT 300)
+
+# The HTML dashboard in headless Chromium (installs Debian's chromium when
+# missing; exit 77, skipped, when it cannot).
+add_test(NAME html.dashboard
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/html_dashboard_test.sh $<TARGET_FILE:mubench> ${CMAKE_SOURCE_DIR})
+set_tests_properties(html.dashboard PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)

@@ -23,6 +23,9 @@
 #ifndef MUBENCH_GIT_COMMIT
 #define MUBENCH_GIT_COMMIT "unknown"
 #endif
+#ifndef MUBENCH_GIT_COMMIT_DATE
+#define MUBENCH_GIT_COMMIT_DATE ""
+#endif
 #ifndef MUBENCH_BUILD_TYPE
 #define MUBENCH_BUILD_TYPE "unknown"
 #endif
@@ -78,9 +81,11 @@ std::string ResultsJsonJob(const J& job) {
 
 std::string ResultsJsonTail(const J& after) { return after.empty() ? "\n}\n" : ",\n" + after.dump(1).substr(2) + "\n"; }
 
+}  // namespace
+
 // mu estimate vs time for every estimator of one dataset x force x wheel
 // (`jobs`, non-empty, with their series), with the truth.
-std::string Svg(const std::vector<const J*>& jobs, const std::vector<JobSeries>& data) {
+std::string MuPlotSvg(const std::vector<const J*>& jobs, const std::vector<JobSeries>& data) {
   const double W = 900, H = 420, L = 60, R = 180, T = 30, B = 50;
   double tmax = 1, mumax = 1.0;
   const std::string dataset = jobs.front()->at("dataset"), wheel = jobs.front()->at("wheel");
@@ -127,6 +132,8 @@ std::string Svg(const std::vector<const J*>& jobs, const std::vector<JobSeries>&
   return s;
 }
 
+namespace {
+
 // One plot per dataset x force x wheel of the jobs `idx` (in job order), with
 // the vehicle-level jobs of that dataset and wheel, found in one pass.
 void WritePlots(const J& jobs, const std::vector<std::size_t>& idx, const std::function<JobSeries(std::size_t)>& series_of, OutputFolder& out) {
@@ -153,7 +160,7 @@ void WritePlots(const J& jobs, const std::vector<std::size_t>& idx, const std::f
       group.push_back(&jobs[i]);
       data.push_back(series_of(i));
     }
-    out.Write("plots/" + SafeFileName(fmt::format("mu-{}-{}-{}.svg", d, f, w)), Svg(group, data));
+    out.Write("plots/" + SafeFileName(fmt::format("mu-{}-{}-{}.svg", d, f, w)), MuPlotSvg(group, data));
   }
 }
 
@@ -258,11 +265,15 @@ JobSeries SeriesOf(const JobResult& r) {
   return s;
 }
 
+namespace {
+
 J SeriesJson(const JobSeries& s) {
   J a = J::array();
   for (const auto& p : s) a.push_back({p[0], Num(p[1]), Num(p[2]), Num(p[3]), Num(p[4])});
   return a;
 }
+
+}  // namespace
 
 JobSeries SeriesFromJson(const J& a) {
   JobSeries s;
@@ -316,7 +327,10 @@ J ResultsHeader(const Suite& suite, int shard_index, int shard_count) {
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   J seeds = J::array();
   for (const auto& d : suite.datasets) seeds.push_back({{"dataset", d.label}, {"seed", d.seed}});
-  r["provenance"] = {{"git_commit", MUBENCH_GIT_COMMIT}, {"build_type", MUBENCH_BUILD_TYPE}, {"compiler", __VERSION__},
+  // git_commit_date (schema 3.2): the commit's date, so a history orders runs by commit.
+  const std::string commit_date = MUBENCH_GIT_COMMIT_DATE;
+  r["provenance"] = {{"git_commit", MUBENCH_GIT_COMMIT}, {"git_commit_date", commit_date.empty() ? J(nullptr) : J(commit_date)},
+                     {"build_type", MUBENCH_BUILD_TYPE}, {"compiler", __VERSION__},
                      {"date", date},  {"host", host}, {"suite_hash", fmt::format("{:016x}", Fnv1a(suite.source_text))},
                      {"seeds", seeds}, {"shard", fmt::format("{}/{}", shard_index, shard_count)}};
   r["reference_workload_ns"] = ReferenceWorkloadNs();
@@ -375,6 +389,8 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
   for (const char* k : {"suite_hash", "git_commit", "host"})
     if (r["provenance"].contains(k) && !r["provenance"][k].is_string()) fail(fmt::format("provenance.{}: expected a string", k));
   if (r["provenance"].contains("shard") && !r["provenance"]["shard"].is_string()) fail("provenance.shard: expected a string");
+  if (r["provenance"].contains("git_commit_date") && !r["provenance"]["git_commit_date"].is_string() && !r["provenance"]["git_commit_date"].is_null())
+    fail("provenance.git_commit_date: expected a string or null");
   if (!r.contains("suite_description") || !r["suite_description"].is_string()) fail("key 'suite_description': expected a string");
   auto number_or_null = [](const J& v) { return v.is_number() || v.is_null(); };
   for (std::size_t i = 0; i < r["jobs"].size(); ++i) {

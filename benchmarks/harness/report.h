@@ -20,7 +20,7 @@ namespace mubench {
 
 /// Schema of results.json (MAJOR.MINOR): the major changes when a reader of
 /// the old one would misread the new one; files of other majors are refused.
-inline constexpr const char* kResultsSchema = "mubench.results/3.1";
+inline constexpr const char* kResultsSchema = "mubench.results/3.2";
 /// The major part of a "NAME/MAJOR.MINOR" or "MAJOR.MINOR" version ("" if none).
 std::string VersionMajor(const std::string& version);
 
@@ -29,6 +29,11 @@ std::string VersionMajor(const std::string& version);
 using SeriesPoint = std::array<double, 5>;
 using JobSeries = std::vector<SeriesPoint>;
 JobSeries SeriesOf(const JobResult& job);
+/// A job's "series" as results.json stores it (a missing or malformed one: empty).
+JobSeries SeriesFromJson(const nlohmann::ordered_json& series);
+/// The mu-vs-time plot (SVG) of `jobs` (non-empty; one dataset and wheel)
+/// with their series and the truth of the first; every label escaped.
+std::string MuPlotSvg(const std::vector<const nlohmann::ordered_json*>& jobs, const std::vector<JobSeries>& data);
 
 /// The series of a results file's jobs: inside it (read back from a file),
 /// or kept apart by a run, compactly, until its results are written.
