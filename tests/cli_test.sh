@@ -308,5 +308,37 @@ expect 2 "unknown estimator 'magic'" -- "$MUBENCH" run --suite "$TMP/bad.yaml" -
 expect 2 "--shard" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 3/2 --out "$TMP/x"
 expect 0 "suite      paper" -- "$MUBENCH" list
 
+# mubench history and report --html (docs/history.md)
+expect 0 "history: added run 1" -- "$MUBENCH" history add "$TMP/run/results.json" --db "$TMP/h.sqlite"
+expect 0 "nothing added" -- "$MUBENCH" history add "$TMP/run" --db "$TMP/h.sqlite"
+expect 0 "| commit | commit date | run date | host | truth |" -- "$MUBENCH" history show --db "$TMP/h.sqlite" --estimator lm
+expect 0 "0 step regressions" -- "$MUBENCH" history check --db "$TMP/h.sqlite"
+# Three more commits; every score of the newest drops to 1: a step regression.
+for c in 1 2 3; do
+  mkdir -p "$TMP/hist$c"
+  sed -e "s#\"git_commit\": \"[^\"]*\"#\"git_commit\": \"00000000000$c\"#" \
+      -e "s#\"git_commit_date\": [^,]*#\"git_commit_date\": \"2030-01-0${c}T00:00:00+00:00\"#" "$TMP/run/results.json" >"$TMP/hist$c/results.json"
+done
+sed -i 's#"score": [0-9][0-9.e+-]*#"score": 1.0#g' "$TMP/hist3/results.json"   # every score drops to 1
+expect 0 "history: added run 2" -- "$MUBENCH" history add "$TMP/hist1/results.json" --db "$TMP/h.sqlite"
+expect 0 "history: added run 3" -- "$MUBENCH" history add "$TMP/hist2/results.json" --db "$TMP/h.sqlite"
+expect 0 "0 step regressions" -- "$MUBENCH" history check --db "$TMP/h.sqlite"
+expect 0 "history: added run 4" -- "$MUBENCH" history add "$TMP/hist3/results.json" --db "$TMP/h.sqlite"
+expect 1 "REGRESSION" -- "$MUBENCH" history check --db "$TMP/h.sqlite"
+expect 0 "000000000003" -- "$MUBENCH" history show --db "$TMP/h.sqlite" --suite cli --metric mae
+echo "not a database" >"$TMP/bad.sqlite"
+expect 2 "not a history database" -- "$MUBENCH" history check --db "$TMP/bad.sqlite"
+expect 2 "not a history database" -- "$MUBENCH" history add "$TMP/run/results.json" --db "$TMP/bad.sqlite"
+expect 2 "no history database here" -- "$MUBENCH" history show --db "$TMP/none.sqlite"
+expect 2 "no values of 'score' for estimator 'magic'" -- "$MUBENCH" history show --db "$TMP/h.sqlite" --estimator magic
+expect 2 "expected a results object" -- "$MUBENCH" history add "$TMP/list.json" --db "$TMP/h.sqlite"
+expect 2 "merge the shards first" -- "$MUBENCH" history add "$TMP/s0/results.json" --db "$TMP/h.sqlite"
+expect 0 "" -- "$MUBENCH" report --html "$TMP/dash" --results "$TMP/run" --db "$TMP/h.sqlite"
+expect 0 "<tr id='job-1'" -- cat "$TMP/dash/index.html"
+expect 0 "" -- cat "$TMP/dash/.mubench-results"
+expect 0 "" -- "$MUBENCH" report --html "$TMP/dash" --results "$TMP/run"   # its own folder: replaced
+expect 2 "cannot open file" -- "$MUBENCH" report --html "$TMP/dash2" --results "$TMP/suitedir"
+expect 2 "refused\|not written by mubench\|--force" -- "$MUBENCH" report --html "$TMP/suitedir" --results "$TMP/run"
+
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -189,9 +189,11 @@ HistoryDb::HistoryDb(const std::string& path, Mode mode) : impl_(std::make_uniqu
   // The first read tells a database from another file ("file is not a database").
   int version = 0;
   std::int64_t tables = 0;
-  {
+  try {
     Stmt s(db, "PRAGMA user_version", path);
     if (s.Step()) version = static_cast<int>(s.Int(0));
+  } catch (const InputError&) {
+    throw InputError(fmt::format("{}: not a history database ({})", path, sqlite3_errmsg(db)));
   }
   {
     Stmt s(db, "SELECT count(*) FROM sqlite_schema WHERE type = 'table'", path);
