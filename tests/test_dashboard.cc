@@ -95,7 +95,7 @@ TEST(Dashboard, PlotsBeyondTheCapAreLinkedFiles) {
   EXPECT_EQ(capped.linked_plots, 36u);
   EXPECT_EQ(capped.files.size(), 36u);
   EXPECT_EQ(Count(capped.html, "<svg"), 10u);
-  for (const auto& [path, svg] : capped.files) EXPECT_NE(capped.html.find("href='" + path + "'"), std::string::npos) << path;
+  for (const auto& [path, svg] : capped.files) EXPECT_NE(capped.html.find(fmt::format("href='{}'", path)), std::string::npos) << path;
   EXPECT_LT(capped.html.size(), all.html.size());
 }
 
@@ -142,7 +142,7 @@ TEST(Dashboard, WrittenThroughTheOutputHelperWithAMarker) {
   EXPECT_TRUE(std::filesystem::exists(dir / "dash/index.html"));
   EXPECT_TRUE(std::filesystem::exists(dir / "dash/.mubench-results"));
   EXPECT_EQ(testing::ReadText(dir / "dash/index.html"), d.html);
-  for (const auto& [path, svg] : d.files) EXPECT_EQ(testing::ReadText(dir / ("dash/" + path)), svg);
+  for (const auto& [path, svg] : d.files) EXPECT_EQ(testing::ReadText(dir / fmt::format("dash/{}", path)), svg);
   // A folder mubench did not write is refused.
   std::filesystem::create_directories(dir / "mine");
   testing::WriteText(dir / "mine/notes.txt", "mine");

@@ -36,7 +36,7 @@ std::string NumCell(const J& v, const char* spec = "{:.3f}") {
 }
 std::string NumCell(double x, bool has, const char* spec = "{:.3f}") { return has ? NumCell(J(x), spec) : NumCell(J(), spec); }
 
-std::string TextCell(const std::string& s) { return "<td>" + Xml(s) + "</td>"; }
+std::string TextCell(const std::string& s) { return fmt::format("<td>{}</td>", Xml(s)); }
 
 std::string Head(const std::vector<const char*>& cols) {
   std::string h = "<thead><tr>";
@@ -321,7 +321,7 @@ Dashboard BuildDashboard(const J& results, const HistoryDb* db, const std::vecto
       ++d.inline_plots;
     } else {
       const std::string file =
-          "plots/" + SafeFileName(fmt::format("job-{:05}-{}-{}-{}-{}.svg", i, Str(j, "estimator"), Str(j, "force"), Str(j, "dataset"), Str(j, "wheel")));
+          fmt::format("plots/{}", SafeFileName(fmt::format("job-{:05}-{}-{}-{}-{}.svg", i, Str(j, "estimator"), Str(j, "force"), Str(j, "dataset"), Str(j, "wheel"))));
       d.files.emplace_back(file, svg);
       h += fmt::format("<p><a href='{}'>plot (SVG file)</a></p>", Xml(file));
       ++d.linked_plots;

@@ -302,7 +302,7 @@ HistoryDb::Added HistoryDb::Add(const J& r, const std::string& source) {
       for (const auto& [k, v] : j.items()) {
         if (k == "timing" || k == "series" || k == "segments") continue;
         if (v.is_object()) {
-          for (const auto& [k2, v2] : v.items()) put(ji, -1, "", k + "." + k2, v2);
+          for (const auto& [k2, v2] : v.items()) put(ji, -1, "", fmt::format("{}.{}", k, k2), v2);
         } else {
           put(ji, -1, "", k, v);
         }
