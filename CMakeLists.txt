@@ -38,6 +38,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 # One shared library per layer, linked in the data-flow order (DESIGN.md):
 #   core <- datasets, core <- observers <- estimators, all <- harness <- cli.
@@ -87,7 +88,7 @@ mubench_layer(observers DIRS estimators/observers PUBLIC mubench_core PRIVATE fm
 mubench_layer(estimators DIRS estimators PUBLIC mubench_observers
   PRIVATE fmt::fmt Eigen3::Eigen Ceres::ceres NLopt::nlopt ${CMAKE_DL_LIBS})
 mubench_layer(harness DIRS benchmarks/harness PUBLIC mubench_estimators mubench_datasets
-  PRIVATE fmt::fmt Eigen3::Eigen yaml-cpp)
+  PRIVATE fmt::fmt Eigen3::Eigen yaml-cpp SQLite::SQLite3)
 if(MUBENCH_SANITIZE)
   foreach(layer core datasets observers estimators harness)
     target_compile_options(mubench_${layer} INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
@@ -105,7 +106,14 @@ add_library(mubench::mubench ALIAS mubench_plugin_api)
 # own third-party headers are private to it, the tests see them through here).
 add_library(mubench_lib INTERFACE)
 target_link_libraries(mubench_lib INTERFACE mubench_harness
-  Eigen3::Eigen Ceres::ceres NLopt::nlopt yaml-cpp fmt::fmt)
+  Eigen3::Eigen Ceres::ceres NLopt::nlopt yaml-cpp fmt::fmt SQLite::SQLite3)
+
+# Run history and dashboard (docs/history.md; SQLite, linked by the harness): the
+# commit's date goes into results.json's provenance beside its hash.
+execute_process(COMMAND git log -1 --format=%cI WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE MUBENCH_GIT_COMMIT_DATE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+set_property(SOURCE ${CMAKE_SOURCE_DIR}/benchmarks/harness/report.cc APPEND PROPERTY COMPILE_DEFINITIONS
+  "MUBENCH_GIT_COMMIT_DATE=\"${MUBENCH_GIT_COMMIT_DATE}\"")
 
 add_executable(mubench cli/main.cc)
 file(GLOB MUBENCH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/cmd_*.cc)

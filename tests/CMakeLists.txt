@@ -21,3 +21,9 @@ set_tests_properties(plugin.out_of_tree PROPERTIES TIMEOUT 600)
 # Includes follow the data flow (one library per layer); the check catches planted violations.
 add_test(NAME layering.check COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layering.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME layering.self_test COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layering.sh --self-test)
+
+# The HTML dashboard in headless Chromium (installs Debian's chromium when
+# missing; exit 77, skipped, when it cannot).
+add_test(NAME html.dashboard
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/html_dashboard_test.sh $<TARGET_FILE:mubench> ${CMAKE_SOURCE_DIR})
+set_tests_properties(html.dashboard PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
