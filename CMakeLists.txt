@@ -51,6 +51,7 @@ add_library(mubench_lib STATIC ${MUBENCH_SOURCES})
 target_include_directories(mubench_lib PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(mubench_lib PUBLIC
   Eigen3::Eigen Ceres::ceres NLopt::nlopt nlohmann_json::nlohmann_json yaml-cpp fmt::fmt)
+add_subdirectory(maps)  # the shipped import maps, embedded into mubench_lib (datasets/shipped_maps.h)
 
 # Provenance of results.json.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

@@ -21,6 +21,7 @@ Action AddRun(CLI::App& app);
 Action AddMerge(CLI::App& app);
 Action AddGate(CLI::App& app);
 Action AddTires(CLI::App& app);
+Action AddImport(CLI::App& app);
 
 /// Prints a warning line to stderr.
 void Warn(const std::string& message);

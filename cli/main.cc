@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
   add("run", "Run a suite and write results.json, leaderboards and plots", cli::AddRun);
   add("merge", "Merge the results of shards into one results folder", cli::AddMerge);
   add("gate", "Compare a run with a baseline; exit 1 on a regression", cli::AddGate);
+  add("import", "Turn a CSV log (CarMaker export, a vehicle logger...) into a dataset through a column map", cli::AddImport);
   add("tires", "Characterise the tire truths (peak slip, fall-off, load) and plot their curves as SVG", cli::AddTires);
   if (argc > 1 && argv[1][0] != '-' && !actions_by_name.count(argv[1])) {
     std::string valid;

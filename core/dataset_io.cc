@@ -26,11 +26,11 @@ using Json = nlohmann::ordered_json;
 
 const std::set<std::string>& KnownColumns() {
   static const std::set<std::string> known = [] {
-    std::set<std::string> s = {"t", "ax", "ay", "yaw_rate", "steer", "vx", "roll_rate",
+    std::set<std::string> s = {"t", "ax", "ay", "yaw_rate", "steer", "vx", "roll_rate", "steer_torque",
                                "true_vx", "true_vy", "true_beta", "true_roll", "true_yaw_rate"};
     for (auto w : kWheelNames) {
-      for (const char* p : {"omega_", "defl_", "fy_", "fz_", "alpha_", "true_mu_", "true_fx_", "true_fy_",
-                            "true_fz_", "true_alpha_", "true_kappa_"})
+      for (const char* p : {"omega_", "defl_", "fy_", "fz_", "alpha_", "fx_", "mz_", "kappa_", "true_mu_", "true_fx_",
+                            "true_fy_", "true_fz_", "true_alpha_", "true_mz_", "true_kappa_"})
         s.insert(std::string(p) + std::string(w));
     }
     return s;

@@ -308,5 +308,25 @@ expect 2 "unknown estimator 'magic'" -- "$MUBENCH" run --suite "$TMP/bad.yaml" -
 expect 2 "--shard" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 3/2 --out "$TMP/x"
 expect 0 "suite      paper" -- "$MUBENCH" list
 
+# Real logs in (docs/import.md): a shipped map by name, a map file by path, errors naming line:column.
+expect 0 "carmaker" -- "$MUBENCH" import --list-maps
+expect 0 "Car.CFL.Tire.FrcC.y" -- "$MUBENCH" import --show-map carmaker
+expect 0 "" -- "$MUBENCH" import --map carmaker "$DATA/import/carmaker.csv" --vehicle midsize --out "$TMP/cm"
+expect 0 "present:.*fy_" -- "$MUBENCH" inspect --dataset "$TMP/cm"
+expect 0 '"map": "carmaker"' -- cat "$TMP/cm.json"
+"$MUBENCH" import --show-map logger >"$TMP/logger.yaml"
+expect 0 "" -- "$MUBENCH" import --map "$TMP/logger.yaml" "$DATA/import/logger.csv" --vehicle suv --rate 100 --out "$TMP/lg"
+expect 0 "" -- "$MUBENCH" inspect --dataset "$TMP/lg"
+expect 2 "maps/carmaker.yaml: key 'vehicle.mass_kg': required key is missing" -- "$MUBENCH" import --map carmaker "$DATA/import/carmaker.csv" --out "$TMP/x"
+expect 2 "unknown map 'carmakr'" -- "$MUBENCH" import --map carmakr "$DATA/import/carmaker.csv" --out "$TMP/x"
+printf 'time: Time\ncolumns: {ax: Car.ax, ay: Car.ay, yaw_rate: Car.YawRate, steer: Car.Steer, vx: Car.vx}\nvehicle: {mass_kg: 1500, colour: 3}\n' >"$TMP/badkey.yaml"
+expect 2 "badkey.yaml:3:26: unknown key 'vehicle.colour'" -- "$MUBENCH" import --map "$TMP/badkey.yaml" "$DATA/import/carmaker.csv" --out "$TMP/x"
+printf 'time: Time\ncolumns:\n  ax: Car.ax\n  ay: Car.ay\n  yaw_rate: Car.YawRate\n  steer: Car.Steer / 16\n  vx: Car.vx\n' >"$TMP/nocol.yaml"
+expect 2 "nocol.yaml:6:10: key 'columns.steer': column 'Car.Steer' is not in" -- "$MUBENCH" import --map "$TMP/nocol.yaml" "$DATA/import/carmaker.csv" --vehicle midsize --out "$TMP/x"
+printf 'time: Time\ncolumns:\n  ax: Car.ax\n  ay: Car.ay *\n  yaw_rate: Car.YawRate\n  steer: Car.vx\n  vx: Car.vx\n' >"$TMP/syntax.yaml"
+expect 2 "syntax.yaml:4:15: key 'columns.ay': expression 'Car.ay \*': unexpected end" -- "$MUBENCH" import --map "$TMP/syntax.yaml" "$DATA/import/carmaker.csv" --out "$TMP/x"
+expect 2 "--set steering: maps/carmaker.yaml has no constant" -- "$MUBENCH" import --map carmaker "$DATA/import/carmaker.csv" --set steering=3 --out "$TMP/x"
+expect 2 "a dataset is two files" -- "$MUBENCH" import --map carmaker "$DATA/import/carmaker.csv" --vehicle midsize --out -
+
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]
