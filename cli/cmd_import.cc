@@ -82,6 +82,11 @@ Action AddImport(CLI::App& app) {
       opt.vehicle_sets.emplace_back(k, ParseNumber(v, "--vehicle-set " + k));
     }
     const std::string stem = StemOf(a->out);
+    for (const char* ext : {".csv", ".json"}) {
+      std::error_code ec;
+      if (std::filesystem::equivalent(a->log, stem + ext, ec))
+        throw InputError(fmt::format("--out {}: would replace the log {} being imported; choose another stem", a->out, a->log));
+    }
     opt.name = std::filesystem::path(stem).filename().string();
     std::string cmd = fmt::format("mubench import --map {} {}", a->map, a->log);
     if (opt.rate_hz) cmd += fmt::format(" --rate {}", *opt.rate_hz);

@@ -500,7 +500,11 @@ Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const Impor
       throw InputError(what + " (a log does not say: give it under vehicle: in the map, or with --vehicle PRESET or --vehicle-set KEY=VALUE)");
     throw;
   }
-  for (Segment s : map.segments) {
+  for (std::size_t i = 0; i < map.segments.size(); ++i) {
+    Segment s = map.segments[i];
+    if (s.start_s > tt.back())
+      throw InputError(fmt::format("{}: key 'segments[{}].start_s': {} s is after the end of the log ({} s in the dataset's time{})",
+                                   map.path, i, s.start_s, tt.back(), map.time && map.time_zero ? ", which starts at 0" : ""));
     if (std::isinf(s.end_s)) s.end_s = tt.back();
     m.segments.push_back(std::move(s));
   }

@@ -326,6 +326,9 @@ expect 2 "nocol.yaml:6:10: key 'columns.steer': column 'Car.Steer' is not in" --
 printf 'time: Time\ncolumns:\n  ax: Car.ax\n  ay: Car.ay *\n  yaw_rate: Car.YawRate\n  steer: Car.vx\n  vx: Car.vx\n' >"$TMP/syntax.yaml"
 expect 2 "syntax.yaml:4:15: key 'columns.ay': expression 'Car.ay \*': unexpected end" -- "$MUBENCH" import --map "$TMP/syntax.yaml" "$DATA/import/carmaker.csv" --out "$TMP/x"
 expect 2 "--set steering: maps/carmaker.yaml has no constant" -- "$MUBENCH" import --map carmaker "$DATA/import/carmaker.csv" --set steering=3 --out "$TMP/x"
+cp "$DATA/import/carmaker.csv" "$TMP/log.csv"
+expect 2 "would replace the log" -- "$MUBENCH" import --map carmaker "$TMP/log.csv" --vehicle midsize --out "$TMP/log"
+if cmp -s "$TMP/log.csv" "$DATA/import/carmaker.csv"; then passes=$((passes + 1)); else echo "FAIL: import replaced its own log"; fails=$((fails + 1)); fi
 expect 2 "a dataset is two files" -- "$MUBENCH" import --map carmaker "$DATA/import/carmaker.csv" --vehicle midsize --out -
 
 echo "$passes passed, $fails failed"

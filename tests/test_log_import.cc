@@ -187,6 +187,16 @@ TEST(LogImport, ResamplesThroughTheMap) {
   EXPECT_EQ(ds.meta.segments[1].road, "ice");
   EXPECT_DOUBLE_EQ(ds.meta.vehicle.mass_kg, 1400.0);
   EXPECT_EQ(ds.meta.source["import"]["resample"]["lowpass"], "zero-phase Kaiser-windowed sinc FIR");
+  // A segment that begins after the log's end is a mistake in the map, not an empty label.
+  std::string late = kUserMap;
+  late.replace(late.find("start_s: 1, road: ice"), 10, "start_s: 5");
+  try {
+    ImportLog(ParseImportMap(late, "rig.yaml"), dir / "rig.csv", {});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rig.yaml: key 'segments[1].start_s': 5 s is after the end of the log (2 s"), std::string::npos)
+        << e.what();
+  }
   // --rate replaces the map's rate.
   ImportOptions opt;
   opt.rate_hz = 50.0;
