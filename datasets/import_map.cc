@@ -1,5 +1,7 @@
 #include "datasets/import_map.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>

@@ -222,6 +222,9 @@ Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const Impor
     const auto tabs = std::count(line.begin(), line.end(), '\t');
     delimiter = semis > commas && semis >= tabs ? ';' : tabs > commas && tabs > semis ? '\t' : ',';
   }
+  if (delimiter == map.decimal)
+    throw InputError(fmt::format("{}:{}: header: the delimiter found, '{}', is the decimal mark of {} (csv.decimal); set csv.delimiter",
+                                 csv_path, header_line, delimiter, map.path));
   CellSplitter splitter(delimiter);
   std::vector<std::string> header;
   for (auto c : splitter.Split(line)) header.emplace_back(c);
@@ -310,6 +313,7 @@ Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const Impor
   const auto file_size = std::filesystem::file_size(csv_path, size_ec);
   std::size_t bytes = 0;
   bool units_checked = map.units_row == ImportMap::UnitsRow::kNo;
+  Json units = Json::object();  // the units row's cells of the columns read, for the provenance
   while (ReadLine(in, line, csv_path, line_no + 1)) {
     ++line_no;
     bytes += line.size() + 1;
@@ -323,19 +327,24 @@ Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const Impor
     if (cells.size() != header.size())
       throw InputError(fmt::format("{}:{}: row has {} cells, expected {} (the header's)", csv_path, line_no, cells.size(), header.size()));
     if (!units_checked) {
+      // A units row: most of the cells the expressions read are not numbers (a data row
+      // like that would be rejected anyway, so no sample is ever taken for units).
       units_checked = true;
       std::size_t text = 0, nonempty = 0;
-      for (auto c : cells) {
+      for (std::size_t h : parsed_cols) {
         double v;
-        if (Trim(c).empty()) continue;
+        if (Trim(cells[h]).empty()) continue;
         ++nonempty;
-        if (!ParseNumberCell(c, map.decimal, &v)) ++text;
+        if (!ParseNumberCell(cells[h], map.decimal, &v)) ++text;
       }
       const bool looks_like_units = nonempty > 0 && 2 * text > nonempty;
       if (map.units_row == ImportMap::UnitsRow::kYes && !looks_like_units)
         throw InputError(fmt::format("{}:{}: expected a row of units after the header (csv.units_row: true in {}), found mostly numbers",
                                      csv_path, line_no, map.path));
-      if (looks_like_units) continue;
+      if (looks_like_units) {
+        for (std::size_t h : parsed_cols) units[header[h]] = std::string(cells[h]);
+        continue;
+      }
     }
     if (!first_data_line) first_data_line = line_no;
     for (std::size_t s = 0; s < parsed_cols.size(); ++s) {
@@ -441,6 +450,15 @@ Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const Impor
     if (!rs->IsValid(&err)) throw InputError(fmt::format("{}: key 'resample.{}", Where(map.resample_mark, map.path), err));
     if (rows < 2) throw InputError(fmt::format("{}: one row cannot be resampled (key 'resample' of {})", csv_path, map.path));
     resampler.emplace(t, *rs);
+    // A pause in the log is bridged by the interpolation: say where.
+    std::size_t widest = 0;
+    for (std::size_t r = 1; r < rows; ++r)
+      if (t[r] - t[r - 1] > t[widest + 1] - t[widest]) widest = r - 1;
+    const double gap = t[widest + 1] - t[widest];
+    if (gap > 10.0 / input_rate)
+      warn(fmt::format("{}:{}: time jumps by {:.6g} s ({:.0f} x the median step) after line {}: resampled values across it are "
+                       "interpolations",
+                       csv_path, line_of(widest + 1), gap, gap * input_rate, line_of(widest)));
     if (!resampler->filtering() && rs->rate_hz > input_rate * 1.001)
       warn(fmt::format("{}: resampling at {} Hz, above the log's median rate {:.6g} Hz: samples between the log's are linear "
                        "interpolations",
@@ -514,6 +532,7 @@ Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const Impor
   imp["log"] = csv_path;
   imp["log_rows"] = rows;
   if (input_rate > 0.0) imp["log_rate_hz"] = input_rate;
+  if (!units.empty()) imp["log_units"] = std::move(units);
   if (rs) {
     Json r;
     r["rate_hz"] = rs->rate_hz;

@@ -112,6 +112,7 @@ TEST(LogImport, CarMakerExport) {
   EXPECT_NEAR(*ds.meta.sample_rate_hz, 100.0, 1e-6);
   EXPECT_EQ(ds.meta.source["import"]["columns"]["steer"], "Vhcl.Steer.Ang / steering_ratio");
   EXPECT_EQ(ds.meta.source["import"]["log_rows"], 6);
+  EXPECT_EQ(ds.meta.source["import"]["log_units"]["Car.ay"], "m/s^2");  // the units row, kept as provenance
   // The steering ratio is a constant the command line may set.
   const Dataset ds2 = ImportLog(Shipped("carmaker", {{"steering_ratio", 20.0}}), kData + "/import/carmaker.csv", opt);
   EXPECT_DOUBLE_EQ(ds2.Get("steer")[2], 1.6 / 20.0);
@@ -203,6 +204,19 @@ TEST(LogImport, ResamplesThroughTheMap) {
   EXPECT_EQ(ImportLog(map, dir / "rig.csv", opt).rows(), 101u);
 }
 
+TEST(LogImport, NamesAPauseThatResamplingBridges) {
+  TempDir dir;
+  const ImportMap map = ParseImportMap("time: tt\nresample: {rate_hz: 100}\ncolumns: {ax: a, ay: a, yaw_rate: a, steer: a, vx: a}\n", "gap.yaml");
+  WriteText(dir / "gap.csv", "tt,a\n0,1\n0.01,1\n0.02,1\n0.5,1\n0.51,1\n0.52,1\n");
+  ImportOptions opt;
+  opt.vehicle_preset = "midsize";
+  std::vector<std::string> warnings;
+  const Dataset ds = ImportLog(map, dir / "gap.csv", opt, &warnings);
+  EXPECT_EQ(ds.rows(), 53u);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("gap.csv:5: time jumps by 0.48 s (48 x the median step) after line 4"), std::string::npos) << warnings[0];
+}
+
 struct BadLog {
   std::string csv;       ///< the log's text
   std::string expected;  ///< a part of the message
@@ -286,6 +300,19 @@ TEST(LogImport, RejectsWhatTheMapCannotResolve) {
   // Units row demanded but absent.
   const ImportMap units = ParseImportMap("csv: {units_row: true}\ntime: t0\ncolumns: {ax: v, ay: v, yaw_rate: v, steer: v, vx: v}\n", "d.yaml");
   EXPECT_NE(ImportError(units, dir / "x.csv").find("x.csv:2: expected a row of units"), std::string::npos);
+  // A first row whose unread columns hold text is data, not units.
+  const ImportMap autounits = ParseImportMap("time: t0\ncolumns: {ax: v, ay: v, yaw_rate: v, steer: v, vx: v}\n", "f.yaml");
+  WriteText(dir / "z.csv", "t0,v,s1,s2,s3\n0,1,ok,ok,ok\n0.1,2,ok,ok,ok\n");
+  ImportOptions o;
+  o.vehicle_preset = "midsize";
+  EXPECT_EQ(ImportLog(autounits, dir / "z.csv", o).rows(), 2u);
+  // Decimal commas need another delimiter.
+  const ImportMap comma = ParseImportMap("csv: {decimal: \",\"}\ntime: t0\ncolumns: {ax: v, ay: v, yaw_rate: v, steer: v, vx: v}\n", "g.yaml");
+  EXPECT_NE(ImportError(comma, dir / "z.csv").find("is the decimal mark"), std::string::npos);
+  WriteText(dir / "w.csv", "t0;v\n0;1,5\n0,1;-2,25\n");
+  const Dataset w = ImportLog(comma, dir / "w.csv", o);
+  EXPECT_DOUBLE_EQ(w.Get("ay")[1], -2.25);
+  EXPECT_DOUBLE_EQ(w.Get("t")[1], 0.1);
 }
 
 TEST(LogImport, WarnsWhenASignContradictsTheConvention) {
