@@ -7,6 +7,7 @@ set(_entries "")
 foreach(_file IN LISTS MUBENCH_MAP_FILES)
   get_filename_component(_name ${_file} NAME_WE)
   file(READ ${_file} _text)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_file})  # an edited map re-runs the configure step
   string(FIND "${_text}" ")mubench_map\"" _clash)
   if(NOT _clash EQUAL -1)
     message(FATAL_ERROR "${_file} holds the raw-string delimiter )mubench_map\"")

@@ -9,7 +9,8 @@
 # Check before trusting: the slip-angle sign. The format wants positive slip angle
 # with negative lateral force (dataset-format.md); `mubench import` warns when a
 # wheel's fy and alpha show the opposite, and `flip: true` on alpha_* corrects it.
-# The road-wheel angle is the steering-wheel angle over `steering_ratio`
+# The road-wheel angle is the steering-wheel angle (the vehicle's, else the driver's,
+# else the manoeuvre's command) over `steering_ratio`
 # (set yours: mubench import --map carmaker --set steering_ratio=15.8 ...).
 # The vehicle is not in a CarMaker export: give --vehicle PRESET and/or
 # --vehicle-set KEY=VALUE (mass_kg, cg_to_front_axle_m, ...; dataset-format.md).
@@ -26,9 +27,9 @@ columns:
   ax: Car.ax
   ay: Car.ay
   yaw_rate: Car.YawRate
-  steer: [Vhcl.Steer.Ang / steering_ratio, Driver.Steer.Ang / steering_ratio]
+  steer: [Vhcl.Steer.Ang / steering_ratio, Driver.Steer.Ang / steering_ratio, DM.Steer.Ang / steering_ratio]
   vx: [Car.vx, Car.v]
-  roll_rate: {expr: Car.RollVel, optional: true}
+  roll_rate: {expr: [Car.RollVel, Car.RollRate], optional: true}
   omega_fl: {expr: [Car.WheelSpd_FL, Car.CFL.rotv], optional: true}
   omega_fr: {expr: [Car.WheelSpd_FR, Car.CFR.rotv], optional: true}
   omega_rl: {expr: [Car.WheelSpd_RL, Car.CRL.rotv], optional: true}
@@ -57,5 +58,5 @@ columns:
   true_vx: {expr: Car.vx, optional: true}
   true_vy: {expr: Car.vy, optional: true}
   true_beta: {expr: Car.SideSlipAngle, optional: true}
-  true_roll: {expr: Car.Roll, optional: true}
+  true_roll: {expr: [Car.Roll, Car.RollAngle], optional: true}
   true_yaw_rate: {expr: Car.YawRate, optional: true}
