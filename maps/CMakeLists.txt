@@ -1,4 +1,6 @@
-# Embeds the shipped import maps (maps/*.yaml, docs/import.md) into mubench_lib:
+# Embeds the shipped import maps (maps/*.yaml, docs/import.md) into the library that
+# holds datasets/ (mubench_datasets where the build has one library per layer, else
+# mubench_lib); include it after that library is defined:
 # generates shipped_maps_data.cc, which defines ShippedMapTable()
 # (datasets/shipped_maps.h). A changed, added or removed map re-runs the configure step.
 file(GLOB MUBENCH_MAP_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.yaml)
@@ -30,4 +32,8 @@ ${_entries}  };
 }  // namespace mubench
 ")
 configure_file(${_out}.tmp ${_out} COPYONLY)  # rewritten only when the maps changed
-target_sources(mubench_lib PRIVATE ${_out})
+if(TARGET mubench_datasets)
+  target_sources(mubench_datasets PRIVATE ${_out})
+else()
+  target_sources(mubench_lib PRIVATE ${_out})
+endif()
