@@ -84,6 +84,7 @@ endfunction()
 
 mubench_layer(core DIRS core PUBLIC nlohmann_json::nlohmann_json PRIVATE fmt::fmt Eigen3::Eigen)
 mubench_layer(datasets DIRS datasets PUBLIC mubench_core PRIVATE fmt::fmt Eigen3::Eigen yaml-cpp)
+add_subdirectory(maps)  # the shipped import maps, embedded into mubench_datasets (datasets/shipped_maps.h)
 mubench_layer(observers DIRS estimators/observers PUBLIC mubench_core PRIVATE fmt::fmt Eigen3::Eigen)
 mubench_layer(estimators DIRS estimators PUBLIC mubench_observers
   PRIVATE fmt::fmt Eigen3::Eigen Ceres::ceres NLopt::nlopt ${CMAKE_DL_LIBS})

@@ -23,6 +23,7 @@ Action AddGate(CLI::App& app);
 Action AddTires(CLI::App& app);
 Action AddHistory(CLI::App& app);
 Action AddReport(CLI::App& app);
+Action AddImport(CLI::App& app);
 
 /// Prints a warning line to stderr.
 void Warn(const std::string& message);

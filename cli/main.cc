@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
   add("gate", "Compare a run with a baseline; exit 1 on a regression", cli::AddGate);
   add("history", "Store runs in a history database; show metrics over commits; check for step changes", cli::AddHistory);
   add("report", "Write a run's dashboard: one static HTML page (leaderboard, plots, trends)", cli::AddReport);
+  add("import", "Turn a CSV log (CarMaker export, a vehicle logger...) into a dataset through a column map", cli::AddImport);
   add("tires", "Characterise the tire truths (peak slip, fall-off, load) and plot their curves as SVG", cli::AddTires);
   if (argc > 1 && argv[1][0] != '-' && !actions_by_name.count(argv[1])) {
     std::string valid;
