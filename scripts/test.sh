@@ -5,15 +5,28 @@
 # the regression gate against the committed baseline.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+start=$SECONDS
+phase() { echo "test.sh: [$((SECONDS - start)) s] $*"; }
 scripts/install-deps.sh
 for preset in release asan; do
+  phase "build $preset"
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset"
+  phase "ctest $preset"
   ctest --preset "$preset"
 done
+phase "fuzz"
 scripts/fuzz.sh --ci
+phase "quick suite and gate"
 # --force: a build folder of a mubench older than the results marker is replaced too.
 build/release/mubench run --suite quick --jobs "$(nproc)" --out build/release/quick --force >/dev/null
 build/release/mubench gate --baseline results/baseline.json --current build/release/quick/results.json
+phase "roads suite"
 # The road-change suite end to end (one repetition: its timings are not gated).
 build/release/mubench run --suite roads --jobs "$(nproc)" --repetitions 1 --out build/release/roads --force >/dev/null
+phase "cluster recipes"
+# The cluster recipes of docs/metrics.md for real: a one-node Slurm job array and GNU
+# parallel, each merged and compared with a single-machine run (exit 77: skipped here).
+scripts/slurm-smoke.sh build/release/mubench || [ $? -eq 77 ]
+scripts/parallel-smoke.sh build/release/mubench || [ $? -eq 77 ]
+phase "done"

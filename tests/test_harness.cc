@@ -132,17 +132,10 @@ TEST(Harness, ShardsMergeIntoTheSingleRun) {
   const Suite s = Tiny();
   std::vector<J> shards;
   for (int i = 0; i < 3; ++i) shards.push_back(BuildResults(s, RunSuite(s, {.jobs = 1, .shard_index = i, .shard_count = 3}), i, 3));
-  J merged = MergeResults(shards);
-  // Merged jobs come shard by shard; order them as the single run does.
-  std::map<std::string, J> by_key;
-  for (const auto& j : merged["jobs"]) by_key[j["dataset"].get<std::string>() + j["force"].get<std::string>() + j["estimator"].get<std::string>() + j["wheel"].get<std::string>()] = j;
-  J single = Accuracy(TinyResults());
-  J m = Accuracy(merged);
-  ASSERT_EQ(m["jobs"].size(), single["jobs"].size());
-  for (const auto& j : single["jobs"]) {
-    J k = Accuracy(J{{"jobs", J::array({by_key.at(j["dataset"].get<std::string>() + j["force"].get<std::string>() + j["estimator"].get<std::string>() + j["wheel"].get<std::string>())})}})["jobs"][0];
-    EXPECT_EQ(k.dump(), j.dump());
-  }
+  // The merged jobs are the single run's, in its order, whatever order the shards come in.
+  const J single = Accuracy(TinyResults());
+  EXPECT_EQ(Accuracy(MergeResults(shards))["jobs"].dump(), single["jobs"].dump());
+  EXPECT_EQ(Accuracy(MergeResults({shards[2], shards[0], shards[1]}))["jobs"].dump(), single["jobs"].dump());
   EXPECT_THROW(MergeResults({shards[0], shards[0]}), InputError);  // a job twice
 }
 

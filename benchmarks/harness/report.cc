@@ -484,6 +484,20 @@ J MergeResults(const std::vector<J>& shards) {
   J jobs = J::array();
   std::set<std::string> keys;
   double ref = 0;
+  // Shard I holds the suite's jobs I, I + N, I + 2N, ... in order: taking
+  // one job of each shard in turn gives the single-machine run's order, so
+  // the merged leaderboards and plots list them as it does.
+  std::vector<const J*> by_index(count, nullptr);
+  for (const auto& s : shards) by_index[std::atoi(s["provenance"].value("shard", "").c_str())] = &s;
+  std::size_t longest = 0;
+  for (const J* s : by_index) longest = std::max(longest, (*s)["jobs"].size());
+  for (std::size_t p = 0; p < longest; ++p)
+    for (const J* s : by_index)
+      if (p < (*s)["jobs"].size()) {
+        const J& j = (*s)["jobs"][p];
+        if (!keys.insert(Key(j)).second) throw InputError(fmt::format("merge: job {} appears twice", Key(j)));
+        jobs.push_back(j);
+      }
   for (const auto& s : shards) {
     if (VersionMajor(s.value("schema", "")) != VersionMajor(out.value("schema", "")) ||
         VersionMajor(s.value("score_version", "")) != VersionMajor(out.value("score_version", "")))
@@ -491,10 +505,6 @@ J MergeResults(const std::vector<J>& shards) {
     if (s["suite"] != out["suite"] || s["provenance"].value("suite_hash", "") != out["provenance"].value("suite_hash", ""))
       throw InputError("merge: results of different suites");
     ref = std::max(ref, s["reference_workload_ns"].get<double>());
-    for (const auto& j : s["jobs"]) {
-      if (!keys.insert(Key(j)).second) throw InputError(fmt::format("merge: job {} appears twice", Key(j)));
-      jobs.push_back(j);
-    }
   }
   // Timings pool across shards only when they were taken alike: one host, one
   // repetition count (else each shard's reference workload would be needed).
