@@ -60,6 +60,7 @@ else()
 endif()
 configure_file(${CMAKE_SOURCE_DIR}/core/build_config.h.in ${MUBENCH_GENERATED}/core/build_config.h @ONLY)
 
+set(MUBENCH_PCH <algorithm> <cmath> <map> <memory> <optional> <string> <vector> <fmt/format.h> <nlohmann/json.hpp>)
 function(mubench_layer name)
   cmake_parse_arguments(L "" "" "DIRS;PUBLIC;PRIVATE" ${ARGN})
   set(globs)
@@ -75,6 +76,9 @@ function(mubench_layer name)
     $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<BUILD_INTERFACE:${MUBENCH_GENERATED}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mubench>)
   target_link_libraries(mubench_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  # The headers nearly every unit parses, once per library (off with
+  # -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON).
+  target_precompile_headers(mubench_${name} PRIVATE ${MUBENCH_PCH})
   if(NOT MUBENCH_SANITIZE)
     # (The sanitizers' runtimes resolve their symbols at load time.)
     target_link_options(mubench_${name} PRIVATE -Wl,--no-undefined)

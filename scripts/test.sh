@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Quick start, part 2: build and run every test, in the Release build and in the
-# AddressSanitizer + UndefinedBehaviorSanitizer build; replay the fuzz corpora
-# and a fixed fuzz run per target (clang, libFuzzer); then the `quick` suite and
-# the regression gate against the committed baseline.
+# Quick start, part 2: build and run every test, in the Release build (GCC) and in
+# the AddressSanitizer + UndefinedBehaviorSanitizer build (clang); replay the fuzz
+# corpora and a fixed fuzz run per target (libFuzzer, from the same clang build);
+# then the `quick` suite and the regression gate against the committed baseline,
+# the `roads` suite, and the cluster recipes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$SECONDS
@@ -16,7 +17,7 @@ for preset in release asan; do
   ctest --preset "$preset"
 done
 phase "fuzz"
-scripts/fuzz.sh --ci
+scripts/fuzz.sh --ci --preset asan   # the asan build holds the fuzz targets
 phase "quick suite and gate"
 # --force: a build folder of a mubench older than the results marker is replaced too.
 build/release/mubench run --suite quick --jobs "$(nproc)" --out build/release/quick --force >/dev/null

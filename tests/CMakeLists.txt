@@ -2,6 +2,7 @@ include(GoogleTest)
 file(GLOB MUBENCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
 add_executable(mubench_tests ${MUBENCH_TEST_SOURCES})
 target_link_libraries(mubench_tests PRIVATE mubench_lib GTest::gtest GTest::gtest_main)
+target_precompile_headers(mubench_tests PRIVATE ${MUBENCH_PCH} <gtest/gtest.h>)
 target_compile_definitions(mubench_tests PRIVATE
   MUBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   MUBENCH_BINARY="$<TARGET_FILE:mubench>")

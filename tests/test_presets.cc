@@ -74,7 +74,8 @@ TEST(ScenarioFilePresets, UnknownNamesAreErrorsWithTheValidOnes) {
       {"scenario: chicane\nchassis: {drive_share_front: 2}\n", "key 'chassis.drive_share_front': expected a number in [0, 1]"},
   };
   for (const auto& [text, expected] : cases) {
-    const std::string err = ErrorOf([&] { Load(dir, text); });
+    const std::string& yaml = text;  // (clang 14 does not capture a structured binding)
+    const std::string err = ErrorOf([&] { Load(dir, yaml); });
     EXPECT_NE(err.find(expected), std::string::npos) << text << "error: " << err << "\nexpected: " << expected;
     EXPECT_EQ(err.find('\n'), std::string::npos) << err;
   }
@@ -106,7 +107,8 @@ TEST(SuitePresets, UnknownNamesAreErrorsNamingFileLineAndColumn) {
       {"  - {label: a, tyre: mf_peaky}\n", "unknown dataset key 'tyre'; valid: label, file, scenario, roads, mode, seed, noise, tire, vehicle"},
   };
   for (const auto& [entry, expected] : cases) {
-    const std::string err = ErrorOf([&] { ParseSuite(std::string(kSuiteHead) + entry, "suite.yaml"); });
+    const std::string& line = entry;  // (clang 14 does not capture a structured binding)
+    const std::string err = ErrorOf([&] { ParseSuite(std::string(kSuiteHead) + line, "suite.yaml"); });
     EXPECT_NE(err.find(expected), std::string::npos) << entry << "error: " << err << "\nexpected: " << expected;
   }
 }
