@@ -25,7 +25,7 @@ if [ "${1:-}" = "--self-test" ]; then
     file=${plant%%:*}; inc=${plant#*:}
     sed -i "0,/^#include \"/s||#include \"$inc\"\n&|" "$tmp/t/$file"
     if out=$("$0" "$tmp/t" 2>&1); then echo "self-test: '$inc' in $file not caught"; exit 1; fi
-    echo "$out" | grep -q "$file.*$inc" || { echo "self-test: wrong report for $plant: $out"; exit 1; }
+    grep -q "$file.*$inc" <<<"$out" || { echo "self-test: wrong report for $plant: $out"; exit 1; }
   done
   echo "check-layering self-test: 5 planted violations caught, the clean tree passes"
   exit 0

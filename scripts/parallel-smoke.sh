@@ -20,7 +20,7 @@ start=$SECONDS
 
 smoke_install parallel jq
 command -v parallel >/dev/null || smoke_skip "parallel not found after installing it"
-parallel --version 2>/dev/null | grep -q 'GNU parallel' || smoke_skip "'parallel' is not GNU parallel (moreutils?)"
+grep -q 'GNU parallel' <<<"$(parallel --version 2>/dev/null)" || smoke_skip "'parallel' is not GNU parallel (moreutils?)"
 
 T=$(mktemp -d /tmp/mubench-parallel.XXXXXX)
 cleanup() {

@@ -31,11 +31,12 @@ else cat "$tmp/plugin.log"; echo "FAIL: examples/plugin does not build"; exit 1;
 P=$tmp/plugin/mubench_grid.so
 
 # list: the plugin's estimator like a built-in one, with where it comes from.
-# (Output captured first: grep -q closing the pipe early would fail it under pipefail.)
-out=$("$M" --plugin "$P" list); echo "$out" | grep -q "^estimator  grid .*\[plugin $P\]" && ok "list shows grid" || fail "list does not show grid"
-out=$("$M" list --plugin "$P" --json); echo "$out" | grep -q '"origin": "plugin '"$P"'"' && ok "list --json gives its origin" || fail "list --json origin"
-out=$(MUBENCH_PLUGIN_PATH=$tmp/plugin "$M" list); echo "$out" | grep -q "^estimator  grid " && ok "MUBENCH_PLUGIN_PATH (a folder)" || fail "MUBENCH_PLUGIN_PATH folder"
-out=$("$M" list); echo "$out" | grep -q "^estimator  grid " && fail "grid listed without the plugin" || ok "no plugin, no grid"
+# (grep reads a here-string: grep -q closing a pipe early would kill the writer and,
+# under pipefail, fail the check; `list --json` is larger than a pipe buffer.)
+out=$("$M" --plugin "$P" list); grep -q "^estimator  grid .*\[plugin $P\]" <<<"$out" && ok "list shows grid" || fail "list does not show grid"
+out=$("$M" list --plugin "$P" --json); grep -q '"origin": "plugin '"$P"'"' <<<"$out" && ok "list --json gives its origin" || fail "list --json origin"
+out=$(MUBENCH_PLUGIN_PATH=$tmp/plugin "$M" list); grep -q "^estimator  grid " <<<"$out" && ok "MUBENCH_PLUGIN_PATH (a folder)" || fail "MUBENCH_PLUGIN_PATH folder"
+out=$("$M" list); grep -q "^estimator  grid " <<<"$out" && fail "grid listed without the plugin" || ok "no plugin, no grid"
 
 # estimate: grid minimises the same cost as exact, so both give the same
 # statuses everywhere and the same mu within grid's tolerance (1e-5).
@@ -76,7 +77,7 @@ fi
 tests_bin=$build/tests/mubench_tests
 if [ -x "$tests_bin" ]; then
   out=$(MUBENCH_PLUGIN_PATH=$P "$tests_bin" --gtest_filter='Registered/Conformance.*/grid:Registry.*' 2>&1)
-  if [ $? -eq 0 ] && echo "$out" | grep -q "OK \] Registered/Conformance.RecoversMuFromExcitedDugoffData/grid"; then
+  if [ $? -eq 0 ] && grep -q "OK \] Registered/Conformance.RecoversMuFromExcitedDugoffData/grid" <<<"$out"; then
     ok "conformance suite passes on grid ($(echo "$out" | grep -c 'OK \]') tests)"
   else
     echo "$out" | tail -20; fail "conformance on grid"
