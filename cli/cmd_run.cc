@@ -123,12 +123,15 @@ Action AddMerge(CLI::App& app) {
 Action AddGate(CLI::App& app) {
   struct Args {
     std::string baseline, current;
+    std::vector<std::string> reruns;
     bool update = false;
     double per_sample_ratio = GateTolerances{}.per_sample_ratio, solve_ratio = GateTolerances{}.solve_ratio;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--baseline", a->baseline, "Baseline results.json")->required();
   app.add_option("--current", a->current, "Current results.json")->required();
+  app.add_option("--rerun", a->reruns,
+                 "Another run of the same suite after the current one (repeatable): a timing regression counts only if every rerun shows it too");
   app.add_flag("--update-baseline", a->update, "Write the current results as the new baseline (deliberately) and exit 0");
   app.add_option("--per-sample-ratio", a->per_sample_ratio,
                  "Slowdown of an estimator's per-sample cost (relative to the reference workload) that is a regression when significant")
@@ -148,7 +151,12 @@ Action AddGate(CLI::App& app) {
     GateTolerances tol;
     tol.per_sample_ratio = a->per_sample_ratio;
     tol.solve_ratio = a->solve_ratio;
-    const GateResult g = Gate(baseline, current, tol);
+    std::vector<nlohmann::ordered_json> reruns;
+    for (const auto& path : a->reruns) {
+      reruns.push_back(ReadJson(path));
+      ValidateResults(reruns.back(), path);
+    }
+    const GateResult g = Gate(baseline, current, tol, reruns);
     if (g.exit_code == 2) {
       std::cerr << "mubench: error: gate: " << g.table;
       return 2;

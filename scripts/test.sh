@@ -20,8 +20,12 @@ phase "fuzz"
 scripts/fuzz.sh --ci --preset asan   # the asan build holds the fuzz targets
 phase "quick suite and gate"
 # --force: a build folder of a mubench older than the results marker is replaced too.
+# A second run is the rerun: a timing regression counts only if it shows in both (a busy
+# moment on a shared machine does not reproduce; a real slowdown does).
 build/release/mubench run --suite quick --jobs "$(nproc)" --out build/release/quick --force >/dev/null
-build/release/mubench gate --baseline results/baseline.json --current build/release/quick/results.json
+build/release/mubench run --suite quick --jobs "$(nproc)" --out build/release/quick-rerun --force >/dev/null
+build/release/mubench gate --baseline results/baseline.json --current build/release/quick/results.json \
+  --rerun build/release/quick-rerun/results.json
 phase "roads suite"
 # The road-change suite end to end (one repetition: its timings are not gated).
 build/release/mubench run --suite roads --jobs "$(nproc)" --repetitions 1 --out build/release/roads --force >/dev/null

@@ -179,5 +179,52 @@ TEST(TimingGate, TooFewRepetitionsAreNotComparedAndSaySo) {
   EXPECT_NE(g.table.find("not compared (fewer than 5)"), std::string::npos) << g.table;
 }
 
+TEST(TimingGate, ASlowdownCountsOnlyWhenEveryRerunShowsIt) {
+  std::mt19937 rng(6);
+  J base = J::array(), slow = J::array(), slow_again = J::array(), normal = J::array();
+  base.push_back(NoisyJob("lm", 50, 20000, 0.05, rng));
+  slow.push_back(NoisyJob("lm", 150, 20000, 0.05, rng));
+  slow_again.push_back(NoisyJob("lm", 150, 20000, 0.05, rng));
+  normal.push_back(NoisyJob("lm", 50, 20000, 0.05, rng));
+  // One disturbed run, then a rerun at the usual speed: shown, not counted.
+  const GateResult once = Gate(Results(base), Results(slow), {}, {Results(normal)});
+  EXPECT_EQ(once.exit_code, 0) << once.table;
+  EXPECT_NE(once.table.find("not reproduced, not counted (rerun 1: x"), std::string::npos) << once.table;
+  EXPECT_NE(once.table.find("1 not reproduced in 1 rerun(s)"), std::string::npos) << once.table;
+  // A real slowdown shows in every run.
+  const GateResult twice = Gate(Results(base), Results(slow), {}, {Results(slow_again)});
+  EXPECT_EQ(twice.exit_code, 1) << twice.table;
+  EXPECT_NE(twice.table.find("| REGRESSION (rerun 1: x"), std::string::npos) << twice.table;
+  // Two reruns: one that does not reproduce it is enough to discount it.
+  EXPECT_EQ(Gate(Results(base), Results(slow), {}, {Results(slow_again), Results(normal)}).exit_code, 0);
+  EXPECT_EQ(Gate(Results(base), Results(slow), {}, {Results(slow_again), Results(slow_again)}).exit_code, 1);
+}
+
+TEST(TimingGate, AnAccuracyRegressionIsNotExcusedByARerun) {
+  std::mt19937 rng(7);
+  J base = J::array(), cur = J::array();
+  base.push_back(NoisyJob("lm", 50, 20000, 0.05, rng));
+  cur.push_back(NoisyJob("lm", 50, 20000, 0.05, rng));
+  cur[0]["mae"] = 0.5;
+  const GateResult g = Gate(Results(base), Results(cur), {}, {Results(base)});
+  EXPECT_EQ(g.exit_code, 1) << g.table;
+}
+
+TEST(TimingGate, ARerunOfAnotherSuiteOrOtherJobsIsAMismatch) {
+  std::mt19937 rng(8);
+  J base = J::array();
+  base.push_back(NoisyJob("lm", 50, 20000, 0.05, rng));
+  J other = Results(base);
+  other["suite"] = "t";
+  EXPECT_EQ(Gate(Results(base), Results(base), {}, {other}).exit_code, 2);
+  J more = base;
+  J extra = NoisyJob("lm", 50, 20000, 0.05, rng);
+  extra["dataset"] = "e";
+  more.push_back(extra);
+  const GateResult g = Gate(Results(base), Results(base), {}, {Results(more)});
+  EXPECT_EQ(g.exit_code, 2);
+  EXPECT_NE(g.table.find("rerun 1 does not have the current run's jobs"), std::string::npos) << g.table;
+}
+
 }  // namespace
 }  // namespace mubench

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -18,7 +19,67 @@ std::string Key(const J& j) {
 }
 }  // namespace
 
-GateResult Gate(const J& base, const J& cur, const GateTolerances& tol) {
+// Timing, per estimator and force source: repetitions as ratios to the
+// reference workload of their own run.
+struct TimingVerdicts {
+  std::string error;                              ///< pools differ (a mismatch)
+  int compared = 0, skipped = 0;
+  std::string skipped_rows;
+  std::map<std::string, std::string> regressions;  ///< "pool | metric" -> its table cells
+  std::map<std::string, double> effect;            ///< "pool | metric" -> median ratio current / baseline
+};
+
+TimingVerdicts CompareTiming(const J& base, const J& cur, const GateTolerances& tol) {
+  TimingVerdicts v;
+  const double ref_b = base["reference_workload_ns"].get<double>(), ref_c = cur["reference_workload_ns"].get<double>();
+  std::map<std::string, const J*> tb, tc;
+  for (const auto& t : base["timing"]) tb[t.value("estimator", "?") + " | " + t.value("force", "?")] = &t;
+  for (const auto& t : cur["timing"]) tc[t.value("estimator", "?") + " | " + t.value("force", "?")] = &t;
+  for (const auto& [k, x] : tb)
+    if (!tc.count(k)) {
+      v.error = "timing pool missing in current: " + k;
+      return v;
+    }
+  for (const auto& [k, y] : tc)
+    if (!tb.count(k)) {
+      v.error = "timing pool missing in baseline: " + k;
+      return v;
+    }
+  for (const auto& [k, x] : tb) {
+    const J& y = *tc[k];
+    if (!x->value("comparable", true) || !y.value("comparable", true)) {
+      ++v.skipped;
+      v.skipped_rows += fmt::format("| {} | timing | | | | not compared (merged from shards timed on different hosts or repetitions) |\n", k);
+      continue;
+    }
+    auto ratios = [](const J& t, const char* metric, double ref) {
+      std::vector<double> r;
+      for (const auto& e : t["by_repetition"][metric]) r.push_back(e.get<double>() / ref);
+      return r;
+    };
+    for (const auto& [metric, threshold] : {std::pair<const char*, double>{"per_sample_ns", tol.per_sample_ratio}, {"solve_p99_ns", tol.solve_ratio}}) {
+      const auto rb = ratios(*x, metric, ref_b), rc = ratios(y, metric, ref_c);
+      if (rb.empty() && rc.empty()) continue;  // no solves on either side
+      if (static_cast<int>(rb.size()) < tol.min_repetitions || static_cast<int>(rc.size()) < tol.min_repetitions) {
+        ++v.skipped;
+        v.skipped_rows += fmt::format("| {} | {} / reference | {} repetitions | {} repetitions | | not compared (fewer than {}) |\n", k, metric,
+                                      rb.size(), rc.size(), tol.min_repetitions);
+        continue;
+      }
+      ++v.compared;
+      const double mb = Quantile(rb, 0.5), mc = Quantile(rc, 0.5);
+      const double effect = mb > 0 ? mc / mb : (mc > 0 ? INFINITY : 1.0);
+      const double p = MannWhitneyGreaterP(rb, rc);
+      const std::string key = fmt::format("{} | {} / reference", k, metric);
+      v.effect[key] = effect;
+      if (!(effect > threshold && p < tol.timing_alpha)) continue;  // timings vary: only regressions are shown
+      v.regressions[key] = fmt::format("{:.4g} | {:.4g} | x{:.2f} > x{:.2f}, p = {:.3g}", mb, mc, effect, threshold, p);
+    }
+  }
+  return v;
+}
+
+GateResult Gate(const J& base, const J& cur, const GateTolerances& tol, const std::vector<J>& reruns) {
   GateResult g;
   auto mismatch = [&](const std::string& why) {
     g.exit_code = 2;
@@ -66,57 +127,53 @@ GateResult Gate(const J& base, const J& cur, const GateTolerances& tol) {
         num(y["correct_abstention"], 1) < num(x["correct_abstention"], 1) - tol.correct_abstention);
     row(k, "score", x["score"], y["score"], num(y["score"], 0) < num(x["score"], 0) - tol.score);
   }
-  // Timing, per estimator and force source: repetitions as ratios to the reference workload.
-  std::map<std::string, const J*> tb, tc;
-  for (const auto& t : base["timing"]) tb[t.value("estimator", "?") + " | " + t.value("force", "?")] = &t;
-  for (const auto& t : cur["timing"]) tc[t.value("estimator", "?") + " | " + t.value("force", "?")] = &t;
-  std::string timing_rows;
-  int timing_compared = 0, timing_skipped = 0, timing_regressions = 0;
-  for (const auto& [k, x] : tb)
-    if (!tc.count(k)) return mismatch("timing pool missing in current: " + k);
-  for (const auto& [k, y] : tc)
-    if (!tb.count(k)) return mismatch("timing pool missing in baseline: " + k);
-  for (const auto& [k, x] : tb) {
-    const J& y = *tc[k];
-    if (!x->value("comparable", true) || !y.value("comparable", true)) {
-      ++timing_skipped;
-      timing_rows += fmt::format("| {} | timing | | | not compared (merged from shards timed on different hosts or repetitions) |\n", k);
-      continue;
-    }
-    auto ratios = [](const J& t, const char* metric, double ref) {
-      std::vector<double> v;
-      for (const auto& e : t["by_repetition"][metric]) v.push_back(e.get<double>() / ref);
-      return v;
-    };
-    for (const auto& [metric, threshold] : {std::pair<const char*, double>{"per_sample_ns", tol.per_sample_ratio}, {"solve_p99_ns", tol.solve_ratio}}) {
-      const auto rb = ratios(*x, metric, ref_b), rc = ratios(y, metric, ref_c);
-      if (rb.empty() && rc.empty()) continue;  // no solves on either side
-      if (static_cast<int>(rb.size()) < tol.min_repetitions || static_cast<int>(rc.size()) < tol.min_repetitions) {
-        ++timing_skipped;
-        timing_rows += fmt::format("| {} | {} / reference | {} repetitions | {} repetitions | not compared (fewer than {}) |\n", k, metric,
-                                   rb.size(), rc.size(), tol.min_repetitions);
-        continue;
-      }
-      ++timing_compared;
-      const double mb = Quantile(rb, 0.5), mc = Quantile(rc, 0.5);
-      const double effect = mb > 0 ? mc / mb : (mc > 0 ? INFINITY : 1.0);
-      const double p = MannWhitneyGreaterP(rb, rc);
-      const bool worse = effect > threshold && p < tol.timing_alpha;
-      if (!worse) continue;  // timings vary: only regressions are shown
-      ++timing_regressions;
-      timing_rows += fmt::format("| {} | {} / reference | {:.4g} | {:.4g} | REGRESSION (x{:.2f} > x{:.2f}, p = {:.3g}) |\n", k, metric, mb, mc,
-                                 effect, threshold, p);
-    }
+  // Timing: a slowdown counts only when every rerun shows it too, so one
+  // disturbed run (a busy neighbour on a shared machine) does not fail the gate.
+  const TimingVerdicts tv = CompareTiming(base, cur, tol);
+  if (!tv.error.empty()) return mismatch(tv.error);
+  std::vector<TimingVerdicts> rerun_verdicts;
+  for (std::size_t i = 0; i < reruns.size(); ++i) {
+    const J& r = reruns[i];
+    if (r.value("schema", "") != cur.value("schema", "") || r.value("score_version", "") != cur.value("score_version", "") ||
+        r["suite"] != cur["suite"])
+      return mismatch(fmt::format("rerun {} is not a run of the same suite with the same schema and score version as the current run", i + 1));
+    std::map<std::string, int> keys;
+    for (const auto& j : r["jobs"]) ++keys[Key(j)];
+    bool same = keys.size() == c.size();
+    for (const auto& [k, n] : keys) same = same && c.count(k) && n == 1;
+    if (!same) return mismatch(fmt::format("rerun {} does not have the current run's jobs", i + 1));
+    rerun_verdicts.push_back(CompareTiming(base, r, tol));
+    if (!rerun_verdicts.back().error.empty()) return mismatch(fmt::format("rerun {}: {}", i + 1, rerun_verdicts.back().error));
   }
+  std::string timing_rows = tv.skipped_rows;
+  int timing_regressions = 0, not_reproduced = 0;
+  for (const auto& [key, cells] : tv.regressions) {
+    std::string in_reruns;
+    bool everywhere = true;
+    for (std::size_t i = 0; i < rerun_verdicts.size(); ++i) {
+      const bool there = rerun_verdicts[i].regressions.count(key) > 0;
+      everywhere = everywhere && there;
+      const auto e = rerun_verdicts[i].effect.find(key);
+      in_reruns += fmt::format("{}rerun {}: x{:.2f}{}", i ? ", " : "", i + 1, e == rerun_verdicts[i].effect.end() ? NAN : e->second,
+                               there ? "" : " (not significant)");
+    }
+    if (everywhere) ++timing_regressions;
+    else ++not_reproduced;
+    timing_rows += fmt::format("| {} | {} | {}{} |\n", key, cells, everywhere ? "REGRESSION" : "not reproduced, not counted",
+                               in_reruns.empty() ? "" : " (" + in_reruns + ")");
+  }
+  const int timing_compared = tv.compared, timing_skipped = tv.skipped;
   regressions += timing_regressions;
   g.table = fmt::format("| job (estimator, forces, dataset, wheel) | metric | baseline | current | verdict |\n|---|---|---|---|---|\n{}", rows);
   g.table += fmt::format("\n{} jobs compared, {} values changed, {} regressions (reference workload: baseline {:.0f} ns, current {:.0f} ns)\n",
                          b.size(), changes, regressions - timing_regressions, ref_b, ref_c);
   if (!timing_rows.empty())
-    g.table += fmt::format("\n| pool (estimator, forces) | timing | baseline (median) | current (median) | verdict |\n|---|---|---|---|---|\n{}", timing_rows);
-  g.table += fmt::format("\ntiming: {} comparisons, {} regressions, {} not compared (slowdown counts above x{} per sample or x{} solve p99 "
-                         "with one-sided Mann-Whitney p < {})\n",
-                         timing_compared, timing_regressions, timing_skipped, tol.per_sample_ratio, tol.solve_ratio, tol.timing_alpha);
+    g.table += fmt::format("\n| pool (estimator, forces) | timing | baseline (median) | current (median) | effect | verdict |\n|---|---|---|---|---|---|\n{}",
+                           timing_rows);
+  g.table += fmt::format("\ntiming: {} comparisons, {} regressions, {} not reproduced in {} rerun(s), {} not compared (slowdown counts above x{} "
+                         "per sample or x{} solve p99 with one-sided Mann-Whitney p < {}, in the run and every rerun)\n",
+                         timing_compared, timing_regressions, not_reproduced, reruns.size(), timing_skipped, tol.per_sample_ratio,
+                         tol.solve_ratio, tol.timing_alpha);
   g.exit_code = regressions ? 1 : 0;
   return g;
 }

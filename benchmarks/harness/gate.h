@@ -7,9 +7,13 @@
 // fail it); a slowdown is a regression only when it is both larger than its
 // effect threshold (median over median) and significant (one-sided
 // Mann-Whitney U, p < timing_alpha), so noise does not flake and a real
-// slowdown does not pass. Missing or extra jobs or another suite are a
+// slowdown does not pass. Given reruns of the same suite (independent runs
+// after the current one), a timing regression counts only when every rerun
+// shows it as well: a real slowdown reproduces, a busy moment on a shared
+// machine does not. Accuracy and honesty are compared on the current run. Missing or extra jobs or another suite are a
 // mismatch, never a pass.
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -32,6 +36,7 @@ struct GateTolerances {
   int min_repetitions = 5;           ///< fewer repetitions on either side: timing not compared (said so)
 };
 
-GateResult Gate(const nlohmann::ordered_json& baseline, const nlohmann::ordered_json& current, const GateTolerances& tol = {});
+GateResult Gate(const nlohmann::ordered_json& baseline, const nlohmann::ordered_json& current, const GateTolerances& tol = {},
+                const std::vector<nlohmann::ordered_json>& reruns = {});
 
 }  // namespace mubench
