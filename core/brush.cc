@@ -28,6 +28,24 @@ TireForces BrushTire::ForcesTan(double fz_n, double kappa, double tan_alpha, dou
   return {f * sx / phi, -f * sy / phi};
 }
 
+TireForces BrushTire::ForcesMomentTan(double fz_n, double kappa, double tan_alpha, double mu) const {
+  TireForces f = ForcesTan(fz_n, kappa, tan_alpha, mu);
+  if (f.fy_n == 0.0) return f;
+  // The slips as ForcesTan has them.
+  const double c_alpha = p_.CorneringStiffness(fz_n);
+  const double c_kappa = p_.longitudinal_stiffness_per_n * fz_n;
+  const double one_k = 1.0 + std::max(kappa, -0.99);
+  const double sx = c_kappa * kappa / one_k;
+  const double sy = c_alpha * tan_alpha / one_k;
+  const double phi = std::sqrt(sx * sx + sy * sy);
+  const double limit = mu * fz_n * p_.PeakFrictionFactor(fz_n);
+  const double z = phi / (3.0 * limit);
+  if (!(z < 1.0)) return f;  // full sliding: a symmetric stress, no moment
+  const double r = p_.sliding_friction_ratio;
+  f.mz_nm = limit * p_.ContactHalfLength(fz_n) * z * (1.0 - z) * (1.0 - z) * (1.0 - (4.0 - 3.0 * r) * z) * (sy / phi);
+  return f;
+}
+
 double BrushTire::PeakOverStatic(double r) {
   if (r >= 1.0) return 1.0;
   const double z = 1.0 / (3.0 - 2.0 * r);

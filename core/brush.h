@@ -13,6 +13,13 @@
 // F*/(mu_s Fz) = 3 z* (1 - z*)^2 + r z*^2 (3 - 2 z*), above the sliding level
 // r and below 1 (r = 0.8: z* = 0.714, peak 0.816). r = 1 is the formula above.
 // mu_s is the road's mu times TireParams::PeakFrictionFactor.
+// Aligning moment: the moment of the same stress distribution about the
+// contact centre, a = TireParams::ContactHalfLength (derivation in docs/tires.md),
+//   Mz = mu_s Fz a z (1 - z)^2 (1 - (4 - 3r) z) sy/phi   (z < 1),  0 (z >= 1);
+// r = 1: Fiala's mu Fz a z (1 - z)^3, trail a (1 - z)^3 / (3 - 3z + z^2),
+// a/3 at zero slip, zero at full sliding, the moment largest at z = 1/4.
+// The moment of Fx about the contact centre (from the lateral bristle
+// deflection) is not modelled (rigid carcass, no lateral offset of Fx).
 #include "core/tire_model.h"
 
 namespace mubench {
@@ -21,6 +28,7 @@ class BrushTire : public TireModel {
  public:
   explicit BrushTire(const TireParams& p) : p_(p) {}
   TireForces ForcesTan(double fz_n, double kappa, double tan_alpha, double mu) const override;
+  TireForces ForcesMomentTan(double fz_n, double kappa, double tan_alpha, double mu) const override;
   double PeakFriction(double fz_n, double mu_road) const override;
   std::string_view name() const override { return "brush"; }
   /// Peak of F / (mu_s Fz) for a sliding/static ratio r (1 at r = 1).

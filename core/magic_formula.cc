@@ -157,6 +157,32 @@ MagicFormulaTire::MagicFormulaTire(const TireParams& p)
     inv_p_fz0_ = 1.0 / (p.load_sensitivity_p * p.nominal_load_n);
     kc_ = c0_ * ((1.0 + x0 * x0) / x0) * inv_p_fz0_;
   }
+  // cos(C_t atan(w)) = 0 where C_t atan(w) = pi/2: the same argument as a force peak.
+  trail_b_ = PeakArgument(p.mf_trail_shape, p.mf_trail_curvature) / p.mf_trail_zero_slip;
+}
+
+double MagicFormulaTire::NormalisedSlip(double fz_n, double kappa, double tan_alpha, double mu) const {
+  if (!(fz_n > 0.0) || !(mu > 0.0)) return 0.0;
+  const double mu_peak = p_.mu_load_sensitivity == 0.0 ? mu : mu * p_.PeakFrictionFactor(fz_n);
+  const double stiffness_per_load = load_sensitive_ ? kc_ / (1.0 + (fz_n * inv_p_fz0_) * (fz_n * inv_p_fz0_)) : c0_ / fz_n;
+  const double inv = 1.0 / (mu_peak * (1.0 + std::max(kappa, -0.99)));
+  const double nx = kappa * kx_ * inv;
+  const double ny = tan_alpha * (stiffness_per_load * ky_) * inv;
+  return std::sqrt(nx * nx + ny * ny);
+}
+
+double MagicFormulaTire::Trail(double fz_n, double s) const {
+  const double u = trail_b_ * s;
+  const double w = u - p_.mf_trail_curvature * (u - std::atan(u));
+  return p_.ContactHalfLength(fz_n) / 3.0 * std::cos(p_.mf_trail_shape * std::atan(w));
+}
+
+TireForces MagicFormulaTire::ForcesMomentTan(double fz_n, double kappa, double tan_alpha, double mu) const {
+  TireForces f = ForcesTan(fz_n, kappa, tan_alpha, mu);
+  if (f.fy_n == 0.0) return f;  // no lateral force, no moment (also no load or no slip)
+  const double cos_alpha = 1.0 / std::sqrt(1.0 + tan_alpha * tan_alpha);
+  f.mz_nm = -Trail(fz_n, NormalisedSlip(fz_n, kappa, tan_alpha, mu)) * cos_alpha * f.fy_n;
+  return f;
 }
 
 TireForces MagicFormulaTire::ForcesTan(double fz_n, double kappa, double tan_alpha, double mu) const {

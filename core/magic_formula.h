@@ -12,6 +12,15 @@
 // force peak, s = |(sx, sy)|, and each force is its pure curve at s times its
 // share sx/s or sy/s. The resultant never exceeds D (both pure forces are at
 // most D and the shares' squares add up to one).
+// Aligning moment (Pacejka, Tire and Vehicle Dynamics, MF's Mz part):
+//   Mz = -t Fy + Mzr,  t = D_t cos(C_t atan(B_t s - E_t (B_t s - atan(B_t s)))) cos(alpha),
+// with the combined normalised slip s above (so the trail shrinks with the
+// longitudinal slip, as MF's equivalent slip alpha_t,eq does, and B_t scales
+// with 1 / mu like MF 5.2's LKY / LMUY), D_t = a(Fz) / 3 (TireParams::
+// ContactHalfLength), B_t such that t = 0 at s = mf_trail_zero_slip. The
+// residual moment Mzr and the moment of Fx about the contact centre (s Fx) are
+// 0: with no camber and no conicity Mzr is small, and the lateral offset of Fx
+// is not modelled.
 #include <memory>
 
 #include "core/tire_model.h"
@@ -22,6 +31,9 @@ class MagicFormulaTire : public TireModel {
  public:
   explicit MagicFormulaTire(const TireParams& p);
   TireForces ForcesTan(double fz_n, double kappa, double tan_alpha, double mu) const override;
+  TireForces ForcesMomentTan(double fz_n, double kappa, double tan_alpha, double mu) const override;
+  /// The pneumatic trail (m) at load fz_n and combined normalised slip s, cos(alpha) excluded.
+  double Trail(double fz_n, double s) const;
   double PeakFriction(double fz_n, double mu_road) const override;
   std::string_view name() const override { return "magic_formula"; }
 
@@ -66,6 +78,9 @@ class MagicFormulaTire : public TireModel {
   // Constants of ForcesTan (the constructor says what they are).
   double kx_ = 0.0, ky_ = 0.0, c0_ = 0.0, kc_ = 0.0, inv_p_fz0_ = 0.0;
   bool load_sensitive_ = false;
+  double trail_b_ = 0.0;  // B_t per unit of normalised slip
+  // The normalised combined slip of ForcesTan (0 where there is no force).
+  double NormalisedSlip(double fz_n, double kappa, double tan_alpha, double mu) const;
 };
 
 }  // namespace mubench

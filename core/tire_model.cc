@@ -29,6 +29,10 @@ double TireParams::PeakFrictionFactor(double fz_n) const {
   return std::clamp(f, kMinLoadFactor, kMaxLoadFactor);
 }
 
+double TireParams::ContactHalfLength(double fz_n) const {
+  return contact_half_length_m * std::sqrt(std::max(fz_n, 0.0) / nominal_load_n);
+}
+
 const std::vector<TireParams::Key>& TireParams::Keys() {
   static const std::vector<Key> keys = {
       {"stiffness_scale", &TireParams::stiffness_scale, "truth C_alpha over the dataset's nominal value"},
@@ -45,6 +49,12 @@ const std::vector<TireParams::Key>& TireParams::Keys() {
       {"tm_peak_slip_longitudinal", &TireParams::tm_peak_slip_longitudinal, "TMeasy s_Mx at peak friction 1"},
       {"tm_sliding_slip_longitudinal", &TireParams::tm_sliding_slip_longitudinal, "TMeasy s_Sx at peak friction 1"},
       {"tm_sliding_ratio_longitudinal", &TireParams::tm_sliding_ratio_longitudinal, "TMeasy F_Sx / F_Mx, in (0, 1]"},
+      {"contact_half_length_m", &TireParams::contact_half_length_m, "half the contact length at nominal load (m); trail at zero slip a/3"},
+      {"mf_trail_shape", &TireParams::mf_trail_shape, "Magic Formula C_t of the pneumatic trail, in (1, 2)"},
+      {"mf_trail_curvature", &TireParams::mf_trail_curvature, "Magic Formula E_t of the pneumatic trail, below 1"},
+      {"mf_trail_zero_slip", &TireParams::mf_trail_zero_slip, "Magic Formula: normalised slip where the trail crosses zero (1 = force peak)"},
+      {"tm_trail_zero_slip", &TireParams::tm_trail_zero_slip, "TMeasy s_y0 (trail zero) at peak friction 1"},
+      {"tm_trail_end_slip", &TireParams::tm_trail_end_slip, "TMeasy s_yE (end of the negative trail) at peak friction 1"},
   };
   return keys;
 }
@@ -87,6 +97,13 @@ bool TireParams::IsValid(std::string* error) const {
   if (!(tm_sliding_ratio_lateral > 0.0 && tm_sliding_ratio_lateral <= 1.0)) return fail("tm_sliding_ratio_lateral", tm_sliding_ratio_lateral, "a number in (0, 1]");
   if (!(tm_sliding_ratio_longitudinal > 0.0 && tm_sliding_ratio_longitudinal <= 1.0))
     return fail("tm_sliding_ratio_longitudinal", tm_sliding_ratio_longitudinal, "a number in (0, 1]");
+  if (!(contact_half_length_m > 0.0 && contact_half_length_m < 1.0)) return fail("contact_half_length_m", contact_half_length_m, "a number in (0, 1) m");
+  if (!(mf_trail_shape > 1.0 && mf_trail_shape < 2.0)) return fail("mf_trail_shape", mf_trail_shape, "a number in (1, 2)");
+  if (!(mf_trail_curvature < 1.0 && mf_trail_curvature > -10.0)) return fail("mf_trail_curvature", mf_trail_curvature, "a number in (-10, 1)");
+  if (!(mf_trail_zero_slip > 0.0 && mf_trail_zero_slip < 100.0)) return fail("mf_trail_zero_slip", mf_trail_zero_slip, "a number in (0, 100)");
+  if (!(tm_trail_zero_slip > 0.0 && tm_trail_zero_slip < 10.0)) return fail("tm_trail_zero_slip", tm_trail_zero_slip, "a number in (0, 10)");
+  if (!(tm_trail_end_slip > tm_trail_zero_slip && tm_trail_end_slip < 100.0))
+    return fail("tm_trail_end_slip", tm_trail_end_slip, "a number above tm_trail_zero_slip (and below 100)");
   return true;
 }
 
@@ -94,7 +111,7 @@ const std::vector<std::pair<std::string, std::string>>& TireModelNames() {
   static const std::vector<std::pair<std::string, std::string>> names = {
       {"magic_formula", "Pacejka Magic Formula, peak mu Fz, load-dependent stiffness independent of mu, combined slip by normalised slip"},
       {"tmeasy", "TMeasy (Hirschberg/Rill): rational rise to F_M at s_M, Hermite fall to F_S at s_S, normalised combined slip"},
-      {"dugoff", "Dugoff model (seed eq. 2-4) with combined slip; the model the estimators assume"},
+      {"dugoff", "Dugoff model (seed eq. 2-4) with combined slip; the model the estimators assume; no aligning moment"},
       {"brush", "brush (Fiala) model with parabolic pressure and combined slip"},
   };
   return names;

@@ -17,6 +17,12 @@ namespace mubench {
 struct TireForces {
   double fx_n = 0.0;  ///< longitudinal, tire frame, positive forward (drive)
   double fy_n = 0.0;  ///< lateral, tire frame; positive slip angle gives negative force
+  /// Aligning moment about the tire's vertical axis (z up, ISO 8855), N m:
+  /// Mz = -t Fy with the pneumatic trail t > 0 at small slip, so a positive slip
+  /// angle gives Fy < 0 and Mz > 0 (the moment turns the wheel towards its
+  /// velocity). Filled by ForcesMomentTan only (0 from ForcesTan); NaN for a
+  /// family without a moment (Dugoff).
+  double mz_nm = 0.0;
 };
 
 struct TireParams {
@@ -54,6 +60,20 @@ struct TireParams {
   double tm_peak_slip_longitudinal = 0.11;      ///< s_Mx at peak friction 1
   double tm_sliding_slip_longitudinal = 0.50;   ///< s_Sx at peak friction 1 (> s_Mx)
   double tm_sliding_ratio_longitudinal = 0.95;  ///< F_Sx / F_Mx, in (0, 1]
+  // Aligning moment (docs/tires.md). Contact half-length a(Fz) = a0 sqrt(Fz/Fz0)
+  // (the contact length grows with the square root of the tire's deflection);
+  // the pneumatic trail at zero slip is a/3 in every family (the brush's value
+  // for a parabolic pressure).
+  double contact_half_length_m = 0.075;  ///< a0: half the contact length at Fz0 (m)
+  double mf_trail_shape = 1.15;           ///< Magic Formula C_t of the pneumatic trail, in (1, 2)
+  double mf_trail_curvature = -0.5;       ///< Magic Formula E_t (< 1)
+  /// Magic Formula: combined normalised slip (1 at the lateral force's peak) at
+  /// which the pneumatic trail crosses zero; sets B_t. 1: where the brush's does.
+  double mf_trail_zero_slip = 1.0;
+  /// TMeasy: lateral slip s_y0 where the trail n crosses zero and s_yE where its
+  /// negative part ends, both at peak friction 1 (scaled by mu_peak like s_M, s_S).
+  double tm_trail_zero_slip = 0.20;
+  double tm_trail_end_slip = 0.50;  ///< s_yE at peak friction 1 (> tm_trail_zero_slip)
 
   static constexpr double kMinLoadFactor = 0.25;  ///< floor of the load factor of the peak friction
   static constexpr double kMaxLoadFactor = 1.5;   ///< ceiling (light loads)
@@ -63,6 +83,8 @@ struct TireParams {
   /// Peak friction over the road's friction at load fz_n (exactly 1 when
   /// mu_load_sensitivity is 0).
   double PeakFrictionFactor(double fz_n) const;
+  /// Half the contact length at load fz_n (m): a0 sqrt(Fz / Fz0).
+  double ContactHalfLength(double fz_n) const;
   bool IsValid(std::string* error) const;
 
   /// The keys a scenario file's `tire:` map and a preset may set (name, field, meaning).
@@ -86,6 +108,15 @@ class TireModel {
   /// The same for a slip angle given by its tangent (every family uses only
   /// tan(alpha); the simulator has it as v_lat / v_long without the angle).
   virtual TireForces ForcesTan(double fz_n, double kappa, double tan_alpha, double mu) const = 0;
+  /// Forces and aligning moment (mz_nm). The forces are bit for bit those of
+  /// ForcesTan; the moment costs extra, so the simulator asks for it only at the
+  /// recorded samples.
+  virtual TireForces ForcesMomentTan(double fz_n, double kappa, double tan_alpha, double mu) const = 0;
+  TireForces ForcesMoment(double fz_n, double kappa, double alpha_rad, double mu) const {
+    return ForcesMomentTan(fz_n, kappa, std::tan(alpha_rad), mu);
+  }
+  /// False for a family without an aligning moment (Dugoff: mz_nm is NaN).
+  virtual bool HasAligningMoment() const { return true; }
   /// The largest |F| / Fz the tire can give at load fz_n on a road of friction
   /// mu_road, over every combination of slips (the truth's mu_max at that load).
   /// Every built-in family has it in closed form.

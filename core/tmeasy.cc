@@ -61,6 +61,36 @@ TireForces TmeasyTire::ForcesTan(double fz_n, double kappa, double tan_alpha, do
   return {f * c, -f * sn};
 }
 
+double TmeasyTire::TrailOverLength(double sy_abs, double sy0, double sye) {
+  constexpr double kTrail0 = 1.0 / 6.0;  // (n/L)_0: n_0 = L/6 = a/3
+  if (sy_abs >= sye) return 0.0;
+  const double w = sy0 / sye;
+  if (sy_abs <= sy0) {
+    const double q = sy_abs / sy0;
+    return kTrail0 * ((1.0 - w) * (1.0 - q) + w * (1.0 - (3.0 - 2.0 * q) * q * q));
+  }
+  const double e = (sye - sy_abs) / (sye - sy0);
+  return -kTrail0 * (1.0 - w) * (sy_abs - sy0) / sy0 * e * e;
+}
+
+TireForces TmeasyTire::ForcesMomentTan(double fz_n, double kappa, double tan_alpha, double mu) const {
+  TireForces f = ForcesTan(fz_n, kappa, tan_alpha, mu);
+  if (f.fy_n == 0.0) return f;
+  // The combined slip as ForcesTan has it.
+  const Curve cx = Longitudinal(fz_n, mu), cy = Lateral(fz_n, mu);
+  const double one_k = 1.0 + std::max(kappa, -0.99);
+  const double sx = kappa / one_k, sy = tan_alpha / one_k;
+  const double lx = cx.f_m / cx.df0, ly = cy.f_m / cy.df0;
+  const double hx = cx.s_m / (cx.s_m + cy.s_m) + lx / (lx + ly);
+  const double hy = cy.s_m / (cx.s_m + cy.s_m) + ly / (lx + ly);
+  const double nx = sx / hx, ny = sy / hy;
+  const double s = std::sqrt(nx * nx + ny * ny);
+  const double mu_peak = mu * p_.PeakFrictionFactor(fz_n);
+  const double n_over_l = TrailOverLength(s * hy, p_.tm_trail_zero_slip * mu_peak, p_.tm_trail_end_slip * mu_peak);
+  f.mz_nm = -f.fy_n * 2.0 * p_.ContactHalfLength(fz_n) * n_over_l;
+  return f;
+}
+
 double TmeasyTire::PeakFriction(double fz_n, double mu_road) const {
   // F_M = mu_peak Fz in both directions, so every blend of them too.
   return mu_road * p_.PeakFrictionFactor(fz_n);

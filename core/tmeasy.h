@@ -19,6 +19,16 @@
 // generalised characteristic's dF0, s_M, F_M, s_S, F_S the ellipse blends of
 // both directions' (e.g. F_M = |(F_Mx cos phi, F_My sin phi)|); the force
 // F(s) is split as (cos phi, sin phi). |F| <= F_M(phi) = mu_peak Fz.
+// Aligning moment (Rill): Mz = -n Fy with the pneumatic trail n over the contact
+// length L = 2a (TireParams::ContactHalfLength) a function of the lateral slip,
+// w = s_y0 / s_yE, q = |sy| / s_y0:
+//   |sy| <= s_y0:          n/L = (n/L)_0 [(1 - w)(1 - q) + w (1 - (3 - 2q) q^2)]
+//   s_y0 < |sy| <= s_yE:   n/L = -(n/L)_0 (1 - w) (|sy| - s_y0)/s_y0 ((s_yE - |sy|)/(s_yE - s_y0))^2
+//   |sy| > s_yE:           n/L = 0
+// (n/L)_0 = 1/6 (n_0 = a/3, as the other families), s_y0 and s_yE the
+// parameters times mu_peak. Combined slip: |sy| is replaced by the combined
+// normalised slip times the lateral normalising factor (s hy: |sy| in pure
+// lateral slip, larger with a longitudinal slip), so the trail falls with it.
 #include "core/tire_model.h"
 
 namespace mubench {
@@ -27,6 +37,9 @@ class TmeasyTire : public TireModel {
  public:
   explicit TmeasyTire(const TireParams& p) : p_(p) {}
   TireForces ForcesTan(double fz_n, double kappa, double tan_alpha, double mu) const override;
+  TireForces ForcesMomentTan(double fz_n, double kappa, double tan_alpha, double mu) const override;
+  /// n / L at lateral slip sy_abs >= 0 for the trail's slips sy0 < sye.
+  static double TrailOverLength(double sy_abs, double sy0, double sye);
   double PeakFriction(double fz_n, double mu_road) const override;
   std::string_view name() const override { return "tmeasy"; }
 
