@@ -22,7 +22,7 @@ struct KeyInfo {
 };
 
 // The spec's key order; required keys as dataset-format.md lists them.
-constexpr std::array<KeyInfo, 15> kKeys = {{
+constexpr std::array<KeyInfo, 17> kKeys = {{
     {"mass_kg", &VehicleParams::mass_kg, true, false},
     {"yaw_inertia_kgm2", &VehicleParams::yaw_inertia_kgm2, false, false},
     {"roll_inertia_kgm2", &VehicleParams::roll_inertia_kgm2, false, false},
@@ -38,6 +38,8 @@ constexpr std::array<KeyInfo, 15> kKeys = {{
     {"wheel_radius_m", &VehicleParams::wheel_radius_m, false, false},
     {"cornering_stiffness_front_n_per_rad", &VehicleParams::cornering_stiffness_front_n_per_rad, true, false},
     {"cornering_stiffness_rear_n_per_rad", &VehicleParams::cornering_stiffness_rear_n_per_rad, true, false},
+    {"steering_ratio", &VehicleParams::steering_ratio, false, false},
+    {"mechanical_trail_m", &VehicleParams::mechanical_trail_m, false, true},
 }};
 
 const KeyInfo* FindKey(const std::string& key) {

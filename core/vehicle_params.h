@@ -24,6 +24,12 @@ struct VehicleParams {
   double wheel_radius_m = 0.31;
   double cornering_stiffness_front_n_per_rad = 60000.0;  ///< per tire, nominal load
   double cornering_stiffness_rear_n_per_rad = 55000.0;   ///< per tire, nominal load
+  /// Steering-wheel angle over road-wheel angle (1); relates `steer_torque` to
+  /// the moments about the front wheels' steering axes.
+  double steering_ratio = 16.0;
+  /// Caster (mechanical) trail (m): the steering axis meets the ground this far
+  /// ahead of the contact centre, so Fy acts on it with the arm pneumatic + mechanical trail.
+  double mechanical_trail_m = 0.02;
 
   /// Optional keys that a dataset did not give; their defaults above are in use.
   std::set<std::string> defaulted_keys;

@@ -66,7 +66,11 @@ Controls Driver::Update(const VehicleState& s, double t, double dt) {
                       c_.rolling_resistance * m * kGravity + m * dvref;
     double f = ff + m * (o_.speed_kp_per_s * err + o_.speed_ki_per_s2 * integral_);
     const double f_max = m * o_.max_accel_mps2, f_min = -m * o_.max_decel_mps2;
-    if ((f < f_max || err < 0) && (f > f_min || err > 0)) integral_ += err * ddt;  // anti-windup
+    if (demand_) {
+      f = ff - m * dvref + m * demand_(t, s.vx);  // the pedal: the resistances' feed-forward plus the demand
+    } else if ((f < f_max || err < 0) && (f > f_min || err > 0)) {
+      integral_ += err * ddt;  // anti-windup
+    }
     force_cmd_n_ = std::clamp(f, f_min, f_max);
   }
   // Steering actuator: first-order lag, rate limited.
@@ -75,11 +79,21 @@ Controls Driver::Update(const VehicleState& s, double t, double dt) {
 
   Controls u;
   u.steer_rad = steer_;
+  u.steer_rate_rad_s = rate;
   const double torque = force_cmd_n_ * v_.wheel_radius_m;
   // Slip limiter: scales a wheel's torque down as |slip| passes the threshold.
+  // The slip against the body's vx, or the wheel's own (the vehicle model's
+  // kappa: against the longitudinal speed of its contact point, in the steered
+  // wheel's frame).
+  const double cd = std::cos(steer_), sd = std::sin(steer_);
   auto limit = [&](int w) {
-    const double v_ref = std::max(std::abs(s.vx), c_.min_slip_speed_mps);
-    const double slip = std::abs(s.omega[w] * v_.wheel_radius_m - s.vx) / v_ref;
+    double v_long = s.vx;
+    if (o_.slip_control_per_wheel) {
+      const double vxw = s.vx - s.r * v_.wheel_y_m(w), vyw = s.vy + s.r * v_.wheel_x_m(w);
+      v_long = IsFront(w) ? vxw * cd + vyw * sd : vxw;
+    }
+    const double v_ref = std::max(std::abs(v_long), c_.min_slip_speed_mps);
+    const double slip = std::abs(s.omega[w] * v_.wheel_radius_m - v_long) / v_ref;
     return std::clamp(1.0 - (slip - o_.slip_control_threshold) / o_.slip_control_band, 0.0, 1.0);
   };
   if (torque >= 0) {

@@ -5,6 +5,8 @@
 // or four-wheel brake torque, both
 // through a wheel-slip limiter (the car's traction control and ABS).
 // Open-loop steering (sine steer, step steer) replaces the path follower.
+// The slip limiter's slip is against the body's vx, or (slip_control_per_wheel)
+// against each wheel's own longitudinal speed.
 #include <functional>
 #include <memory>
 
@@ -27,6 +29,11 @@ struct DriverOptions {
   double max_decel_mps2 = 6.0;
   double slip_control_threshold = 0.08;  ///< TCS/ABS: |slip| where torque starts to be cut
   double slip_control_band = 0.05;       ///< slip beyond the threshold at which the torque is fully cut
+  /// The slip limiter's slip: false (the default, and every scenario before the
+  /// longitudinal manoeuvres) against the body's vx; true against each wheel's
+  /// own longitudinal speed (the vehicle model's kappa, as an ABS whose
+  /// reference speed is corrected for yaw rate and steering).
+  bool slip_control_per_wheel = false;
 };
 
 class Driver {
@@ -37,6 +44,10 @@ class Driver {
 
   /// Controls for the internal step starting at time t (s) of length dt (s).
   Controls Update(const VehicleState& s, double t, double dt);
+  /// A pedal instead of the speed controller: the demanded acceleration
+  /// (m/s^2, of time and speed), on top of the feed-forward of drag and rolling
+  /// resistance (so a demand of 0 holds the speed), within the limits.
+  void SetAccelerationDemand(std::function<double(double t, double vx)> demand) { demand_ = std::move(demand); }
 
  private:
   double PathSteer(const VehicleState& s);
@@ -47,6 +58,7 @@ class Driver {
   std::shared_ptr<const Path> path_;
   std::function<double(double)> speed_ref_;
   std::function<double(double)> open_loop_;
+  std::function<double(double, double)> demand_;
   double next_decision_t_ = 0.0;
   double steer_cmd_ = 0.0, steer_ = 0.0;
   double force_cmd_n_ = 0.0;

@@ -1,5 +1,6 @@
 #include "datasets/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -13,6 +14,28 @@ namespace {
 
 constexpr double kKmh = 1.0 / 3.6;
 constexpr double kPi = std::numbers::pi;
+constexpr double kG = 9.81;
+
+// A demanded acceleration that rises linearly from 0 at t0 to `level` over
+// `ramp`, holds `hold` and then returns to 0; Integral(t) is the speed it adds.
+struct AccelProfile {
+  double t0, ramp, hold, level;  // s, s, s, m/s^2 (signed)
+  double Integral(double t) const {
+    if (t <= t0) return 0.0;
+    const double tr = t - t0;
+    if (tr < ramp) return level * tr * tr / (2.0 * ramp);
+    const double th = std::min(tr - ramp, hold);
+    return level * (0.5 * ramp + th);
+  }
+};
+
+// Distance covered in [0, run_s] at the speed reference (midpoint rule).
+double RunLength(const std::function<double(double)>& v, double run_s) {
+  constexpr int kSteps = 2000;
+  double sum = 0.0;
+  for (int i = 0; i < kSteps; ++i) sum += v(run_s * (i + 0.5) / kSteps);  // midpoints: v(run_s) is the next run's start
+  return sum * run_s / kSteps;
+}
 
 }  // namespace
 
@@ -63,6 +86,40 @@ const std::vector<ScenarioInfo>& BuiltinScenarios() {
       {"straight",
        "straight driving at constant speed (no lateral excitation)",
        {{"speed_kmh", 80.0, "constant speed (km/h)"}, {"duration_s", 10.0, "duration (s)"}}},
+      {"traction_ramp",
+       "straight-line traction: the demanded acceleration rises linearly to level_g, holds, then returns to 0 (driven wheels only)",
+       {{"start_speed_kmh", 30.0, "initial speed (km/h)"},
+        {"level_g", 0.2, "demanded acceleration (g): mild 0.1-0.3, hard 0.4 and more (a front-wheel drive car manages about 0.45 g on dry)"},
+        {"start_s", 1.0, "start of the ramp (s)"},
+        {"ramp_s", 3.0, "rise time of the demand (s)"},
+        {"hold_s", 2.0, "time at level_g (s)"},
+        {"duration_s", 8.0, "duration (s)"}}},
+      {"braking_ramp",
+       "straight-line braking: the demanded deceleration rises linearly to level_g, holds, then returns to 0 (all four wheels)",
+       {{"start_speed_kmh", 100.0, "initial speed (km/h)"},
+        {"level_g", 0.2, "demanded deceleration (g): mild 0.1-0.3, hard 0.5 and more"},
+        {"start_s", 1.0, "start of the ramp (s)"},
+        {"ramp_s", 2.0, "rise time of the demand (s)"},
+        {"hold_s", 1.5, "time at level_g (s)"},
+        {"duration_s", 6.0, "duration (s)"}}},
+      {"abs_stop",
+       "straight-line emergency stop: the brake demand jumps to level_g (beyond the grip of any road) and the ABS holds each wheel's slip near abs_slip down to end_speed_kmh",
+       {{"start_speed_kmh", 100.0, "initial speed (km/h)"},
+        {"level_g", 1.2, "demanded deceleration (g), above the road's limit so that the ABS works"},
+        {"abs_slip", 0.12, "|kappa| the ABS holds (the centre of the slip limiter's band)"},
+        {"end_speed_kmh", 10.0, "speed at which the stop ends and the speed is held (km/h; where a real ABS hands over)"},
+        {"start_s", 1.0, "start of the braking (s)"},
+        {"ramp_s", 0.2, "rise time of the demand (s)"},
+        {"duration_s", 6.0, "duration (s)"}}},
+      {"brake_in_turn",
+       "brake in a turn: a steady circle at constant speed, then the demanded deceleration rises to level_g and holds (combined slip)",
+       {{"radius_m", 60.0, "circle radius (m)"},
+        {"speed_kmh", 60.0, "speed on the circle (km/h; 60 km/h on 60 m: 4.6 m/s^2 lateral)"},
+        {"level_g", 0.3, "demanded deceleration (g)"},
+        {"start_s", 5.0, "start of the braking (s), after the car has settled on the circle"},
+        {"ramp_s", 0.5, "rise time of the demand (s)"},
+        {"hold_s", 2.0, "time at level_g (s)"},
+        {"duration_s", 8.0, "duration (s)"}}},
       {"country_road",
        "a long drive on a winding road: bends of 145 m radius and wider from three superposed waves, speed varying around its mean",
        {{"speed_kmh", 70.0, "mean speed (km/h)"},
@@ -118,6 +175,50 @@ Scenario BuildScenario(const std::string& name, const std::map<std::string, doub
     sc.speed_ref_mps = [=](double t) { return std::max(1.0, v0 + a * periodic_t(t)); };
     sc.run_length_m = v0 * run_s + 0.5 * a * run_s * run_s;
     sc.path = std::make_shared<CirclePath>(r);
+    return sc;
+  }
+  if (name == "traction_ramp" || name == "braking_ramp" || name == "abs_stop" || name == "brake_in_turn") {
+    const bool circle = name == "brake_in_turn";
+    const double v0 = positive(circle ? "speed_kmh" : "start_speed_kmh") * kKmh;
+    const double level = positive("level_g") * kG;
+    const double ramp = p.at("ramp_s"), t0 = p.at("start_s");
+    if (!(ramp >= 0.0) || !(t0 >= 0.0))
+      throw InputError(fmt::format("scenario '{}': start_s and ramp_s must not be negative", name));
+    const double sign = name == "traction_ramp" ? 1.0 : -1.0;
+    // abs_stop: the demand holds until the end (the speed floor ends the stop).
+    const double hold = name == "abs_stop" ? run_s : p.at("hold_s");
+    if (!(hold >= 0.0)) throw InputError(fmt::format("scenario '{}': hold_s must not be negative", name));
+    const double floor_mps = name == "abs_stop" ? p.at("end_speed_kmh") * kKmh : 1.0;
+    if (!(floor_mps > 0.0 && floor_mps < v0))
+      throw InputError(fmt::format("scenario '{}': end_speed_kmh must be positive and below start_speed_kmh", name));
+    const AccelProfile profile{t0, ramp, hold, sign * level};
+    sc.initial_speed_mps = v0;
+    // The driver follows the integral of the demand: its feed-forward is the
+    // demand itself (m dv_ref/dt), its PI part corrects the rest.
+    sc.speed_ref_mps = [=](double t) { return std::max(floor_mps, v0 + profile.Integral(periodic_t(t))); };
+    sc.run_length_m = RunLength(sc.speed_ref_mps, run_s);
+    // Room above the demand for the PI part (it adds to the feed-forward when the car lags).
+    const double limit = 1.25 * level + 1.0;
+    (sign > 0 ? sc.min_accel_limit_mps2 : sc.min_decel_limit_mps2) = limit;
+    sc.wheel_slip_control = true;
+    if (name == "abs_stop") {
+      const double slip = p.at("abs_slip");
+      if (!(slip > 0.05 && slip < 0.5)) throw InputError(fmt::format("scenario '{}': abs_slip must be in (0.05, 0.5), found {}", name, slip));
+      sc.slip_target = slip;
+      // The pedal held at level_g (after its ramp) until the car is down to
+      // end_speed, then released to hold the speed. The speed reference
+      // (floored at end_speed) gives the run's length.
+      sc.accel_demand_mps2 = [=](double t, double vx) {
+        const double tt = periodic_t(t) - t0;
+        if (tt <= 0.0 || vx <= floor_mps) return 0.0;
+        return -level * (ramp > 0.0 ? std::min(1.0, tt / ramp) : 1.0);
+      };
+    }
+    if (circle) {
+      sc.path = std::make_shared<CirclePath>(positive("radius_m"));
+    } else {
+      sc.path = std::make_shared<LateralOffsetPath>([](double) { return 0.0; });
+    }
     return sc;
   }
   if (name == "country_road") {

@@ -32,6 +32,20 @@ struct Scenario {
   std::function<double(double)> speed_ref_mps;      ///< of time (s)
   std::shared_ptr<const Path> path;                  ///< null when steering is open loop
   std::function<double(double)> open_loop_steer_rad; ///< of time (s); empty when closed loop
+  /// The manoeuvres with longitudinal excitation ask the driver for more than
+  /// its everyday limits (DriverOptions::max_accel_mps2, max_decel_mps2): at
+  /// least these (m/s^2); 0 keeps the driver's.
+  double min_accel_limit_mps2 = 0.0;
+  double min_decel_limit_mps2 = 0.0;
+  /// |slip| the ABS and traction control hold (the driver's slip limiter is
+  /// centred on it); 0 keeps DriverOptions::slip_control_threshold.
+  double slip_target = 0.0;
+  /// The slip limiter against each wheel's own speed (DriverOptions::slip_control_per_wheel).
+  bool wheel_slip_control = false;
+  /// A pedal instead of the speed controller (Driver::SetAccelerationDemand):
+  /// the demanded acceleration (m/s^2) of time (s) and speed (m/s); empty: the
+  /// driver follows speed_ref_mps.
+  std::function<double(double, double)> accel_demand_mps2;
 };
 
 const std::vector<ScenarioInfo>& BuiltinScenarios();

@@ -297,6 +297,11 @@ SimulationConfig LoadSimulationFile(const std::string& path, const std::string& 
                           {"speed_kp_per_s", &d.speed_kp_per_s}, {"speed_ki_per_s2", &d.speed_ki_per_s2},
                           {"max_accel_mps2", &d.max_accel_mps2}, {"max_decel_mps2", &d.max_decel_mps2},
                           {"slip_control_threshold", &d.slip_control_threshold}, {"slip_control_band", &d.slip_control_band}});
+    } else if (key == "steering") {
+      auto& st = cfg.steering;
+      ctx.Fields(v, key, {{"assist_gain", &st.assist_gain}, {"friction_nm", &st.friction_nm}, {"friction_rate_rad_s", &st.friction_rate_rad_s}});
+      std::string err;
+      if (!st.IsValid(&err)) ctx.Fail(v, fmt::format("key '{}'{}", err.substr(0, err.find(':')), err.substr(err.find(':'))));
     } else if (key == "sensors") {
       if (!v.IsMap()) ctx.Fail(v, "key 'sensors': expected a map");
       for (const auto& p : v) {
@@ -314,7 +319,7 @@ SimulationConfig LoadSimulationFile(const std::string& path, const std::string& 
       }
     } else {
       ctx.Fail(kv.first, fmt::format("unknown key '{}'; valid: scenario, params, roads, mu_right, mode, stretches, distance_m, seed, rate_hz, "
-                                     "internal_rate_hz, noise, name, vehicle_preset, vehicle, vehicle_mismatch, chassis, tire, driver, sensors", key));
+                                     "internal_rate_hz, noise, name, vehicle_preset, vehicle, vehicle_mismatch, chassis, tire, driver, steering, sensors", key));
     }
   }
   // A road layout at given distances is one continuous drive; it replaces roads and mu_right.

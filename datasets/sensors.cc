@@ -19,6 +19,7 @@ SensorOptions SensorOptions::Realistic() {
   o.yaw_rate = {0.003, 0.004, 0.003, 200.0}; // rad/s: 0.23 deg/s offset, 0.17 deg/s drift
   o.roll_rate = {0.003, 0.004, 0.003, 200.0};
   o.steer = {0.0002, 0.0015, 0.0, 300.0};    // rad road-wheel: 0.09 deg (1.4 deg at the steering wheel)
+  o.steer_torque = {0.05, 0.1, 0.05, 300.0}; // N m: torsion-bar offset and its temperature drift
   return o;
 }
 
@@ -31,12 +32,13 @@ SensorOptions SensorOptions::Profile(const std::string& name, const std::string&
 
 const std::vector<std::string>& SensorOptions::Names() {
   static const std::vector<std::string> names = {"ax", "ay", "yaw_rate", "steer", "vx", "omega",
-                                                 "roll_rate", "defl", "fy", "fz", "alpha"};
+                                                 "roll_rate", "defl", "fy", "fz", "alpha",
+                                                 "fx", "mz", "kappa", "steer_torque"};
   return names;
 }
 
 SensorNoise* SensorOptions::Find(const std::string& name) {
-  SensorNoise* table[] = {&ax, &ay, &yaw_rate, &steer, &vx, &omega, &roll_rate, &defl, &fy, &fz, &alpha};
+  SensorNoise* table[] = {&ax, &ay, &yaw_rate, &steer, &vx, &omega, &roll_rate, &defl, &fy, &fz, &alpha, &fx, &mz, &kappa, &steer_torque};
   const auto& names = Names();
   for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i] == name) return table[i];

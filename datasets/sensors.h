@@ -3,8 +3,10 @@
 // white Gaussian noise drawn from the simulation's seeded generator.
 // Defaults are those of a production-grade ESC sensor cluster (MEMS
 // accelerometers and yaw gyro, steering-angle sensor, ABS tone wheels) plus an
-// optical ground-speed sensor and dynamometric hubs for the tire-level columns;
-// see docs/simulator.md.
+// optical ground-speed sensor and dynamometric hubs for the tire-level columns,
+// and the power steering's torque sensor; see docs/simulator.md. The noise of
+// fx, mz, kappa and steer_torque is drawn from a second generator of the same
+// seed, so adding these columns left every other column's draws unchanged.
 #include <string>
 #include <vector>
 
@@ -32,6 +34,10 @@ struct SensorOptions {
   SensorNoise fy{50.0, 0.0};           ///< N, dynamometric hub
   SensorNoise fz{50.0, 0.0};           ///< N, dynamometric hub
   SensorNoise alpha{0.002, 0.0};       ///< rad, optical slip-angle sensor
+  SensorNoise fx{50.0, 0.0};           ///< N, dynamometric hub
+  SensorNoise mz{2.0, 0.0};            ///< N m, dynamometric hub (aligning moment channel)
+  SensorNoise kappa{0.002, 0.0};       ///< 1, slip ratio from wheel speed and optical ground speed
+  SensorNoise steer_torque{0.05, 0.0}; ///< N m, torsion-bar sensor of the electric power steering
 
   /// Every sensor perfect (`--noise none`).
   static SensorOptions None();

@@ -1,5 +1,6 @@
 #include "datasets/simulator.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include "core/rng.h"
 #include "core/tire_presets.h"
 #include "datasets/scenario.h"
+#include "datasets/steering.h"
 #include "datasets/vehicle_presets.h"
 
 namespace mubench {
@@ -66,8 +68,14 @@ struct Columns {
   std::size_t omega[4], defl[4], fy[4], fz[4], alpha[4];
   std::size_t true_mu[4], true_fx[4], true_fy[4], true_fz[4], true_alpha[4], true_kappa[4];
   std::size_t true_vx, true_vy, true_beta, true_roll, true_yaw_rate;
+  // After the columns above (so that those keep their places): the signals of
+  // the longitudinal slip and the aligning moment. The moment's columns only
+  // for a tire that has one.
+  bool moments;
+  std::size_t steer_torque = 0;
+  std::size_t fx[4], kappa[4], mz[4] = {}, true_mz[4] = {};
 
-  explicit Columns(Dataset& ds) {
+  Columns(Dataset& ds, bool with_moments) : moments(with_moments) {
     t = ds.AddEmptyColumn("t");
     ax = ds.AddEmptyColumn("ax");
     ay = ds.AddEmptyColumn("ay");
@@ -91,13 +99,25 @@ struct Columns {
     true_beta = ds.AddEmptyColumn("true_beta");
     true_roll = ds.AddEmptyColumn("true_roll");
     true_yaw_rate = ds.AddEmptyColumn("true_yaw_rate");
+    if (moments) steer_torque = ds.AddEmptyColumn("steer_torque");
+    for (int w = 0; w < 4; ++w) fx[w] = ds.AddEmptyColumn(W("fx_", w));
+    for (int w = 0; w < 4; ++w) kappa[w] = ds.AddEmptyColumn(W("kappa_", w));
+    if (moments) {
+      for (int w = 0; w < 4; ++w) mz[w] = ds.AddEmptyColumn(W("mz_", w));
+      for (int w = 0; w < 4; ++w) true_mz[w] = ds.AddEmptyColumn(W("true_mz_", w));
+    }
   }
 };
 
 class Recorder {
  public:
-  Recorder(Dataset& ds, const SensorOptions& sensors, bool noise, Rng& rng, double rate_hz)
-      : ds_(ds), cols_(ds), sensors_(sensors), noise_(noise), rng_(rng), dt_(1.0 / rate_hz) {}
+  // `rng` draws the noise of the columns that existed before the longitudinal
+  // and moment signals, `rng_extra` that of those (so the former's draws, and
+  // values, are what they were).
+  Recorder(Dataset& ds, const SensorOptions& sensors, bool noise, Rng& rng, Rng& rng_extra, double rate_hz, bool moments,
+           const VehicleParams& vehicle, const SteeringSystem& steering)
+      : ds_(ds), cols_(ds, moments), sensors_(sensors), noise_(noise), rng_(rng), rng_extra_(rng_extra), dt_(1.0 / rate_hz),
+        vehicle_(vehicle), steering_(steering) {}
 
   /// Makes room for `n` more rows (no reallocation while recording a run).
   void Reserve(std::size_t n) {
@@ -133,10 +153,22 @@ class Recorder {
     Put(cols_.true_beta, std::atan2(s.vy, s.vx));
     Put(cols_.true_roll, s.phi);
     Put(cols_.true_yaw_rate, s.r);
+    if (cols_.moments) {
+      const double torque = SteerColumnTorque(steering_, vehicle_.steering_ratio, vehicle_.mechanical_trail_m, o.mz[kFL], o.mz[kFR],
+                                              o.fy[kFL], o.fy[kFR], u.steer_rate_rad_s);
+      Put(cols_.steer_torque, Measure(cols_.steer_torque, torque, sensors_.steer_torque, rng_extra_));
+    }
+    for (int w = 0; w < 4; ++w) Put(cols_.fx[w], Measure(cols_.fx[w], o.fx[w], sensors_.fx, rng_extra_));
+    for (int w = 0; w < 4; ++w) Put(cols_.kappa[w], Measure(cols_.kappa[w], o.kappa[w], sensors_.kappa, rng_extra_));
+    if (cols_.moments) {
+      for (int w = 0; w < 4; ++w) Put(cols_.mz[w], Measure(cols_.mz[w], o.mz[w], sensors_.mz, rng_extra_));
+      for (int w = 0; w < 4; ++w) Put(cols_.true_mz[w], o.mz[w]);
+    }
   }
 
  private:
-  double Measure(std::size_t col, double truth, const SensorNoise& n) {
+  double Measure(std::size_t col, double truth, const SensorNoise& n) { return Measure(col, truth, n, rng_); }
+  double Measure(std::size_t col, double truth, const SensorNoise& n, Rng& rng) {
     if (!noise_) return truth;
     double drift = 0.0;
     if (n.drift > 0.0) {
@@ -144,10 +176,10 @@ class Recorder {
       // drifting sensors, so the default profile's draws are unchanged.
       if (drift_.size() <= col) drift_.resize(col + 1, 0.0);
       const double phi = std::exp(-dt_ / n.drift_tau_s);
-      drift_[col] = phi * drift_[col] + n.drift * std::sqrt(1.0 - phi * phi) * rng_.Gaussian();
+      drift_[col] = phi * drift_[col] + n.drift * std::sqrt(1.0 - phi * phi) * rng.Gaussian();
       drift = drift_[col];
     }
-    return truth + n.bias + drift + n.sigma * rng_.Gaussian();
+    return truth + n.bias + drift + n.sigma * rng.Gaussian();
   }
   void Put(std::size_t c, double v) { ds_.mutable_column(c).push_back(Round9(v)); }
 
@@ -156,7 +188,10 @@ class Recorder {
   const SensorOptions& sensors_;
   bool noise_;
   Rng& rng_;
+  Rng& rng_extra_;
   double dt_;
+  const VehicleParams& vehicle_;
+  const SteeringSystem& steering_;
   std::vector<double> drift_;
 };
 
@@ -172,7 +207,13 @@ RunInfo RunOnce(const SimulationConfig& cfg, const Scenario& sc, const Road& roa
   const double rate = cfg.rate_hz;
   const double dt = 1.0 / (rate * substeps);
   VehicleModel model(cfg.vehicle, cfg.chassis, tf, tr, road);
-  Driver driver(cfg.driver, cfg.vehicle, cfg.chassis, sc.path, sc.speed_ref_mps, sc.open_loop_steer_rad);
+  DriverOptions driver_options = cfg.driver;
+  driver_options.max_accel_mps2 = std::max(driver_options.max_accel_mps2, sc.min_accel_limit_mps2);
+  driver_options.max_decel_mps2 = std::max(driver_options.max_decel_mps2, sc.min_decel_limit_mps2);
+  driver_options.slip_control_per_wheel = driver_options.slip_control_per_wheel || sc.wheel_slip_control;
+  if (sc.slip_target > 0.0) driver_options.slip_control_threshold = sc.slip_target - 0.5 * driver_options.slip_control_band;
+  Driver driver(driver_options, cfg.vehicle, cfg.chassis, sc.path, sc.speed_ref_mps, sc.open_loop_steer_rad);
+  if (sc.accel_demand_mps2) driver.SetAccelerationDemand(sc.accel_demand_mps2);
   VehicleState s;
   s.vx = sc.initial_speed_mps;
   for (auto& w : s.omega) w = s.vx / cfg.vehicle.wheel_radius_m;
@@ -281,9 +322,13 @@ Dataset Simulate(const SimulationConfig& cfg) {
   const int substeps = std::max(1, static_cast<int>(std::ceil(cfg.min_internal_rate_hz / cfg.rate_hz - 1e-9)));
   const SensorOptions sensors = cfg.noise ? cfg.sensors : SensorOptions::None();
 
+  if (!cfg.steering.IsValid(&err)) throw InputError(err);
   Dataset ds;
   Rng rng(cfg.seed);
-  Recorder rec(ds, sensors, cfg.noise, rng, cfg.rate_hz);
+  // The second stream: the seed through a fixed odd multiplier (any fixed map
+  // of the seed would do; this one keeps neighbouring seeds far apart).
+  Rng rng_extra(cfg.seed * 0x9E3779B97F4A7C15ull + 1);
+  Recorder rec(ds, sensors, cfg.noise, rng, rng_extra, cfg.rate_hz, tf->HasAligningMoment(), cfg.vehicle, cfg.steering);
   auto mu_right = [&](std::size_t i) { return cfg.mu_right.empty() ? cfg.roads[i].mu : cfg.mu_right[i]; };
   auto segment_mu = [&](std::size_t i) { return mu_right(i) == cfg.roads[i].mu ? cfg.roads[i].mu : kNaN; };
 

@@ -13,6 +13,7 @@
 #include "datasets/driver.h"
 #include "datasets/road.h"
 #include "datasets/sensors.h"
+#include "datasets/steering.h"
 #include "datasets/vehicle_model.h"
 
 namespace mubench {
@@ -66,6 +67,7 @@ struct SimulationConfig {
   std::optional<double> load_sensitivity_p;
   DriverOptions driver;
   SensorOptions sensors;
+  SteeringSystem steering;  ///< the power steering behind `steer_torque` (datasets/steering.h)
   bool noise = true;
   std::string noise_profile = "default";  ///< name of `sensors` (default, realistic), for the provenance
   VehicleMismatch vehicle_mismatch;

@@ -77,7 +77,9 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
     const double kappa = (s.omega[w] * v_.wheel_radius_m - v_long) / v_ref;
     // Each wheel meets the road where it is: front wheels ahead of the cg.
     const double mu = road_->Mu(s.distance_m + xw, left);
-    const TireForces f = tire_[front ? 0 : 1]->ForcesTan(fz, kappa, tan_alpha, mu);
+    // The moment only where the outputs are asked for (the forces are the same).
+    const TireModel& tire = *tire_[front ? 0 : 1];
+    const TireForces f = out && wheels ? tire.ForcesMomentTan(fz, kappa, tan_alpha, mu) : tire.ForcesTan(fz, kappa, tan_alpha, mu);
     const double fxb = f.fx_n * c - f.fy_n * sn, fyb = f.fx_n * sn + f.fy_n * c;
     sum_fx += fxb;
     sum_fy += fyb;
@@ -88,6 +90,7 @@ VehicleModel::Derivative VehicleModel::Deriv(const VehicleState& s, const Contro
     if (out && wheels) {
       out->fx[w] = f.fx_n;
       out->fy[w] = f.fy_n;
+      out->mz[w] = f.mz_nm;
       out->fz[w] = fz;
       out->alpha[w] = std::atan(tan_alpha);
       out->kappa[w] = kappa;

@@ -13,6 +13,10 @@
 // Roll:  I_x phi'' = m ay (h - h_rc) + m g (h - h_rc) sin(phi) - K phi - C phi'.
 // Wheels: I_w omega' = T_drive - T_brake - R Fx - R f_rr Fz.
 // Drive torque per wheel comes from the driver (ChassisParams::drive_share_front).
+// The tires' aligning moments are computed for the outputs (at the recorded
+// samples) but left out of the yaw balance, as in most planar models: they are
+// a few per cent of the forces' yaw moment, and the signals recorded before
+// the moments existed stay bit for bit what they were.
 #include <array>
 #include <memory>
 
@@ -45,6 +49,7 @@ struct VehicleState {
 
 struct Controls {
   double steer_rad = 0;                          ///< front road-wheel angle
+  double steer_rate_rad_s = 0;                   ///< its rate (for the steering friction of steer_torque)
   std::array<double, kNumWheels> drive_nm{};     ///< drive torque per wheel
   std::array<double, kNumWheels> brake_nm{};     ///< brake torque per wheel (>= 0)
 };
@@ -53,6 +58,9 @@ struct Controls {
 struct VehicleOutputs {
   double ax = 0, ay = 0;  ///< cg acceleration in the body frame (m/s^2), no gravity
   std::array<double, kNumWheels> fx{}, fy{}, fz{}, alpha{}, kappa{}, mu{};
+  /// Aligning moments (TireForces::mz_nm; NaN for a tire without one). They are
+  /// outputs only: the body's yaw balance has the forces' moments alone.
+  std::array<double, kNumWheels> mz{};
   /// The tire's peak |F| / Fz at its load on this road (TireModel::PeakFriction):
   /// the road's mu unless the tire's peak depends on load or on sliding.
   std::array<double, kNumWheels> peak_mu{};

@@ -28,6 +28,8 @@ VehiclePreset Compact() {
   v.wheel_radius_m = 0.29;
   v.cornering_stiffness_front_n_per_rad = 48000.0;  // 3.5 kN static load per front tire
   v.cornering_stiffness_rear_n_per_rad = 38000.0;   // 2.1 kN per rear tire
+  v.steering_ratio = 15.0;       // a quick rack of a small car
+  v.mechanical_trail_m = 0.018;
   ChassisParams& c = p.chassis;
   c.wheel_inertia_kgm2 = 0.8;
   c.drag_area_m2 = 0.64;
@@ -55,6 +57,8 @@ VehiclePreset MidsizeRwd() {
   v.wheel_radius_m = 0.32;
   v.cornering_stiffness_front_n_per_rad = 65000.0;  // 4.1 kN per front tire
   v.cornering_stiffness_rear_n_per_rad = 72000.0;   // 3.8 kN per rear tire (wider)
+  v.steering_ratio = 15.5;
+  v.mechanical_trail_m = 0.025;  // rear-wheel drive: more caster
   ChassisParams& c = p.chassis;
   c.wheel_inertia_kgm2 = 1.1;
   c.drag_area_m2 = 0.62;
@@ -83,6 +87,8 @@ VehiclePreset Suv() {
   v.wheel_radius_m = 0.36;
   v.cornering_stiffness_front_n_per_rad = 80000.0;  // 5.7 kN per front tire
   v.cornering_stiffness_rear_n_per_rad = 82000.0;   // 5.1 kN per rear tire
+  v.steering_ratio = 17.0;       // a slower rack for a heavy car
+  v.mechanical_trail_m = 0.03;
   ChassisParams& c = p.chassis;
   c.wheel_inertia_kgm2 = 1.6;
   c.drag_area_m2 = 0.95;

@@ -67,11 +67,22 @@ expect 0 "" -- "$MUBENCH" tires --svg "$TMP"
 expect 0 "</svg>" -- cat "$TMP/tire-mf_peaky.svg"
 # The default run's bytes are a fixed point: the golden digests of the default
 # chicane (a deliberate change to the simulator's numbers updates them). Last
-# change: the faster tire evaluations (docs/simulator.md, Performance) moved 6 of
-# the CSV's 224,000 values by one unit of their ninth digit; the JSON is unchanged.
+# change: the longitudinal and moment signals added the columns steer_torque,
+# fx_*, kappa_*, mz_*, true_mz_* after the older ones (whose values are
+# unchanged: their noise has its own generator) and the vehicle keys
+# steering_ratio and mechanical_trail_m to the JSON. Before: the faster tire
+# evaluations moved 6 of the CSV's 224,000 values by one unit of their ninth digit.
 expect 0 "" -- "$MUBENCH" simulate --scenario chicane --road dry --out "$TMP/default"
-expect 0 "7ffc1fbb19f52a75015d9928ae2d52c0203157cb9b93f775a6534c69bd172956" -- sha256sum "$TMP/default.csv"
-expect 0 "c73da0c627c01ce6074e9a400ea29455ffb7aefed4a2acc16c7aff585d59f323" -- sha256sum "$TMP/default.json"
+expect 0 "5814daa70f6d045d7989b8c683cbb312055d0d36d718720eb71b92d82f57b844" -- sha256sum "$TMP/default.csv"
+expect 0 "565d345f15fcb2bc36311b4c6647758c9b4de2f8778c1916c00022f9d747e84b" -- sha256sum "$TMP/default.json"
+# The older columns of the default run, byte for byte as before the new signals.
+expect 0 "7ffc1fbb19f52a75015d9928ae2d52c0203157cb9b93f775a6534c69bd172956" -- bash -c "cut -d, -f1-56 '$TMP/default.csv' | sha256sum"
+expect 0 "steer_torque, fy_\*, fz_\*, alpha_\*, fx_\*, mz_\*, kappa_\*, true_mu_\*" -- "$MUBENCH" inspect --dataset "$TMP/default"
+expect 0 "true_mz_\*" -- "$MUBENCH" inspect --dataset "$TMP/default"
+expect 0 "" -- "$MUBENCH" simulate --scenario abs_stop --road ice --tire dugoff --set duration_s=2 --out "$TMP/abs"
+expect 0 "absent:  steer_torque, mz_\*, true_mz_\*" -- "$MUBENCH" inspect --dataset "$TMP/abs"
+expect 0 "kappa_\*" -- "$MUBENCH" inspect --dataset "$TMP/abs"
+expect 2 "abs_slip must be in" -- "$MUBENCH" simulate --scenario abs_stop --set abs_slip=0.9 --out "$TMP/x"
 
 # Observers, per-road parameters, noise profiles, vehicle mismatch.
 expect 2 "one road each" -- "$MUBENCH" simulate --scenario chicane --set speed_kmh=60,40 --out "$TMP/x"
