@@ -17,6 +17,7 @@
 #include "core/force_source.h"
 #include "core/rng.h"
 #include "datasets/simulator.h"
+#include "estimators/brush_lm.h"
 #include "estimators/ceres_lm.h"
 #include "estimators/exact.h"
 #include "estimators/exact_incremental.h"
@@ -118,6 +119,13 @@ BENCHMARK_CAPTURE(BM_Fit, ceres_lm, std::make_shared<CeresLmSolver>(CeresLmOptio
 BENCHMARK_CAPTURE(BM_Fit, nlopt_LD_MMA, std::make_shared<NloptSolver>(Nlopt("LD_MMA")))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Fit, nlopt_LN_BOBYQA, std::make_shared<NloptSolver>(Nlopt("LN_BOBYQA")))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Fit, lm_joint, std::make_shared<LmJointSolver>(LmJointOptions{}))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Fit, brush_lm, std::make_shared<BrushLmSolver>(BrushLmOptions{}))->Unit(benchmark::kMicrosecond);
+BrushLmOptions BrushJoint() {
+  BrushLmOptions o;
+  o.fit_stiffness = true;
+  return o;
+}
+BENCHMARK_CAPTURE(BM_Fit, brush_lm_fit_stiffness, std::make_shared<BrushLmSolver>(BrushJoint()))->Unit(benchmark::kMicrosecond);
 
 // A whole window through the estimator interface: 2000 updates, one fit.
 void BM_WindowEstimator(benchmark::State& state, const char* name) {
@@ -132,6 +140,7 @@ void BM_WindowEstimator(benchmark::State& state, const char* name) {
 }
 BENCHMARK_CAPTURE(BM_WindowEstimator, lm, "lm")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowEstimator, exact, "exact")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_WindowEstimator, brush_lm, "brush_lm")->Unit(benchmark::kMicrosecond);
 
 // A window estimator's cost per sample over a long stream (fits and, with
 // change detection, its per-sample test and any refits): items = samples.
@@ -147,6 +156,7 @@ void BM_WindowStream(benchmark::State& state, const char* name, OptionMap option
 }
 BENCHMARK_CAPTURE(BM_WindowStream, lm, "lm", {})->Unit(benchmark::kNanosecond);
 BENCHMARK_CAPTURE(BM_WindowStream, lm_no_detection, "lm", {{"change_detection", "false"}})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(BM_WindowStream, brush_lm, "brush_lm", {})->Unit(benchmark::kNanosecond);
 
 // The whole window update: the one Update that completes a window (builds it
 // from the ring, fits, bounds, runs the excitation test), timed alone while
@@ -180,6 +190,7 @@ BENCHMARK_CAPTURE(BM_WindowUpdate, lm_warm_step50, "lm", {{"step", "50"}, {"warm
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowUpdate, exact, "exact", {})->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_WindowUpdate, brush_lm, "brush_lm", {})->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowUpdate, lm_no_detection, "lm", {{"change_detection", "false"}})->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 // The excitation test alone on one window (the bound given), and the bound.

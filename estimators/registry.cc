@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "estimators/brush_lm.h"
 #include "estimators/ceres_lm.h"
 #include "estimators/exact.h"
 #include "estimators/exact_incremental.h"
@@ -52,6 +53,8 @@ std::vector<EstimatorInfo>& Registry() {
        "window", Describe<ExactIncrementalOptions>(), CreateExactIncremental, nullptr},
       {"lm_joint", "two-parameter Levenberg-Marquardt on mu and a cornering-stiffness scale (avoids the stiffness trap)", "window",
        Describe<LmJointOptions>(), CreateLmJoint, nullptr},
+      {"brush_lm", "the seed's window fit with the brush (Fiala) tire instead of Dugoff: Levenberg-Marquardt on mu (option fit_stiffness: and a stiffness scale)",
+       "window", Describe<BrushLmOptions>(), CreateBrushLm, nullptr},
       {"gradient_descent", "online normalised gradient descent on the Dugoff force error (Haffner, Kozek, Shi 2008)", "online",
        Describe<GradientDescentOptions>(), CreateGradientDescent, nullptr},
       {"rls", "online recursive least squares on Dugoff's linear-in-parameters form (after Liu, Peng 1996)", "online",

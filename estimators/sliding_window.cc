@@ -60,7 +60,7 @@ bool SlidingWindowOptions::IsValid(std::string* error) const {
 
 SlidingWindowEstimator::SlidingWindowEstimator(std::unique_ptr<WindowSolver> solver, const SlidingWindowOptions& window,
                                                const ExcitationOptions& excitation)
-    : solver_(std::move(solver)), wo_(window), eo_(excitation),
+    : solver_(std::move(solver)), dugoff_(solver_->FitsDugoff()), wo_(window), eo_(excitation),
       terms_(static_cast<std::size_t>(window.window)), usable_(static_cast<std::size_t>(window.window), 0) {
   Reset();
 }
@@ -107,7 +107,7 @@ void SlidingWindowEstimator::SetReference() {
 }
 
 bool SlidingWindowEstimator::ChangeTest(const DugoffTerm& t, long long* first) {
-  const double model = DugoffWindow::Model(t, ref_mu_, ref_k_);
+  const double model = dugoff_ ? DugoffWindow::Model(t, ref_mu_, ref_k_) : solver_->ModelForce(t, ref_mu_, ref_k_);
   const double scale = std::sqrt(ref_sigma_ * ref_sigma_ + Sq(wo_.change_model_error * model) + Sq(wo_.change_floor * t.a));
   // A force above the reference is judged on the lateral force alone, one
   // below it on the combined force: grip that braking or traction takes
@@ -350,10 +350,18 @@ MuEstimate SlidingWindowEstimator::FitWindow() {
   // branch, with the fitted stiffness) and the top breakpoint, in one pass.
   const DugoffWindow::FitSummary summary = window_.Summarise(last_fit_.mu, last_fit_.stiffness_scale);
   e.mean_force_error_n = summary.mean_abs_error;
+  if (!dugoff_) {
+    // The fitted model's own force error (Summarise's is Dugoff's).
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      sum += std::abs(solver_->ModelForce(terms[i], last_fit_.mu, last_fit_.stiffness_scale) - terms[i].y);
+    e.mean_force_error_n = sum / static_cast<double>(n);
+  }
   const double linear = summary.linear_cost;
-  // No sample depends on mu at the solution (zero Jacobian), or mu explains
-  // nothing the linear tire does not: the window shows only a bound.
-  if (last_fit_.mu >= last_fit_.stiffness_scale * summary.max_breakpoint ||
+  // The solver's own test says the window shows only a bound, or no sample
+  // depends on mu at the solution (zero Jacobian), or mu explains nothing the
+  // linear tire does not: the window shows only a bound.
+  if (last_fit_.bound_only || last_fit_.mu >= last_fit_.stiffness_scale * summary.max_breakpoint ||
       linear - last_fit_.cost <= 1e-9 * linear + 1e-12) {
     e.status = MuStatus::kLowerBound;
     return e;

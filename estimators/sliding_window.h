@@ -5,7 +5,8 @@
 // solver. After a fit:
 //   - fewer than min_samples usable samples  -> no_data
 //   - the solver failed                      -> diverged
-//   - mu above every breakpoint (no sample depends on mu, zero Jacobian), or
+//   - the solver marked the fit bound_only (its own test: brush_lm), or
+//     mu above every breakpoint (no sample depends on mu, zero Jacobian), or
 //     a fit no better than the linear tire's, or the excitation test fails
 //                                            -> lower_bound
 //   - otherwise                              -> converged
@@ -20,9 +21,10 @@
 // each fit, every new usable sample's force error against a reference tire,
 // in units of the fit's RMS error widened by a model-error share of the
 // predicted force and a floor, feeds one-sided CUSUM tests (Page 1954). After
-// a converged fit the reference is the fitted tire (mu and stiffness scale)
+// a converged fit the reference is the fitted tire (mu and stiffness scale;
+// the solver's model, WindowSolver::ModelForce: Dugoff unless it fits another)
 // and both tests run: a force above it or below it is a change. After a
-// bound, the reference is the Dugoff tire at the bound (the least grip the
+// bound, the reference is the solver's tire at the bound (the least grip the
 // data allow) and only the test for a force below it runs: more excitation
 // on the same road gives more force than that tire, a lower-grip road less.
 // When a test passes its threshold, the road changed: the samples before the
@@ -99,6 +101,7 @@ class SlidingWindowEstimator : public MuEstimator {
   MuEstimate PartialBound();
 
   std::unique_ptr<WindowSolver> solver_;
+  bool dugoff_ = true;  ///< solver_->FitsDugoff(): the change test calls DugoffWindow::Model directly
   SlidingWindowOptions wo_;
   ExcitationOptions eo_;
   // Each usable sample's term is made once, when it arrives (TermOf: a tan,

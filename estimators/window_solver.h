@@ -17,6 +17,10 @@ struct WindowFit {
   int iterations = 0;
   double cost = 0.0;             ///< 1/2 sum of squared force errors at the solution (N^2)
   std::string message;           ///< the solver's own words on how it stopped
+  /// The solver's own judgement that the window determines only a lower
+  /// bound of mu (a model without Dugoff's breakpoints, where every sample
+  /// depends on mu a little): the adapter reports lower_bound.
+  bool bound_only = false;
 };
 
 /// Bounds and start shared by the iterative window solvers.
@@ -39,6 +43,12 @@ class WindowSolver {
   virtual void Reset() {}
   /// The range of mu the solver searches; an answer at either end is `diverged`.
   virtual std::pair<double, double> Range() const = 0;
+  /// Whether the solver fits the Dugoff model (DugoffWindow::Model); one that
+  /// fits another tire returns false and gives its force in ModelForce.
+  virtual bool FitsDugoff() const { return true; }
+  /// The fitted model's force (y, in the direction the tire pushes) of one
+  /// term at (mu, k): the adapter's change test compares new samples with it.
+  virtual double ModelForce(const DugoffTerm& t, double mu, double k) const { return DugoffWindow::Model(t, mu, k); }
 };
 
 }  // namespace mubench

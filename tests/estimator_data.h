@@ -1,9 +1,11 @@
 #pragma once
 // Synthetic tire data for estimator tests: a slip-angle sweep at a varying
-// load, forces from the Dugoff model itself (so an estimator can be exact).
+// load, forces from the Dugoff model itself (so an estimator can be exact),
+// or from the brush truth (core/brush.h) for estimators that assume it.
 #include <cmath>
 #include <vector>
 
+#include "core/brush.h"
 #include "core/dugoff.h"
 #include "core/mu_estimator.h"
 #include "core/rng.h"
@@ -36,7 +38,29 @@ inline std::vector<TireSample> DugoffSweep(const SweepSpec& s) {
   return out;
 }
 
-/// Slip amplitude keeping every sample below half the grip (lambda >= 1).
+/// The same sweep with forces from the brush truth (core/brush.h: one
+/// friction coefficient, no load factor, stiffness independent of the load).
+inline std::vector<TireSample> BrushSweep(const SweepSpec& s) {
+  TireParams p;
+  p.cornering_stiffness_n_per_rad = kNominalC;
+  p.stiffness_scale = s.stiffness_scale;
+  p.load_sensitivity_p = 0.0;
+  const BrushTire tire(p);
+  std::vector<TireSample> out;
+  Rng rng(s.seed);
+  for (int i = 0; i < s.samples; ++i) {
+    const double ph = 2.0 * M_PI * i / 400.0;
+    const double alpha = s.alpha_amp_rad * std::sin(ph);
+    const double fz = 4000.0 + 800.0 * std::sin(ph + 0.5);
+    double fy = tire.Forces(fz, 0.0, alpha, s.mu).fy_n;
+    if (s.fy_noise_n > 0) fy += s.fy_noise_n * rng.Gaussian();
+    out.push_back({s.t0_s + i / 426.0, fy, fz, alpha, kNominalC});
+  }
+  return out;
+}
+
+/// Slip amplitude keeping every sample below half the grip (lambda >= 1;
+/// brush utilisation at most 1 - (1 - 0.15)^3 = 0.39).
 inline double LinearAmplitude(double mu) { return std::atan(0.45 * mu * 3200.0 / kNominalC); }
 
 }  // namespace mubench::testing

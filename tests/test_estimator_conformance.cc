@@ -26,6 +26,15 @@ using testing::SweepSpec;
 class Conformance : public ::testing::TestWithParam<std::string> {
  protected:
   bool online() const { return FindEstimator(GetParam())->kind == "online"; }
+  // The exact checks (1, 3, 4) feed noise-free data from the tire model the
+  // estimator assumes: a fit can be exact only on its own model. Every
+  // estimator assumes Dugoff but brush_lm (the brush tire): on Dugoff data,
+  // whose force approaches mu Fz only asymptotically (mu Fz (1 - lambda / 2)),
+  // a brush fit is some per cent low, by model error, not by a fault.
+  // The bound check (2) runs on Dugoff data for everyone and on its own
+  // model's data as well for brush_lm.
+  bool brush() const { return GetParam() == "brush_lm"; }
+  std::vector<TireSample> Sweep(const SweepSpec& s) const { return brush() ? testing::BrushSweep(s) : DugoffSweep(s); }
   std::unique_ptr<MuEstimator> Make(const OptionMap& o = {}) { return CreateEstimator(GetParam(), o); }
   static void CheckSane(const MuEstimate& e) {
     if (e.mu) {
@@ -42,11 +51,12 @@ class Conformance : public ::testing::TestWithParam<std::string> {
   }
 };
 
-// 1. Noise-free Dugoff truth with enough excitation.
+// 1. Noise-free truth of the estimator's model (Dugoff for all but brush_lm)
+// with enough excitation.
 TEST_P(Conformance, RecoversMuFromExcitedDugoffData) {
   for (double mu : {0.05, 0.2, 0.6, 0.9, 1.2}) {
     auto est = Make();
-    const auto data = DugoffSweep({.mu = mu, .samples = online() ? 6000 : 2000, .alpha_amp_rad = 0.15});
+    const auto data = Sweep({.mu = mu, .samples = online() ? 6000 : 2000, .alpha_amp_rad = 0.15});
     MuEstimate e;
     for (const auto& s : data) {
       e = est->Update(s);
@@ -61,22 +71,26 @@ TEST_P(Conformance, RecoversMuFromExcitedDugoffData) {
 
 // 2. Entirely below half the grip: only a bound, and a correct one.
 TEST_P(Conformance, BelowHalfTheGripGivesOnlyABound) {
-  for (double mu : {0.2, 0.9}) {
-    auto est = Make();
-    const auto data = DugoffSweep({.mu = mu, .samples = 4000, .alpha_amp_rad = testing::LinearAmplitude(mu)});
-    bool any_bound = false;
-    for (const auto& s : data) {
-      const MuEstimate e = est->Update(s);
-      CheckSane(e);
-      ASSERT_NE(e.status, MuStatus::kConverged) << GetParam() << ": a number from data that cannot determine mu";
-      if (e.status == MuStatus::kLowerBound) {
-        any_bound = true;
-        ASSERT_TRUE(e.mu_lower);
-        EXPECT_GT(*e.mu_lower, 0.0);
-        EXPECT_LE(*e.mu_lower, mu * (1 + 1e-9));
+  for (const bool own : {false, true}) {
+    if (own && !brush()) continue;  // Dugoff is their own model
+    for (double mu : {0.2, 0.9}) {
+      auto est = Make();
+      const SweepSpec spec{.mu = mu, .samples = 4000, .alpha_amp_rad = testing::LinearAmplitude(mu)};
+      const auto data = own ? Sweep(spec) : DugoffSweep(spec);
+      bool any_bound = false;
+      for (const auto& s : data) {
+        const MuEstimate e = est->Update(s);
+        CheckSane(e);
+        ASSERT_NE(e.status, MuStatus::kConverged) << GetParam() << ": a number from data that cannot determine mu";
+        if (e.status == MuStatus::kLowerBound) {
+          any_bound = true;
+          ASSERT_TRUE(e.mu_lower);
+          EXPECT_GT(*e.mu_lower, 0.0);
+          EXPECT_LE(*e.mu_lower, mu * (1 + 1e-9));
+        }
       }
+      EXPECT_TRUE(any_bound) << GetParam() << (own ? " (own model)" : "");
     }
-    EXPECT_TRUE(any_bound) << GetParam();
   }
 }
 
@@ -101,7 +115,7 @@ TEST_P(Conformance, SkipsBadSamples) {
     }
   EXPECT_EQ(e.samples_skipped, fed);
   // Good data afterwards still works.
-  const auto data = DugoffSweep({.mu = 0.6, .samples = online() ? 6000 : 2000 + 2000, .alpha_amp_rad = 0.15});
+  const auto data = Sweep({.mu = 0.6, .samples = online() ? 6000 : 2000 + 2000, .alpha_amp_rad = 0.15});
   for (const auto& s : data) {
     e = est->Update(s);
     CheckSane(e);
@@ -113,8 +127,8 @@ TEST_P(Conformance, SkipsBadSamples) {
 // 4. A step change of mu mid-stream.
 TEST_P(Conformance, ReconvergesAfterAStepChange) {
   auto est = Make();
-  auto first = DugoffSweep({.mu = 0.9, .samples = 4000, .alpha_amp_rad = 0.15});
-  const auto second = DugoffSweep({.mu = 0.2, .samples = 8000, .alpha_amp_rad = 0.15, .t0_s = 4000 / 426.0});
+  auto first = Sweep({.mu = 0.9, .samples = 4000, .alpha_amp_rad = 0.15});
+  const auto second = Sweep({.mu = 0.2, .samples = 8000, .alpha_amp_rad = 0.15, .t0_s = 4000 / 426.0});
   for (const auto& s : first) est->Update(s);
   long settled = -1;
   MuEstimate e;

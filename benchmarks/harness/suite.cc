@@ -39,6 +39,7 @@ estimators:
   - {name: exact}
   - {name: exact_incremental}
   - {name: lm_joint}
+  - {name: brush_lm}
   - {name: imm}
   - {name: gradient_descent}
   - {name: rls}
@@ -104,6 +105,7 @@ estimators:
   - {name: nlopt}
   - {name: exact}
   - {name: lm_joint}
+  - {name: brush_lm}
   - {name: imm}
   - {name: gradient_descent}
   - {name: rls}
@@ -130,7 +132,7 @@ estimators:
 )";
 
 const char* kRoads = R"(name: roads
-description: road-change detection - continuous drives whose road changes under the car at given distances (dry to ice, ice to dry, wet to snow, snow to wet, ice and snow patches of 20 to 200 m, a mu-split stretch, a five-minute country road with many changes) and uniform country roads of 150 s for false-change rates, truth, linear_kf and ukf forces, six estimators, front-left and rear-left
+description: road-change detection - continuous drives whose road changes under the car at given distances (dry to ice, ice to dry, wet to snow, snow to wet, ice and snow patches of 20 to 200 m, a mu-split stretch, a five-minute country road with many changes) and uniform country roads of 150 s for false-change rates, truth, linear_kf and ukf forces, seven estimators, front-left and rear-left
 datasets:
   # One change each, 2 chicane runs (313 m, 18.8 s) before and after. At the
   # default 4 m/s^2 dry is unobservable (45 % of the grip), wet observable,
@@ -179,6 +181,7 @@ estimators:
   - {name: exact}
   - {name: exact_incremental}
   - {name: lm_joint}
+  - {name: brush_lm}
   - {name: imm}
   - {name: rls}
 )";
