@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdint>
 #include <iostream>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -234,13 +236,16 @@ TEST(BrushLm, BelowHalfTheGripOnBrushDataOnlyABound) {
 }
 
 TEST(BrushLm, BelowHalfTheGripOnMagicFormulaTruthNoConfidentNumber) {
-  // The seed's chicane on a dry road uses about 45 % of the grip (DESIGN.md):
-  // the Magic Formula bends earlier than the brush tire, so a brush fit
-  // explains the bend with a low mu; the estimate must not be claimed.
+  // The seed's chicane on a dry road, at 60 km/h near half the grip
+  // (DESIGN.md) and slower, below it, and a slalom: the Magic Formula bends
+  // earlier than the brush tire, so a brush fit explains the bend with a low
+  // mu; below half the grip the estimate must not be claimed.
   int fits = 0, converged = 0, low_windows = 0;
-  for (const char* scenario : {"chicane", "slalom"}) {
+  for (const auto& [scenario, speed_kmh] : std::vector<std::pair<std::string, double>>{
+           {"chicane", 60.0}, {"chicane", 50.0}, {"chicane", 40.0}, {"slalom", 50.0}}) {
     SimulationConfig cfg;
     cfg.scenario = scenario;
+    cfg.scenario_params["speed_kmh"] = speed_kmh;
     cfg.roads = {ParseRoadState("dry", "test")};
     const Dataset ds = Simulate(cfg);
     for (const char* forces : {"true_", ""})
@@ -268,7 +273,7 @@ TEST(BrushLm, BelowHalfTheGripOnMagicFormulaTruthNoConfidentNumber) {
           if (peak >= 0.5) continue;
           ++low_windows;
           if (e.status == MuStatus::kConverged) ++converged;
-          EXPECT_NE(e.status, MuStatus::kConverged) << scenario << " " << forces << sw << " sample " << i << ": mu " << *e.mu
+          EXPECT_NE(e.status, MuStatus::kConverged) << scenario << " " << speed_kmh << " km/h " << forces << sw << " sample " << i << ": mu " << *e.mu
                                                     << " true " << mu[i] << ", peak utilisation " << peak;
         }
       }
@@ -286,9 +291,11 @@ TEST(BrushLm, SkipsBadSamples) {
   // Every 7th sample of an exact brush sweep replaced by a bad one: the fit
   // is as exact as before, and every bad sample is counted.
   auto data = BrushSweep({.mu = 0.6, .samples = 2000, .alpha_amp_rad = 0.25});
-  std::size_t replaced = 0;
+  std::size_t replaced = 0, unusable = 0;
+  for (const auto& s : data) unusable += !IsUsable(s, 1e-3);  // |alpha| < 1 mrad at the sweep's zero crossings
   for (std::size_t i = 3; i < data.size(); i += 7) {
     const double t = data[i].t_s;
+    unusable -= !IsUsable(data[i], 1e-3);
     data[i] = bad[replaced++ % bad.size()];
     data[i].t_s = t;
   }
@@ -296,8 +303,9 @@ TEST(BrushLm, SkipsBadSamples) {
   const MuEstimate e = RunAll(*est, data);
   ASSERT_EQ(e.status, MuStatus::kConverged);
   EXPECT_NEAR(*e.mu, 0.6, 1e-6);
-  EXPECT_EQ(e.samples_skipped, replaced);
-  EXPECT_EQ(e.samples_used, data.size() - replaced);
+  EXPECT_EQ(e.samples_skipped, replaced + unusable);
+  EXPECT_EQ(e.samples_used, data.size() - replaced - unusable);
+  EXPECT_GT(replaced, 280u);
   // Only bad samples: never a number, never NaN.
   auto est2 = CreateEstimator("brush_lm");
   for (int rep = 0; rep < 400; ++rep)
