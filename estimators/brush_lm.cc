@@ -114,11 +114,14 @@ WindowFit BrushLmSolver::FitMu(const DugoffWindow& w) const {
     const double inv = 1.0 / (3.0 * mu);
     double cost = 0.0, gs = 0.0, hs = 0.0;
     for (const auto& t : w.terms()) {
-      const Eval e = Evaluate(t, mu, 1.0, inv);
-      const double r = e.y - t.y;
+      // Model and dy/dmu only (k = 1), without a branch: theta clamped at 1
+      // gives the sliding values mu Fz and Fz exactly.
+      const double th = std::min(t.x * inv, 1.0), s = 1.0 - th;
+      const double r = mu * t.a * (1.0 - s * s * s) - t.y;
+      const double j = t.a * th * th * (3.0 - 2.0 * th);
       cost += r * r;
-      gs += r * e.dmu;
-      hs += e.dmu * e.dmu;
+      gs += r * j;
+      hs += j * j;
     }
     *g = gs;
     *h = hs;
