@@ -22,9 +22,46 @@ std::vector<TireSample> TireSamplesFromColumns(const Dataset& ds, const std::str
   const auto& alpha = ds.Get(prefix + "alpha_" + w);
   const double c = ds.meta.vehicle.cornering_stiffness_n_per_rad(wheel);
   const std::vector<double>* fx = ds.Find(prefix + "fx_" + w);  // optional: the grip traction or braking takes
+  const std::vector<double>* mz = ds.Find(prefix + "mz_" + w);
+  const std::vector<double>* kappa = ds.Find(prefix + "kappa_" + w);
+  // The column torque is a sensor: the truth has no column of it.
+  const std::vector<double>* torque = prefix.empty() && IsFront(wheel) ? ds.Find("steer_torque") : nullptr;
+  const std::string pw(kWheelNames[wheel == kFL ? kFR : kFL]);
+  const std::vector<double>*pfy = ds.Find(prefix + "fy_" + pw), *pfz = ds.Find(prefix + "fz_" + pw), *palpha = ds.Find(prefix + "alpha_" + pw);
+  if (!pfy || !pfz || !palpha) torque = nullptr;
+  const std::vector<double> rate = torque ? SteerRate(ds) : std::vector<double>{};
   std::vector<TireSample> out(ds.rows());
-  for (std::size_t i = 0; i < ds.rows(); ++i) out[i] = {t[i], fy[i], fz[i], alpha[i], c, false, fx ? (*fx)[i] : 0.0};
+  for (std::size_t i = 0; i < ds.rows(); ++i) {
+    out[i] = {t[i], fy[i], fz[i], alpha[i], c, false, fx ? (*fx)[i] : 0.0};
+    if (mz) out[i].mz_nm = (*mz)[i];
+    if (kappa) out[i].kappa = (*kappa)[i];
+    if (torque) {
+      out[i].axle_mz_nm = AxleAligningMoment(ds.meta.vehicle, (*torque)[i], fy[i] + (*pfy)[i]);
+      out[i].partner_fy_n = (*pfy)[i];
+      out[i].partner_fz_n = (*pfz)[i];
+      out[i].partner_alpha_rad = (*palpha)[i];
+      if (i < rate.size()) out[i].steer_rate_rad_s = rate[i];
+    }
+  }
   return out;
+}
+
+std::vector<double> SteerRate(const Dataset& ds) {
+  const std::vector<double>* steer = ds.Find("steer");
+  const std::vector<double>& t = ds.Get("t");
+  std::vector<double> out(ds.rows(), kNaN);
+  if (!steer) return out;
+  const std::size_t n = ds.rows(), h = 10;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = i >= h ? i - h : 0, b = std::min(n - 1, i + h);
+    const double dt = t[b] - t[a];
+    if (dt > 0) out[i] = ((*steer)[b] - (*steer)[a]) / dt;
+  }
+  return out;
+}
+
+double AxleAligningMoment(const VehicleParams& v, double steer_torque_nm, double front_fy_n) {
+  return -v.steering_ratio * (1.0 + v.steering_assist_gain) * steer_torque_nm + v.mechanical_trail_m * front_fy_n;
 }
 
 std::vector<TireStates> RunObserver(Observer& observer, const Dataset& ds, bool production_only) {
@@ -38,11 +75,30 @@ std::vector<TireStates> RunObserver(Observer& observer, const Dataset& ds, bool 
 
 std::vector<TireSample> TireSamplesFromStates(const Dataset& ds, const std::vector<TireStates>& states, int wheel) {
   const auto& t = ds.Get("t");
-  const double c = ds.meta.vehicle.cornering_stiffness_n_per_rad(wheel);
+  const VehicleParams& v = ds.meta.vehicle;
+  const double c = v.cornering_stiffness_n_per_rad(wheel);
+  const std::vector<double> rate = IsFront(wheel) ? SteerRate(ds) : std::vector<double>{};
   std::vector<TireSample> out(states.size());
   for (std::size_t i = 0; i < states.size(); ++i) {
     const TireState& s = states[i].tires[wheel];
-    out[i] = {t[i], s.fy_n, s.fz_n, s.alpha_rad, c, states[i].reinitialised, std::isfinite(s.fx_n) ? s.fx_n : 0.0};
+    TireSample& o = out[i];
+    o.t_s = t[i];
+    o.fy_n = s.fy_n;
+    o.fz_n = s.fz_n;
+    o.alpha_rad = s.alpha_rad;
+    o.c_alpha_n_per_rad = c;
+    o.discontinuity = states[i].reinitialised;
+    o.fx_n = std::isfinite(s.fx_n) ? s.fx_n : 0.0;
+    o.mz_nm = s.mz_nm;
+    o.kappa = s.kappa;
+    if (IsFront(wheel) && std::isfinite(states[i].steer_torque)) {
+      const TireState& p = states[i].tires[wheel == kFL ? kFR : kFL];
+      o.axle_mz_nm = AxleAligningMoment(v, states[i].steer_torque, s.fy_n + p.fy_n);
+      o.partner_fy_n = p.fy_n;
+      o.partner_fz_n = p.fz_n;
+      o.partner_alpha_rad = p.alpha_rad;
+      if (i < rate.size()) o.steer_rate_rad_s = rate[i];
+    }
   }
   return out;
 }

@@ -18,7 +18,19 @@ std::vector<TireSample> TireSamplesFromColumns(const Dataset& ds, const std::str
 /// Runs an observer over every row of a dataset (reset with its vehicle first).
 std::vector<TireStates> RunObserver(Observer& observer, const Dataset& ds, bool production_only = false);
 
-/// Samples of one wheel from an observer's output.
+/// The front tires' summed aligning moment (N m) that a steering-column
+/// torque implies: -i (1 + A) T + n_mech (Fy_fl + Fy_fr), the vehicle's
+/// steering_ratio, steering_assist_gain and mechanical_trail_m (the column
+/// friction of datasets/steering.h is left in as noise).
+double AxleAligningMoment(const VehicleParams& v, double steer_torque_nm, double front_fy_n);
+
+/// The road-wheel steering rate (rad/s): the `steer` column's slope over
+/// +-10 samples (NaN everywhere without the column).
+std::vector<double> SteerRate(const Dataset& ds);
+
+/// Samples of one wheel from an observer's output: forces, load, slip angle,
+/// and where the source has them the moment, the slip ratio and (front
+/// tires) the front axle's moment from the steering column.
 std::vector<TireSample> TireSamplesFromStates(const Dataset& ds, const std::vector<TireStates>& states, int wheel);
 
 /// The true friction under a wheel per sample: true_mu_W when present, else

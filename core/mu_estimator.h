@@ -3,6 +3,7 @@
 // An estimator sees one tire at a time: the samples of its observer
 // (truth, measured hub forces, EKF, UKF) in time order.
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <memory>
 #include <optional>
@@ -25,6 +26,23 @@ struct TireSample {
   /// braking or traction already takes, so that utilisation and the lower
   /// bound use the combined force sqrt(Fx^2 + Fy^2).
   double fx_n = 0.0;
+  /// Aligning moment about the tire's vertical axis, ISO signs (positive alpha
+  /// gives Mz > 0 below the peak), where the source has it; NaN where not.
+  double mz_nm = NAN;
+  /// Longitudinal slip ratio where the source has it; NaN where not.
+  double kappa = NAN;
+  /// Front tires only, where the source passes a steering-column torque on:
+  /// the sum of both front tires' aligning moments it implies,
+  ///   Mz_fl + Mz_fr = -i (1 + A) T_column + n_mech (Fy_fl + Fy_fr)
+  /// (datasets/steering.h inverted without the column friction; Fy from the
+  /// same source), and the other front tire's state, for a front-axle model.
+  /// NaN where there is no column torque or on a rear tire.
+  double axle_mz_nm = NAN;
+  double partner_fy_n = NAN, partner_fz_n = NAN, partner_alpha_rad = NAN;
+  /// With axle_mz_nm: the road-wheel steering rate (rad/s, the `steer`
+  /// column's slope over +-10 samples), which sets the sign of the column
+  /// friction left in axle_mz_nm.
+  double steer_rate_rad_s = NAN;
 };
 
 enum class MuStatus {

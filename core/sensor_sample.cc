@@ -43,6 +43,11 @@ std::vector<SensorSample> SensorSamples(const Dataset& ds, bool production_only,
   fill4("true_alpha_", &SensorSample::true_alpha);
   fill4("fx_", &SensorSample::fx);
   fill4("true_fx_", &SensorSample::true_fx);
+  fill4("mz_", &SensorSample::mz);
+  fill4("true_mz_", &SensorSample::true_mz);
+  fill4("kappa_", &SensorSample::kappa);
+  fill4("true_kappa_", &SensorSample::true_kappa);
+  fill("steer_torque", &SensorSample::steer_torque);
   if (!set.vx && omega) {
     const double r = ds.meta.vehicle.wheel_radius_m;
     for (auto& s : out) s.vx = 0.25 * r * (s.omega[0] + s.omega[1] + s.omega[2] + s.omega[3]);

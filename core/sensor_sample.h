@@ -21,6 +21,9 @@ struct SensorSample {
   std::array<double, kNumWheels> fx{kNaN, kNaN, kNaN, kNaN}, true_fx{kNaN, kNaN, kNaN, kNaN};
   std::array<double, kNumWheels> true_fy{kNaN, kNaN, kNaN, kNaN}, true_fz{kNaN, kNaN, kNaN, kNaN},
       true_alpha{kNaN, kNaN, kNaN, kNaN};
+  std::array<double, kNumWheels> mz{kNaN, kNaN, kNaN, kNaN}, true_mz{kNaN, kNaN, kNaN, kNaN};
+  std::array<double, kNumWheels> kappa{kNaN, kNaN, kNaN, kNaN}, true_kappa{kNaN, kNaN, kNaN, kNaN};
+  double steer_torque = kNaN;  ///< N m at the steering column (EPS torsion bar)
 };
 
 struct SensorSet {

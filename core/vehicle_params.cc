@@ -22,7 +22,7 @@ struct KeyInfo {
 };
 
 // The spec's key order; required keys as dataset-format.md lists them.
-constexpr std::array<KeyInfo, 17> kKeys = {{
+constexpr std::array<KeyInfo, 18> kKeys = {{
     {"mass_kg", &VehicleParams::mass_kg, true, false},
     {"yaw_inertia_kgm2", &VehicleParams::yaw_inertia_kgm2, false, false},
     {"roll_inertia_kgm2", &VehicleParams::roll_inertia_kgm2, false, false},
@@ -40,6 +40,7 @@ constexpr std::array<KeyInfo, 17> kKeys = {{
     {"cornering_stiffness_rear_n_per_rad", &VehicleParams::cornering_stiffness_rear_n_per_rad, true, false},
     {"steering_ratio", &VehicleParams::steering_ratio, false, false},
     {"mechanical_trail_m", &VehicleParams::mechanical_trail_m, false, true},
+    {"steering_assist_gain", &VehicleParams::steering_assist_gain, false, true},
 }};
 
 const KeyInfo* FindKey(const std::string& key) {

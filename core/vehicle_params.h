@@ -30,6 +30,10 @@ struct VehicleParams {
   /// Caster (mechanical) trail (m): the steering axis meets the ground this far
   /// ahead of the contact centre, so Fy acts on it with the arm pneumatic + mechanical trail.
   double mechanical_trail_m = 0.02;
+  /// Electric power steering assist gain A (1): the assist motor adds A times
+  /// the driver's torque, so the column sensor sees 1 / (1 + A) of the
+  /// steering-axis moment over the ratio (datasets/steering.h). 0: manual steering.
+  double steering_assist_gain = 2.0;
 
   /// Optional keys that a dataset did not give; their defaults above are in use.
   std::set<std::string> defaulted_keys;

@@ -420,6 +420,7 @@ Dataset Simulate(const SimulationConfig& cfg) {
   ds.meta.sample_rate_hz = cfg.rate_hz;
   ds.meta.vehicle = cfg.vehicle;
   ds.meta.vehicle.defaulted_keys.clear();
+  ds.meta.vehicle.steering_assist_gain = cfg.steering.assist_gain;  // the EPS that made steer_torque
   {
     const VehicleMismatch& mm = cfg.vehicle_mismatch;
     VehicleParams& wv = ds.meta.vehicle;

@@ -2,6 +2,9 @@
 
 #include "estimators/filter_mu.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "core/error.h"
@@ -15,6 +18,7 @@
 #include "estimators/lm_joint.h"
 #include "estimators/nlopt_fit.h"
 #include "estimators/rls.h"
+#include "estimators/trail.h"
 
 namespace mubench {
 
@@ -55,6 +59,8 @@ std::vector<EstimatorInfo>& Registry() {
        Describe<LmJointOptions>(), CreateLmJoint, nullptr},
       {"brush_lm", "the seed's window fit with the brush (Fiala) tire instead of Dugoff: Levenberg-Marquardt on mu (option fit_stiffness: and a stiffness scale)",
        "window", Describe<BrushLmOptions>(), CreateBrushLm, nullptr},
+      {"trail", "joint window fit of lateral force and aligning moment with the brush tire: mu from the fall of the pneumatic trail, from mz or the steering-column torque (Hsu, Laws, Gerdes 2010)",
+       "window", Describe<TrailOptions>(), CreateTrail, nullptr, "", {"mz|steer_torque"}},
       {"gradient_descent", "online normalised gradient descent on the Dugoff force error (Haffner, Kozek, Shi 2008)", "online",
        Describe<GradientDescentOptions>(), CreateGradientDescent, nullptr},
       {"rls", "online recursive least squares on Dugoff's linear-in-parameters form (after Liu, Peng 1996)", "online",
@@ -73,6 +79,30 @@ std::vector<EstimatorInfo>& Registry() {
 
 const std::vector<EstimatorInfo>& Estimators() { return Registry(); }
 
+namespace {
+
+std::vector<std::string> Alternatives(const std::string& input) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t bar = input.find('|', start);
+    out.push_back(input.substr(start, bar == std::string::npos ? std::string::npos : bar - start));
+    if (bar == std::string::npos) return out;
+    start = bar + 1;
+  }
+}
+
+bool IsKnownInput(const std::string& s) { return s == "mz" || s == "steer_torque" || s == "kappa" || s == "fx"; }
+
+std::string InputWords(const std::string& s) {
+  if (s == "mz") return "the tire's aligning moment (mz_* or true_mz_*)";
+  if (s == "steer_torque") return "the steering-column torque (steer_torque, front tires, a source other than truth)";
+  if (s == "kappa") return "the slip ratio (kappa_* or true_kappa_*)";
+  return "a longitudinal force (fx_* or true_fx_*)";
+}
+
+}  // namespace
+
 void RegisterEstimator(EstimatorInfo info) {
   if (!IsValidRegistryName(info.name))
     throw InputError(fmt::format("estimator name '{}' is not valid: 1-64 characters of a-z, 0-9, '_' and '-'", info.name));
@@ -84,7 +114,32 @@ void RegisterEstimator(EstimatorInfo info) {
     throw InputError(fmt::format("estimator '{}': kind '{}' is not window, online or vehicle", info.name, info.kind));
   if (!info.options || (vehicle ? !info.create_vehicle || info.create : !info.create || info.create_vehicle))
     throw InputError(fmt::format("estimator '{}': needs its options and exactly the create function of its kind", info.name));
+  for (const auto& input : info.inputs)
+    for (const auto& alt : Alternatives(input))
+      if (!IsKnownInput(alt))
+        throw InputError(fmt::format("estimator '{}': input '{}' is not one of mz, steer_torque, kappa, fx (alternatives joined by '|')", info.name, input));
   Registry().push_back(std::move(info));
+}
+
+std::string MissingInputs(const EstimatorInfo& e, const std::vector<TireSample>& samples, bool has_fx) {
+  auto has = [&](const std::string& input) {
+    if (input == "fx") return has_fx;
+    for (const auto& s : samples) {
+      if (input == "mz" && std::isfinite(s.mz_nm)) return true;
+      if (input == "steer_torque" && std::isfinite(s.axle_mz_nm)) return true;
+      if (input == "kappa" && std::isfinite(s.kappa)) return true;
+    }
+    return false;
+  };
+  for (const auto& input : e.inputs) {
+    const auto alts = Alternatives(input);
+    if (std::none_of(alts.begin(), alts.end(), has)) {
+      std::string words;
+      for (std::size_t i = 0; i < alts.size(); ++i) words += (i ? i + 1 == alts.size() ? " or " : ", " : "") + InputWords(alts[i]);
+      return fmt::format("needs {}; this tire of this source has none", words);
+    }
+  }
+  return "";
 }
 
 const EstimatorInfo* FindEstimator(const std::string& name) {

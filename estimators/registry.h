@@ -26,7 +26,19 @@ struct EstimatorInfo {
   std::function<std::unique_ptr<FilterMuEstimator>(const OptionMap&)> create_vehicle;
   /// Where it comes from: empty when built in, else "plugin PATH".
   std::string origin = {};
+  /// Signals it needs beyond Fy, Fz and alpha, each one of "mz" (the tire's
+  /// aligning moment), "steer_torque" (the front axle's moment from the
+  /// steering column: front tires of a source that passes the column torque
+  /// on), "kappa" (slip ratio) or "fx" (a longitudinal force column), or
+  /// several of them joined by '|' when any one will do. The harness runs a
+  /// job only where its samples have each, and says why where not.
+  std::vector<std::string> inputs = {};
 };
+
+/// Why `samples` (one tire of one force source) cannot feed estimator `e`:
+/// its first input that no sample has, in words; empty when every input is
+/// there. `has_fx`: the source has a longitudinal force.
+std::string MissingInputs(const EstimatorInfo& e, const std::vector<TireSample>& samples, bool has_fx);
 
 /// Every estimator: the built-in ones, then those plugins registered, in order.
 const std::vector<EstimatorInfo>& Estimators();

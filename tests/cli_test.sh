@@ -70,11 +70,12 @@ expect 0 "</svg>" -- cat "$TMP/tire-mf_peaky.svg"
 # change: the longitudinal and moment signals added the columns steer_torque,
 # fx_*, kappa_*, mz_*, true_mz_* after the older ones (whose values are
 # unchanged: their noise has its own generator) and the vehicle keys
-# steering_ratio and mechanical_trail_m to the JSON. Before: the faster tire
+# steering_ratio, mechanical_trail_m and steering_assist_gain (the EPS that
+# made steer_torque) to the JSON. Before: the faster tire
 # evaluations moved 6 of the CSV's 224,000 values by one unit of their ninth digit.
 expect 0 "" -- "$MUBENCH" simulate --scenario chicane --road dry --out "$TMP/default"
 expect 0 "5814daa70f6d045d7989b8c683cbb312055d0d36d718720eb71b92d82f57b844" -- sha256sum "$TMP/default.csv"
-expect 0 "565d345f15fcb2bc36311b4c6647758c9b4de2f8778c1916c00022f9d747e84b" -- sha256sum "$TMP/default.json"
+expect 0 "76230fd440ed5e44c2e137eb6f9277b0d00a112ed036b70a8e08e1f525afba3f" -- sha256sum "$TMP/default.json"
 # The older columns of the default run, byte for byte as before the new signals.
 expect 0 "7ffc1fbb19f52a75015d9928ae2d52c0203157cb9b93f775a6534c69bd172956" -- bash -c "cut -d, -f1-56 '$TMP/default.csv' | sha256sum"
 expect 0 "steer_torque, fy_\*, fz_\*, alpha_\*, fx_\*, mz_\*, kappa_\*, true_mu_\*" -- "$MUBENCH" inspect --dataset "$TMP/default"

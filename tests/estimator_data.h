@@ -52,9 +52,15 @@ inline std::vector<TireSample> BrushSweep(const SweepSpec& s) {
     const double ph = 2.0 * M_PI * i / 400.0;
     const double alpha = s.alpha_amp_rad * std::sin(ph);
     const double fz = 4000.0 + 800.0 * std::sin(ph + 0.5);
-    double fy = tire.Forces(fz, 0.0, alpha, s.mu).fy_n;
-    if (s.fy_noise_n > 0) fy += s.fy_noise_n * rng.Gaussian();
-    out.push_back({s.t0_s + i / 426.0, fy, fz, alpha, kNominalC});
+    const TireForces f = tire.ForcesMoment(fz, 0.0, alpha, s.mu);
+    double fy = f.fy_n, mz = f.mz_nm;
+    if (s.fy_noise_n > 0) {
+      fy += s.fy_noise_n * rng.Gaussian();
+      mz += s.fy_noise_n / 25.0 * rng.Gaussian();  // the hub's moment noise (2 N m) beside its force noise (50 N)
+    }
+    TireSample t{s.t0_s + i / 426.0, fy, fz, alpha, kNominalC};
+    t.mz_nm = mz;  // the brush's analytic aligning moment
+    out.push_back(t);
   }
   return out;
 }

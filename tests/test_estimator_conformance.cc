@@ -33,7 +33,14 @@ class Conformance : public ::testing::TestWithParam<std::string> {
   // a brush fit is some per cent low, by model error, not by a fault.
   // The bound check (2) runs on Dugoff data for everyone and on its own
   // model's data as well for brush_lm.
-  bool brush() const { return GetParam() == "brush_lm"; }
+  // trail fits the brush tire too, and needs its aligning moment: it runs on
+  // brush data only (Dugoff has no moment).
+  bool needs_moment() const {
+    for (const auto& in : FindEstimator(GetParam())->inputs)
+      if (in.find("mz") != std::string::npos) return true;
+    return false;
+  }
+  bool brush() const { return GetParam() == "brush_lm" || needs_moment(); }
   std::vector<TireSample> Sweep(const SweepSpec& s) const { return brush() ? testing::BrushSweep(s) : DugoffSweep(s); }
   std::unique_ptr<MuEstimator> Make(const OptionMap& o = {}) { return CreateEstimator(GetParam(), o); }
   static void CheckSane(const MuEstimate& e) {
@@ -73,6 +80,7 @@ TEST_P(Conformance, RecoversMuFromExcitedDugoffData) {
 TEST_P(Conformance, BelowHalfTheGripGivesOnlyABound) {
   for (const bool own : {false, true}) {
     if (own && !brush()) continue;  // Dugoff is their own model
+    if (!own && needs_moment()) continue;  // Dugoff data has no moment to run on
     for (double mu : {0.2, 0.9}) {
       auto est = Make();
       const SweepSpec spec{.mu = mu, .samples = 4000, .alpha_amp_rad = testing::LinearAmplitude(mu)};

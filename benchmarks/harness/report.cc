@@ -10,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <tuple>
 #include <mutex>
 #include <set>
 
@@ -294,6 +295,8 @@ JobSeries SeriesSource::Get(std::size_t i) const {
 }
 
 J JobJson(const JobResult& job, bool with_series) {
+  if (!job.not_run.empty())
+    return {{"dataset", job.dataset}, {"force", job.force}, {"estimator", job.estimator}, {"wheel", job.wheel}, {"not_run", job.not_run}};
   J j = ToJson(Score(job));
   AddJobTiming(job.timing, j);
   if (with_series) j["series"] = SeriesJson(SeriesOf(job));
@@ -301,9 +304,11 @@ J JobJson(const JobResult& job, bool with_series) {
 }
 
 J BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard_index, int shard_count) {
-  J arr = J::array();
-  for (const auto& job : jobs) arr.push_back(JobJson(job));
-  return BuildResults(suite, std::move(arr), shard_index, shard_count);
+  J arr = J::array(), not_run = J::array();
+  for (const auto& job : jobs) (job.not_run.empty() ? arr : not_run).push_back(JobJson(job));
+  J r = BuildResults(suite, std::move(arr), shard_index, shard_count);
+  r["not_run"] = std::move(not_run);
+  return r;
 }
 
 J BuildResults(const Suite& suite, J jobs, int shard_index, int shard_count) {
@@ -519,6 +524,11 @@ J MergeResults(const std::vector<J>& shards) {
     for (auto& t : timing) t["comparable"] = false;
   out["jobs"] = jobs;
   out["timing"] = timing;
+  J not_run = J::array();
+  for (const J* s : by_index)
+    if (s->contains("not_run") && (*s)["not_run"].is_array())
+      for (const auto& j : (*s)["not_run"]) not_run.push_back(j);
+  out["not_run"] = not_run;
   out["reference_workload_ns"] = ref;
   out["provenance"]["shard"] = "merged";
   return out;
@@ -652,6 +662,26 @@ std::string RoadTable(const J& results) {
 }
 
 }  // namespace
+
+// The jobs that did not run and why (their estimator's inputs are missing),
+// grouped by estimator, force and reason.
+std::string NotRunTable(const J& results) {
+  if (!results.contains("not_run") || !results["not_run"].is_array() || results["not_run"].empty()) return "";
+  std::map<std::tuple<std::string, std::string, std::string>, std::vector<std::string>> groups;
+  for (const auto& j : results["not_run"])
+    if (j.is_object())
+      groups[{j.value("estimator", "?"), j.value("force", "?"), j.value("not_run", "?")}].push_back(j.value("dataset", "?") + " " + j.value("wheel", "?"));
+  std::string md = fmt::format("\n## Not run ({} jobs)\n\nThese estimators need a signal that these tires and sources do not have, so their rows "
+                               "are absent, not zero.\n\n| estimator | forces | jobs | why |\n|---|---|---|---|\n",
+                               results["not_run"].size());
+  for (const auto& [k, list] : groups) {
+    std::string where;
+    for (std::size_t i = 0; i < list.size() && i < 6; ++i) where += (i ? ", " : "") + list[i];
+    if (list.size() > 6) where += fmt::format(", and {} more", list.size() - 6);
+    md += fmt::format("| {} | {} | {} ({}) | {} |\n", MdCell(std::get<0>(k)), MdCell(std::get<1>(k)), list.size(), MdCell(where), MdCell(std::get<2>(k)));
+  }
+  return md;
+}
 
 std::string LeaderboardMarkdown(const J& results) { return LeaderboardMarkdown(results, SeriesSource(results)); }
 
@@ -812,6 +842,7 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
       md += fmt::format("| {} ({}) | {} | {} | {} | {} | {} |\n", s[0], s[3], s[1], s[2], windows("lm", s[0], false),
                         windows("lm-seed", s[0], false), windows("lm", s[0], true));
   }
+  md += NotRunTable(results);
   return md;
 }
 
@@ -850,6 +881,7 @@ struct RunWriter::State {
   std::map<std::size_t, std::pair<J, JobSeries>> pending;  // finished, waiting for the jobs before them
   std::size_t next = 0;
   J jobs = J::array();  // metrics only
+  J not_run = J::array();  // jobs whose estimator's inputs this tire and source lack
   std::vector<JobSeries> kept;  // series the leaderboard reads (paper table), by job index
   TimingPools timing;
   std::string group_dataset;
@@ -875,14 +907,20 @@ RunWriter::~RunWriter() = default;
 
 void RunWriter::Add(std::size_t index, const JobResult& job) {
   J j = JobJson(job, false);
-  JobSeries series = SeriesOf(job);
+  JobSeries series = job.not_run.empty() ? SeriesOf(job) : JobSeries{};
   std::lock_guard<std::mutex> lock(s_->mu);
   State& st = *s_;
   st.pending.emplace(index, std::make_pair(std::move(j), std::move(series)));
   for (auto it = st.pending.find(st.next); it != st.pending.end(); it = st.pending.find(st.next)) {
     auto [jj, ser] = std::move(it->second);
     st.pending.erase(it);
-    if (st.next == 0) st.out.Write("results.json", ResultsJsonHead(st.head, false));
+    if (jj.contains("not_run")) {  // listed apart: no metrics to write or rank
+      st.not_run.push_back(std::move(jj));
+      ++st.next;
+      continue;
+    }
+    const std::size_t at = st.jobs.size();  // its place among the jobs that ran
+    if (at == 0) st.out.Write("results.json", ResultsJsonHead(st.head, false));
     else st.out.Append("results.json", ",\n");
     J full = jj;
     full["series"] = SeriesJson(ser);
@@ -894,12 +932,12 @@ void RunWriter::Add(std::size_t index, const JobResult& job) {
       st.FlushGroup();
       st.group_dataset = dataset;
     }
-    st.group.push_back(st.next);
+    st.group.push_back(at);
     if (st.paper && jj["force"] == "ukf" && jj["wheel"] == "fl" && (jj["estimator"] == "lm" || jj["estimator"] == "lm-seed")) {
-      st.kept.resize(st.next + 1);
-      st.kept[st.next] = ser;
+      st.kept.resize(at + 1);
+      st.kept[at] = ser;
     }
-    st.group_series.emplace(st.next, std::move(ser));
+    st.group_series.emplace(at, std::move(ser));
     st.jobs.push_back(std::move(jj));
     ++st.next;
   }
@@ -909,15 +947,17 @@ J RunWriter::Finish() {
   State& st = *s_;
   std::lock_guard<std::mutex> lock(st.mu);
   if (!st.pending.empty()) throw InputError(fmt::format("internal: job {} never finished", st.next));
-  if (st.next == 0) st.out.Write("results.json", ResultsJsonHead(st.head, true));
+  if (st.jobs.empty()) st.out.Write("results.json", ResultsJsonHead(st.head, true));
   else st.out.Append("results.json", "\n ]");
   J after;
   after["timing"] = st.timing.Rows();
+  after["not_run"] = st.not_run;
   st.out.Append("results.json", ResultsJsonTail(after));
   st.FlushGroup();
   J results = st.head;
   results["jobs"] = std::move(st.jobs);
   results["timing"] = after["timing"];
+  results["not_run"] = after["not_run"];
   st.kept.resize(results["jobs"].size());
   const SeriesSource series(results, &st.kept);
   st.leaderboard = LeaderboardMarkdown(results, series);

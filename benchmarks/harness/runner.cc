@@ -255,7 +255,11 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
       } else {
         const auto& states = p->forces.at(job.force);
         const auto samples = TireSamplesFromStates(p->ds, states, job.wheel);
-        {
+        bool has_fx = false;
+        for (const auto& st : states) has_fx = has_fx || std::isfinite(st.tires[static_cast<std::size_t>(job.wheel)].fx_n);
+        if (const EstimatorInfo* info = FindEstimator(job.est->name)) r.not_run = MissingInputs(*info, samples, has_fx);
+        if (!r.not_run.empty()) r.samples.clear();  // nothing to score
+        if (r.not_run.empty()) {
           std::vector<double> source_fx(states.size());
           for (std::size_t i = 0; i < states.size(); ++i) source_fx[i] = states[i].tires[static_cast<std::size_t>(job.wheel)].fx_n;
           const auto fx = GripFx(p->ds, job.wheel, source_fx, GripOptions{});
@@ -263,9 +267,11 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
           for (std::size_t i = 0; i < samples.size(); ++i)
             if (const auto u = MuUsed(samples[i].fy_n, fx[i], samples[i].fz_n)) used[i] = *u;
         }
-        r.timing.observer_ns = p->observer_ns.at(job.force);
-        const std::function<std::unique_ptr<MuEstimator>()> make = [&] { return CreateEstimator(job.est->name, job.est->options); };
-        TimeRuns(make, samples, [](const MuEstimate& e) -> const MuEstimate& { return e; }, ro.repetitions, r.timing, record);
+        if (r.not_run.empty()) {
+          r.timing.observer_ns = p->observer_ns.at(job.force);
+          const std::function<std::unique_ptr<MuEstimator>()> make = [&] { return CreateEstimator(job.est->name, job.est->options); };
+          TimeRuns(make, samples, [](const MuEstimate& e) -> const MuEstimate& { return e; }, ro.repetitions, r.timing, record);
+        }
       }
       sink(j, std::move(r));
     }

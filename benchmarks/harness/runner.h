@@ -46,6 +46,9 @@ struct JobResult {
   std::vector<Segment> segments;
   std::vector<SampleRecord> samples;
   JobTiming timing;
+  /// Why the job did not run (its estimator's inputs are missing from this
+  /// tire and source: estimators/registry.h, MissingInputs); empty: it ran.
+  std::string not_run;
 };
 
 struct RunOptions {

@@ -10,9 +10,12 @@ TireStates ColumnObserver::Update(const SensorSample& s) {
     t.fz_n = truth_ ? s.true_fz[w] : s.fz[w];
     t.alpha_rad = truth_ ? s.true_alpha[w] : s.alpha[w];
     t.fx_n = truth_ ? s.true_fx[w] : s.fx[w];
+    t.mz_nm = truth_ ? s.true_mz[w] : s.mz[w];
+    t.kappa = truth_ ? s.true_kappa[w] : s.kappa[w];
     t.var_fy = t.var_fz = t.var_alpha = 0.0;
   }
   out.vx = s.vx;
+  out.steer_torque = s.steer_torque;  // a sensor: the truth source has no noise-free column of it
   return out;
 }
 

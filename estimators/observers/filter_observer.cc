@@ -209,6 +209,7 @@ TireStates FilterObserver::Update(const SensorSample& s) {
   }
   const double vx = x_(fx::kVx), vy = x_(fx::kVy);
   out.vx = vx;
+  out.steer_torque = s.steer_torque;  // a production sensor (EPS): passed on for estimators of the front axle's moment
   out.var_vx = p_(fx::kVx, fx::kVx);
   out.beta = std::atan2(vy, vx);
   const double d2 = vx * vx + vy * vy;

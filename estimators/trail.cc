@@ -1,0 +1,459 @@
+#include "estimators/trail.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace mubench {
+
+namespace {
+
+constexpr double kRefLoadN = 4000.0;  // the load tau refers to
+constexpr double kZ90 = 1.6448536269514722;
+
+// The brush tire at one sample: value and derivatives in (mu, k, tau).
+struct BrushEval {
+  double y, m;
+  double dy[4], dm[4];
+  double util;  // 1 - (1 - min(theta, 1))^3
+};
+
+BrushEval EvalLateral(double fz, double x, double mu, double k, double tau);
+
+// rx = |Fx| / Fz: traction or braking takes that share of the grip first, so
+// the lateral brush works with mu_y = sqrt(mu^2 - rx^2) (the friction circle).
+BrushEval Eval(double fz, double x, double mu_total, double k, double tau, double rx) {
+  BrushEval e{};
+  const double floor = 1e-3 * mu_total;
+  const double mu = rx > 0 ? std::sqrt(std::max(mu_total * mu_total - rx * rx, floor * floor)) : mu_total;
+  const double dmu = rx > 0 && mu > floor ? mu_total / mu : (rx > 0 ? 0.0 : 1.0);  // d mu_y / d mu
+  e = EvalLateral(fz, x, mu, k, tau);
+  e.dy[0] *= dmu;
+  e.dm[0] *= dmu;
+  return e;
+}
+
+BrushEval EvalLateral(double fz, double x, double mu, double k, double tau) {
+  BrushEval e{};
+  const double t0 = tau * std::sqrt(fz / kRefLoadN);
+  const double th = k * x / (3.0 * mu);
+  if (th >= 1.0) {
+    e.y = mu * fz;
+    e.dy[0] = fz;
+    e.util = 1.0;
+    return e;  // full sliding: no moment, no dependence on k or tau
+  }
+  const double s = 1.0 - th, s2 = s * s, s3 = s2 * s;
+  const double g = 1.0 - s3, gp = 3.0 * s2;
+  const double h = th * s3, hp = s2 * (1.0 - 4.0 * th);
+  e.y = mu * fz * g;
+  e.dy[0] = fz * (g - th * gp);
+  e.dy[1] = mu * fz * gp * th / k;
+  e.m = 3.0 * t0 * mu * fz * h;
+  e.dm[0] = 3.0 * t0 * fz * (h - th * hp);
+  e.dm[1] = 3.0 * t0 * mu * fz * hp * th / k;
+  e.dm[2] = e.m / tau;
+  e.util = g;
+  return e;
+}
+
+// Residuals of one term, each divided by its channel's noise scale, with
+// their Jacobian rows; calls f(residual, row) for each.
+// Parameters: 0 mu, 1 k, 2 tau, 3 the column friction at the axle (N m).
+template <class F>
+void Residuals(const TrailTerm& t, const double* p, double sf, double sm, F&& f) {
+  const double mu = p[0], k = p[1], tau = p[2];
+  const BrushEval a = Eval(t.fz, t.x, mu, k, tau, t.rx);
+  double row[4];
+  for (int j = 0; j < 4; ++j) row[j] = a.dy[j] / sf;
+  f((a.y - t.y) / sf, row, 0);
+  if (!t.axle) {
+    for (int j = 0; j < 4; ++j) row[j] = a.dm[j] / sm;
+    f((a.m - t.m) / sm, row, 1);
+    return;
+  }
+  const BrushEval b = Eval(t.fz_p, t.x_p, mu, k, tau, 0.0);
+  for (int j = 0; j < 4; ++j) row[j] = b.dy[j] / sf;
+  f((b.y - t.y_p) / sf, row, 0);
+  for (int j = 0; j < 3; ++j) row[j] = (t.sign * a.dm[j] + t.sign_p * b.dm[j]) / sm;
+  row[3] = t.fric / sm;
+  f((t.sign * a.m + t.sign_p * b.m + p[3] * t.fric - t.m) / sm, row, 1);
+}
+
+}  // namespace
+
+void TrailOptions::Bind(OptionBinder& b) {
+  b.Add("moment", &moment, "moment source: tire (the tire's mz), steer_torque (the front axle's moment from the steering column), auto (tire where present)",
+        {"auto", "tire", "steer_torque"});
+  b.Add("window", &window, "samples per window");
+  b.Add("step", &step, "samples between fits");
+  b.Add("min_samples", &min_samples, "usable samples with a moment a window needs for a fit");
+  b.Add("alpha_min_rad", &alpha_min_rad, "|alpha| below this is skipped (rad)");
+  b.Add("min_slip_rad", &min_slip_rad, "a tenth of a window's samples must have |alpha| above this for an answer (rad; slip below it can be sensor noise)");
+  b.Add("force_sigma_n", &force_sigma_n, "noise scale of the force in the first fit (N)");
+  b.Add("moment_sigma_nm", &moment_sigma_nm, "noise scale of a tire's aligning moment in the first fit (N m)");
+  b.Add("axle_sigma_nm", &axle_sigma_nm, "noise scale of the front axle's moment from the column torque in the first fit (N m)");
+  b.Add("friction_max_nm", &friction_max_nm, "steer_torque: largest column friction, as a moment at the front axle (N m), fitted in [0, this]; 0: not fitted");
+  b.Add("friction_rate_rad_s", &friction_rate_rad_s, "steer_torque: road-wheel steering rate at which the friction reaches tanh(1) = 76 % (rad/s)");
+  b.Add("mu_init", &mu_init, "start of the iteration");
+  b.Add("mu_min", &mu_min, "lower end of the range of mu (an answer there is diverged)");
+  b.Add("mu_max", &mu_max, "upper end of the range of mu (an answer there is diverged)");
+  b.Add("tau_init", &tau_init, "start of the pneumatic trail at zero slip and 4 kN (m)");
+  b.Add("tau_min", &tau_min, "lower end of its range (m)");
+  b.Add("tau_max", &tau_max, "upper end of its range (m)");
+  b.Add("fit_stiffness", &fit_stiffness, "fit the cornering-stiffness scale k (else the dataset's stiffness)");
+  b.Add("k_min", &k_min, "lower end of the range of k");
+  b.Add("k_max", &k_max, "upper end of the range of k");
+  b.Add("max_iterations", &max_iterations, "Levenberg-Marquardt iterations before giving up (diverged)");
+  b.Add("min_utilisation", &min_utilisation, "the fitted tire must use this share of its grip on some sample for an answer, else a bound");
+  b.Add("max_relative_error", &max_relative_error, "largest relative standard error of mu for an answer, else a bound");
+  b.Add("change_ratio", &change_ratio, "the newest step's RMS error over the last fit's residuals that means another road (the window restarts); 0: never");
+  b.Add("max_misfit", &max_misfit, "largest RMS moment residual, in units of the nominal moment noise, for an answer, else a bound; 0: no limit");
+  b.Add("model_error", &model_error, "share of mu added to each side of the interval for the brush model's own error");
+}
+
+bool TrailOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (window < 10 || window > 1000000) return fail(fmt::format("window must be in [10, 1000000], found {}", window));
+  if (step < 1 || step > window) return fail(fmt::format("step must be in [1, window], found {}", step));
+  if (min_samples < 10 || min_samples > window) return fail(fmt::format("min_samples must be in [10, window], found {}", min_samples));
+  if (!(alpha_min_rad > 0 && alpha_min_rad < 0.5)) return fail("alpha_min_rad must be in (0, 0.5)");
+  if (!(min_slip_rad >= 0 && min_slip_rad < 0.5)) return fail("min_slip_rad must be in [0, 0.5)");
+  if (!(force_sigma_n > 0 && moment_sigma_nm > 0 && axle_sigma_nm > 0 && std::isfinite(force_sigma_n + moment_sigma_nm + axle_sigma_nm)))
+    return fail("force_sigma_n, moment_sigma_nm and axle_sigma_nm must be positive");
+  if (!(mu_min > 0 && mu_min < mu_init && mu_init < mu_max && mu_max <= 10))
+    return fail(fmt::format("expected 0 < mu_min < mu_init < mu_max <= 10, found {}, {}, {}", mu_min, mu_init, mu_max));
+  if (!(tau_min > 0 && tau_min <= tau_init && tau_init <= tau_max && tau_max <= 1))
+    return fail(fmt::format("expected 0 < tau_min <= tau_init <= tau_max <= 1, found {}, {}, {}", tau_min, tau_init, tau_max));
+  if (!(k_min > 0 && k_min <= 1 && 1 <= k_max && k_max <= 10)) return fail("expected 0 < k_min <= 1 <= k_max <= 10");
+  if (max_iterations < 1) return fail("max_iterations must be at least 1");
+  if (!(friction_max_nm >= 0 && friction_max_nm <= 1000)) return fail("friction_max_nm must be in [0, 1000]");
+  if (!(friction_rate_rad_s > 0 && friction_rate_rad_s < 10)) return fail("friction_rate_rad_s must be in (0, 10)");
+  if (!(min_utilisation >= 0 && min_utilisation <= 1)) return fail("min_utilisation must be in [0, 1]");
+  if (!(max_relative_error > 0)) return fail("max_relative_error must be positive");
+  if (!(model_error >= 0 && model_error < 1)) return fail("model_error must be in [0, 1)");
+  if (!(max_misfit >= 0 && std::isfinite(max_misfit))) return fail("max_misfit must be >= 0");
+  if (!(change_ratio >= 0 && std::isfinite(change_ratio))) return fail("change_ratio must be >= 0");
+  return true;
+}
+
+void TrailSolver::Brush(double fz, double x, double mu, double k, double tau, double* y, double* m) {
+  const BrushEval e = EvalLateral(fz, x, mu, k, tau);
+  *y = e.y;
+  *m = e.m;
+}
+
+TrailFit TrailSolver::Fit(const std::vector<TrailTerm>& terms, double sf, double sm) const {
+  // The fitted parameters among (mu, k, tau, friction): k with fit_stiffness,
+  // the friction where a window holds front-axle terms.
+  bool axle = false;
+  for (const auto& t : terms) axle = axle || t.axle;
+  int cols[4], np = 0;
+  cols[np++] = 0;
+  if (o_.fit_stiffness) cols[np++] = 1;
+  cols[np++] = 2;
+  if (axle && o_.friction_max_nm > 0) cols[np++] = 3;
+  auto col = [&](int j) { return cols[j]; };
+  struct Normal {
+    Eigen::Matrix4d h = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d g = Eigen::Vector4d::Zero();
+    double cost = 0;
+  };
+  auto evaluate = [&](const double* q) {
+    Normal n;
+    for (const auto& t : terms)
+      Residuals(t, q, sf, sm, [&](double r, const double* row, int) {
+        double v[4];
+        for (int j = 0; j < np; ++j) v[j] = row[col(j)];
+        for (int a = 0; a < np; ++a) {
+          n.g(a) += v[a] * r;
+          for (int b = 0; b < np; ++b) n.h(a, b) += v[a] * v[b];
+        }
+        n.cost += r * r;
+      });
+    n.cost *= 0.5;
+    return n;
+  };
+  TrailFit fit;
+  double p[4] = {o_.mu_init, 1.0, o_.tau_init, 0.0};  // mu, k, tau, friction
+  const double lo[4] = {o_.mu_min, o_.k_min, o_.tau_min, 0.0}, hi[4] = {o_.mu_max, o_.k_max, o_.tau_max, o_.friction_max_nm};
+  Normal n = evaluate(p);
+  double lambda = 1e-3;
+  for (int it = 1; it <= o_.max_iterations; ++it) {
+    fit.iterations = it;
+    bool accepted = false, small = false;
+    const double before = n.cost;
+    while (lambda < 1e16) {
+      Eigen::MatrixXd a = n.h.topLeftCorner(np, np);
+      for (int j = 0; j < np; ++j) a(j, j) += lambda * a(j, j) + 1e-12 * (1.0 + a(j, j));
+      const Eigen::VectorXd d = a.ldlt().solve(-n.g.head(np));
+      double q[4] = {p[0], p[1], p[2], p[3]};
+      small = true;
+      for (int j = 0; j < np; ++j) {
+        const int c = col(j);
+        q[c] = std::clamp(p[c] + (std::isfinite(d(j)) ? d(j) : 0.0), lo[c], hi[c]);
+        small = small && std::abs(q[c] - p[c]) <= 1e-10 * (1.0 + std::abs(p[c]));
+      }
+      const Normal m = evaluate(q);
+      if (m.cost <= n.cost) {
+        std::copy(q, q + 4, p);
+        n = m;
+        lambda = std::max(lambda / 10.0, 1e-12);
+        accepted = true;
+        break;
+      }
+      lambda *= 10.0;
+    }
+    if (!accepted || small || before - n.cost <= 1e-12 * before) {
+      fit.ok = true;
+      break;
+    }
+  }
+  fit.mu = p[0];
+  fit.k = p[1];
+  fit.tau = p[2];
+  fit.friction_nm = p[3];
+  // Channel RMS residuals, utilisation and the mean force error at the solution.
+  double ss[2] = {0, 0};
+  std::size_t cnt[2] = {0, 0};
+  double abs_force = 0, force_cost = 0;
+  for (const auto& t : terms) {
+    Residuals(t, p, 1.0, 1.0, [&](double r, const double*, int ch) {
+      ss[ch] += r * r;
+      ++cnt[ch];
+      if (ch == 0) {
+        abs_force += std::abs(r);
+        force_cost += 0.5 * r * r;
+      }
+    });
+    // Utilisation of the whole grip: the lateral brush's share of mu_y, combined with rx.
+    const BrushEval a = Eval(t.fz, t.x, fit.mu, fit.k, fit.tau, t.rx);
+    fit.utilisation = std::max(fit.utilisation, std::hypot(a.y / t.fz, t.rx) / fit.mu);
+    if (t.axle) fit.utilisation = std::max(fit.utilisation, Eval(t.fz_p, t.x_p, fit.mu, fit.k, fit.tau, 0.0).util);
+  }
+  fit.sf = cnt[0] ? std::sqrt(ss[0] / static_cast<double>(cnt[0])) : 0;
+  fit.sm = cnt[1] ? std::sqrt(ss[1] / static_cast<double>(cnt[1])) : 0;
+  fit.cost = force_cost;
+  fit.mean_abs_force_error = cnt[0] ? abs_force / static_cast<double>(cnt[0]) : 0;
+  // Standard error of mu: the inverse information, scaled by the residual
+  // variance of the weighted cost (1 when the noise scales are right).
+  const std::size_t nres = cnt[0] + cnt[1];
+  const double dof = std::max<double>(1.0, static_cast<double>(nres) - np);
+  const double scale = 2.0 * n.cost / dof;
+  const Eigen::MatrixXd h = n.h.topLeftCorner(np, np);
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(h);
+  if (lu.isInvertible()) {
+    const double v = lu.inverse()(0, 0) * scale;
+    fit.sigma_mu = v > 0 ? std::sqrt(v) : INFINITY;
+  } else {
+    fit.sigma_mu = INFINITY;
+  }
+  fit.ok = fit.ok && std::isfinite(fit.mu) && std::isfinite(n.cost);
+  return fit;
+}
+
+TrailFit TrailSolver::FitReweighted(const std::vector<TrailTerm>& terms, bool axle) const {
+  const double sm0 = axle ? o_.axle_sigma_nm : o_.moment_sigma_nm;
+  const TrailFit first = Fit(terms, o_.force_sigma_n, sm0);
+  if (!first.ok) return first;
+  // A channel fitted to within a tenth of its nominal noise is not trusted to
+  // be that exact on the next window: floors keep either from dominating.
+  const double sf = std::max(first.sf, 0.1 * o_.force_sigma_n), sm = std::max(first.sm, 0.1 * sm0);
+  return Fit(terms, sf, sm);
+}
+
+void TrailEstimator::Reset() {
+  ring_.clear();
+  at_.clear();
+  count_ = since_fit_ = 0;
+  skipped_ = 0;
+  last_ = MuEstimate{};
+  last_fit_ = TrailFit{};
+}
+
+bool TrailEstimator::TermOf(const TireSample& s, TrailTerm* t) const {
+  if (!IsUsable(s, o_.alpha_min_rad)) return false;
+  const bool tire = std::isfinite(s.mz_nm) && std::abs(s.mz_nm) <= 1e5 && o_.moment != "steer_torque";
+  const bool axle = !tire && o_.moment != "tire" && std::isfinite(s.axle_mz_nm) && std::abs(s.axle_mz_nm) <= 2e5;
+  if (!tire && !axle) return false;
+  const double ta = std::tan(s.alpha_rad), sg = ta >= 0 ? 1.0 : -1.0;
+  t->fz = s.fz_n;
+  t->x = s.c_alpha_n_per_rad * std::abs(ta) / s.fz_n;
+  t->y = -sg * s.fy_n;
+  t->sign = sg;
+  t->f_ratio = std::hypot(s.fy_n, s.fx_n) / s.fz_n;
+  t->rx = std::abs(s.fx_n) / s.fz_n;
+  t->slip = std::abs(ta);
+  if (tire) {
+    t->axle = false;
+    t->m = sg * s.mz_nm;
+    return true;
+  }
+  TireSample p = s;  // the other front tire, checked as a sample of its own
+  p.fy_n = s.partner_fy_n;
+  p.fz_n = s.partner_fz_n;
+  p.alpha_rad = s.partner_alpha_rad;
+  p.fx_n = 0.0;
+  if (!IsUsable(p, o_.alpha_min_rad)) return false;
+  const double tp = std::tan(p.alpha_rad), sp = tp >= 0 ? 1.0 : -1.0;
+  t->axle = true;
+  t->m = s.axle_mz_nm;
+  t->fz_p = p.fz_n;
+  t->x_p = p.c_alpha_n_per_rad * std::abs(tp) / p.fz_n;
+  t->y_p = -sp * p.fy_n;
+  t->sign_p = sp;
+  t->fric = std::isfinite(s.steer_rate_rad_s) ? std::tanh(s.steer_rate_rad_s / o_.friction_rate_rad_s) : 0.0;
+  t->f_ratio = std::max(t->f_ratio, std::abs(p.fy_n) / p.fz_n);
+  return true;
+}
+
+MuEstimate TrailEstimator::Update(const TireSample& sample) {
+  if (sample.discontinuity) {
+    ring_.clear();
+    at_.clear();
+    since_fit_ = 0;
+  }
+  const long long i = count_++;
+  TrailTerm t;
+  if (TermOf(sample, &t)) {
+    ring_.push_back(t);
+    at_.push_back(i);
+  } else {
+    ++skipped_;
+  }
+  // Drop what left the window (a vector used as a queue: amortised by erasing in blocks).
+  std::size_t drop = 0;
+  while (drop < at_.size() && at_[drop] <= i - o_.window) ++drop;
+  if (drop > 0 && (drop >= 64 || drop == at_.size())) {
+    ring_.erase(ring_.begin(), ring_.begin() + static_cast<std::ptrdiff_t>(drop));
+    at_.erase(at_.begin(), at_.begin() + static_cast<std::ptrdiff_t>(drop));
+    drop = 0;
+  }
+  ++since_fit_;
+  last_.fresh = last_.solved = false;
+  last_.solve_ns = last_.fit_ns = 0;
+  last_.samples_skipped = skipped_;
+  const std::size_t live = ring_.size() - drop;
+  if (since_fit_ >= o_.step && live >= static_cast<std::size_t>(o_.min_samples)) {
+    if (drop > 0) {
+      ring_.erase(ring_.begin(), ring_.begin() + static_cast<std::ptrdiff_t>(drop));
+      at_.erase(at_.begin(), at_.begin() + static_cast<std::ptrdiff_t>(drop));
+    }
+    since_fit_ = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool change = RoadChanged();
+    last_ = FitWindow();
+    last_.road_change = change;
+    last_.solve_ns = last_.fit_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    last_.samples_skipped = skipped_;
+    return last_;
+  }
+  if (last_.status == MuStatus::kNoData && live > 0) {
+    // Before the first fit: the model-free bound of what the tire showed.
+    double bound = 0;
+    for (std::size_t k = drop; k < ring_.size(); ++k)
+      bound = std::max(bound, ring_[k].f_ratio - 2.0 * o_.force_sigma_n / ring_[k].fz);
+    if (bound > 0) {
+      MuEstimate e;
+      e.status = MuStatus::kLowerBound;
+      e.mu_lower = bound;
+      e.samples_used = live;
+      e.samples_skipped = skipped_;
+      e.fresh = since_fit_ % o_.step == 0;  // a new bound once a step, as the fits come
+      return e;  // not kept: the first fit replaces it
+    }
+  }
+  return last_;
+}
+
+bool TrailEstimator::RoadChanged() {
+  // The newest step's samples against the last fit: an RMS error above
+  // change_ratio times the fit's own residuals (both channels normalised)
+  // means another road, and the window keeps only those samples.
+  const TrailFit& f = last_fit_;
+  if (!(o_.change_ratio > 0) || !f.ok || last_.status != MuStatus::kConverged || ring_.empty()) return false;
+  const double sf = std::max(f.sf, 0.1 * o_.force_sigma_n);
+  const double sm = std::max(f.sm, 0.1 * (ring_.back().axle ? o_.axle_sigma_nm : o_.moment_sigma_nm));
+  const long long newest = at_.back() - o_.step;
+  std::size_t first = ring_.size();
+  while (first > 0 && at_[first - 1] > newest) --first;
+  const std::size_t n = ring_.size() - first;
+  if (n < static_cast<std::size_t>(std::max(10, o_.min_samples / 4))) return false;
+  double ss = 0;
+  std::size_t cnt = 0;
+  const double p[4] = {f.mu, f.k, f.tau, f.friction_nm};
+  for (std::size_t i = first; i < ring_.size(); ++i)
+    Residuals(ring_[i], p, sf, sm, [&](double r, const double*, int) {
+      ss += r * r;
+      ++cnt;
+    });
+  if (!(std::sqrt(ss / static_cast<double>(cnt)) > o_.change_ratio)) return false;
+  ring_.erase(ring_.begin(), ring_.begin() + static_cast<std::ptrdiff_t>(first));
+  at_.erase(at_.begin(), at_.begin() + static_cast<std::ptrdiff_t>(first));
+  return true;
+}
+
+MuEstimate TrailEstimator::FitWindow() {
+  MuEstimate e;
+  e.fresh = e.solved = true;
+  e.samples_used = ring_.size();
+  bool axle = false;
+  for (const auto& t : ring_) axle = axle || t.axle;
+  const TrailFit f = solver_.FitReweighted(ring_, axle);
+  last_fit_ = f;
+  e.iterations = f.iterations;
+  e.final_cost = f.cost;
+  e.mean_force_error_n = f.mean_abs_force_error;
+  // The model-free bound, discounting the force noise the fit saw.
+  const double noise = f.ok ? std::max(f.sf, 0.1 * o_.force_sigma_n) : o_.force_sigma_n;
+  double bound = 0;
+  for (const auto& t : ring_) bound = std::max(bound, t.f_ratio - 2.0 * noise / t.fz);
+  auto as_bound = [&]() {
+    if (bound > 0) {
+      e.status = MuStatus::kLowerBound;
+      e.mu_lower = bound;
+    } else {
+      e.status = MuStatus::kNoData;
+    }
+    return e;
+  };
+  if (!f.ok) {
+    e.status = MuStatus::kDiverged;
+    return e;
+  }
+  const double span = o_.mu_max - o_.mu_min;
+  if (f.mu <= o_.mu_min + 1e-6 * span || f.mu >= o_.mu_max - 1e-6 * span) {
+    e.status = MuStatus::kDiverged;
+    return e;
+  }
+  if (f.utilisation < o_.min_utilisation || !(f.sigma_mu <= o_.max_relative_error * f.mu)) return as_bound();
+  // Slip that is noise (straight driving) fits a tiny mu at full sliding
+  // exactly: a tenth of the window must be steered beyond min_slip_rad.
+  std::size_t slipping = 0;
+  for (const auto& t : ring_) slipping += t.slip >= std::tan(o_.min_slip_rad);
+  if (10 * slipping < ring_.size()) return as_bound();
+  // Lack of fit: moments that the brush tire misses by much more than the
+  // sensor's noise say the model (or the source's forces and slip) is wrong
+  // here, and its small standard error would be a confident wrong answer.
+  if (o_.max_misfit > 0 && f.sm > o_.max_misfit * (axle ? o_.axle_sigma_nm : o_.moment_sigma_nm)) return as_bound();
+  e.status = MuStatus::kConverged;
+  e.mu = f.mu;
+  const double half = kZ90 * f.sigma_mu + o_.model_error * f.mu;
+  e.mu_lower = std::max(0.0, f.mu - half);
+  e.mu_upper = f.mu + half;
+  return e;
+}
+
+std::unique_ptr<MuEstimator> CreateTrail(const OptionMap& options) {
+  return std::make_unique<TrailEstimator>(ParseOptions<TrailOptions>(options, "trail"));
+}
+
+}  // namespace mubench

@@ -1,0 +1,158 @@
+#pragma once
+// `trail`: mu from the fall of the pneumatic trail (Hsu, Laws, Gerdes, IEEE
+// TCST 18(6) 2010; the brush closed forms as in Beal and Brennan, VSD 2020).
+//
+// The aligning moment is the lateral force times the pneumatic trail, and the
+// trail shrinks as the rear of the contact patch starts to slide, long before
+// the force saturates: on the brush tire at half its grip the trail is 62 % of
+// its value at zero slip, while the force is within 6 % of the linear tire's.
+// So a joint fit of force and moment sees mu at utilisations where a fit of
+// the force alone (lm, brush_lm) can only give a bound.
+//
+// Model: the brush (Fiala) tire, parabolic pressure, one friction
+// coefficient, per sample with t = tan(alpha), s = sign(t), y = -s Fy (the
+// force in the direction the tire pushes), m = s Mz (the moment that turns the
+// wheel back, ISO signs) and theta = k C |t| / (3 mu Fz):
+//   theta < 1:  y = mu Fz (1 - (1 - theta)^3)
+//               m = 3 t0 mu Fz theta (1 - theta)^3,   t0 = tau sqrt(Fz / 4000 N)
+//   theta >= 1: y = mu Fz, m = 0                      (full sliding)
+// with mu replaced by mu_y = sqrt(mu^2 - (Fx / Fz)^2) where the sample has a
+// longitudinal force (traction or braking takes its share first: the
+// friction circle; the brush's combined slip is not modelled).
+// t0 is the trail at zero slip (a third of the contact half-length, which
+// grows as the root of the load); tau (m, at 4 kN), the stiffness scale k and
+// mu are fitted by Levenberg-Marquardt on
+//   L = 1/2 sum_k (y_model - y)^2 / sf^2 + (m_model - m)^2 / sm^2
+// over a sliding window, sf and sm each channel's RMS residual of a first
+// fit with the options' noise scales (one reweighting), so that a source with
+// noisier forces or moments weighs them less.
+//
+// Moment sources (option `moment`):
+//   tire:          the tire's own mz_* (hub dynamometer, or the truth);
+//   steer_torque:  the front axle's moment from the steering column
+//                  (core/force_source.h, AxleAligningMoment), a front-axle
+//                  model: both front tires share mu, k and tau, the window
+//                  fits this tire's and the other front tire's forces and
+//                  the sum of their moments (front tires only);
+//   auto:          tire where the sample has mz, else steer_torque.
+//
+// Honesty. The 90 % interval is mu +- 1.645 sigma_mu (the mu entry of the
+// inverse Fisher information of the reweighted cost), widened by
+// model_error (share of mu) for the brush model's own error on other tire
+// families. An answer needs: the fit converged inside (mu_min, mu_max), the
+// fitted tire used at least min_utilisation of its grip on some sample, and
+// sigma_mu / mu <= max_relative_error. Otherwise the window gives the
+// model-free bound max |F| / Fz (status lower_bound); no usable sample with a
+// moment yet: no_data; a failed fit or one at a range end: diverged.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/mu_estimator.h"
+#include "core/options.h"
+
+namespace mubench {
+
+struct TrailOptions {
+  std::string moment = "auto";     ///< moment source: auto, tire or steer_torque
+  int window = 1000;               ///< samples per window
+  int step = 250;                  ///< samples between fits
+  int min_samples = 100;           ///< usable samples (with a moment) a window needs for a fit
+  double alpha_min_rad = 1e-3;     ///< |alpha| below this is skipped (no information, sign undefined)
+  double min_slip_rad = 0.01;      ///< a tenth of a window's samples must slip more than this for an answer (rad)
+  double force_sigma_n = 50.0;     ///< noise scale of the force in the first fit (N)
+  double moment_sigma_nm = 2.0;    ///< noise scale of a tire's moment in the first fit (N m)
+  double axle_sigma_nm = 6.0;      ///< the same for the front axle's moment from the column torque (N m)
+  double friction_max_nm = 40.0;   ///< steer_torque: the column friction's largest moment at the axle (N m), fitted in [0, this]
+  double friction_rate_rad_s = 0.006;  ///< steer_torque: road-wheel rate where the friction reaches 76 % (rad/s; 0.1 rad/s at a 16:1 wheel)
+  double mu_init = 1.0;            ///< start of the iteration (1)
+  double mu_min = 0.02;            ///< range of mu (1); an answer at either end is diverged
+  double mu_max = 2.0;
+  double tau_init = 0.025;         ///< start of the trail at zero slip and 4 kN (m)
+  double tau_min = 0.002;          ///< its range (m)
+  double tau_max = 0.15;
+  bool fit_stiffness = true;       ///< fit the cornering-stiffness scale k (else k = 1, the dataset's stiffness)
+  double k_min = 0.5;              ///< range of k (1)
+  double k_max = 2.0;
+  int max_iterations = 300;        ///< Levenberg-Marquardt iterations before giving up (diverged)
+  double min_utilisation = 0.6;    ///< the fitted tire must use this share of its grip on some sample (1)
+  double max_relative_error = 0.05;  ///< largest sigma_mu / mu for an answer (1)
+  double model_error = 0.1;        ///< share of mu added to each side of the interval for the model's own error (1)
+  double max_misfit = 2.5;         ///< largest RMS moment residual over its nominal noise for an answer (1; 0: no limit)
+  double change_ratio = 3.0;       ///< newest step's normalised RMS error against the last fit that means another road (1; 0: never)
+
+  void Bind(OptionBinder& b);
+  bool IsValid(std::string* error) const;
+};
+
+/// One usable sample, in the fit's variables.
+struct TrailTerm {
+  double fz = 0, x = 0, y = 0;      ///< Fz (N), C|t| / Fz (1), -s Fy (N)
+  double m = 0;                     ///< s Mz (tire mode) or the axle's moment (axle mode), N m
+  double sign = 1;                  ///< s: the term's moment enters the axle sum as s m_model
+  // Axle mode: the other front tire.
+  bool axle = false;
+  double fz_p = 0, x_p = 0, y_p = 0, sign_p = 1;
+  double f_ratio = 0;               ///< max over the tires of |F| / Fz (the model-free bound)
+  double fric = 0;                  ///< axle mode: tanh(steer rate / friction_rate_rad_s), the friction's sign and share
+  double slip = 0;                  ///< |tan alpha| of this tire
+  double rx = 0;                    ///< |Fx| / Fz of this tire (the other front tire's Fx is not passed on: 0)
+};
+
+struct TrailFit {
+  double mu = 0, k = 1, tau = 0;
+  double friction_nm = 0;           ///< axle mode: the fitted column friction at the axle (N m)
+  double sigma_mu = 0;              ///< standard error of mu (1)
+  double sf = 0, sm = 0;            ///< the channels' RMS residuals (N, N m)
+  double utilisation = 0;           ///< the fitted tire's largest utilisation over the window
+  int iterations = 0;
+  double cost = 0;                  ///< 1/2 sum of squared force errors at the solution (N^2)
+  double mean_abs_force_error = 0;  ///< N
+  bool ok = false;
+};
+
+class TrailSolver {
+ public:
+  explicit TrailSolver(const TrailOptions& o) : o_(o) {}
+  /// Fits mu, k and tau to the terms (weights 1/sf^2 and 1/sm^2).
+  TrailFit Fit(const std::vector<TrailTerm>& terms, double sf, double sm) const;
+  /// The reweighted fit: a first fit with the options' noise scales, then one
+  /// with each channel's RMS residual.
+  TrailFit FitReweighted(const std::vector<TrailTerm>& terms, bool axle) const;
+
+  /// The brush tire's force y and moment m (tire frame magnitudes) at one
+  /// load and slip demand x = C|t| / Fz.
+  static void Brush(double fz, double x, double mu, double k, double tau, double* y, double* m);
+
+ private:
+  TrailOptions o_;
+};
+
+class TrailEstimator : public MuEstimator {
+ public:
+  explicit TrailEstimator(const TrailOptions& o) : o_(o), solver_(o) {}
+  void Reset() override;
+  MuEstimate Update(const TireSample& sample) override;
+  const TrailFit& last_fit() const { return last_fit_; }
+
+ private:
+  /// The sample as a term, or false when it cannot be used.
+  bool TermOf(const TireSample& s, TrailTerm* t) const;
+  MuEstimate FitWindow();
+  /// Whether the newest step's samples disagree with the last fit (another
+  /// road); if so the window keeps only them.
+  bool RoadChanged();
+
+  TrailOptions o_;
+  TrailSolver solver_;
+  std::vector<TrailTerm> ring_;   ///< usable terms of the last `window` samples, oldest first
+  std::vector<long long> at_;     ///< their sample indices
+  long long count_ = 0, since_fit_ = 0;
+  std::size_t skipped_ = 0;
+  MuEstimate last_;
+  TrailFit last_fit_;
+};
+
+std::unique_ptr<MuEstimator> CreateTrail(const OptionMap& options);
+
+}  // namespace mubench
