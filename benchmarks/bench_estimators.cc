@@ -157,6 +157,33 @@ void BM_WindowStream(benchmark::State& state, const char* name, OptionMap option
 BENCHMARK_CAPTURE(BM_WindowStream, lm, "lm", {})->Unit(benchmark::kNanosecond);
 BENCHMARK_CAPTURE(BM_WindowStream, lm_no_detection, "lm", {{"change_detection", "false"}})->Unit(benchmark::kNanosecond);
 BENCHMARK_CAPTURE(BM_WindowStream, brush_lm, "brush_lm", {})->Unit(benchmark::kNanosecond);
+// trail on the hub's moments, and on the steering column (its front-axle model, the friction fitted).
+BENCHMARK_CAPTURE(BM_WindowStream, trail, "trail", {})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(BM_WindowStream, trail_column, "trail", {{"moment", "steer_torque"}})->Unit(benchmark::kNanosecond);
+
+// slip_slope over mild traction ramps on the four roads (measured Fx, kappa):
+// items = samples.
+const std::vector<TireSample>& RampSamples() {
+  static const std::vector<TireSample> s = [] {
+    SimulationConfig cfg;
+    cfg.scenario = "traction_ramp";
+    cfg.roads = {{"dry", 0.9}, {"wet", 0.6}, {"snow", 0.2}, {"ice", 0.05}};
+    cfg.mode = RoadMode::kConcat;
+    return TireSamplesFromColumns(Simulate(cfg), "", kFL);
+  }();
+  return s;
+}
+void BM_SlipSlopeStream(benchmark::State& state) {
+  auto est = CreateEstimator("slip_slope");
+  const auto& s = RampSamples();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(est->Update(s[i]).status);
+    if (++i == s.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SlipSlopeStream)->Name("BM_WindowStream/slip_slope")->Unit(benchmark::kNanosecond);
 
 // The whole window update: the one Update that completes a window (builds it
 // from the ring, fits, bounds, runs the excitation test), timed alone while
@@ -191,6 +218,7 @@ BENCHMARK_CAPTURE(BM_WindowUpdate, lm_warm_step50, "lm", {{"step", "50"}, {"warm
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowUpdate, exact, "exact", {})->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowUpdate, brush_lm, "brush_lm", {})->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_WindowUpdate, trail, "trail", {})->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowUpdate, lm_no_detection, "lm", {{"change_detection", "false"}})->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 // The excitation test alone on one window (the bound given), and the bound.

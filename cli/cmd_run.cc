@@ -41,7 +41,7 @@ Action AddRun(CLI::App& app) {
     long long progress_every = 100;
   };
   auto a = std::make_shared<Args>();
-  app.add_option("--suite", a->suite, "paper, quick, tires, tires-quick, roads, full or a suite FILE.yaml")->required();
+  app.add_option("--suite", a->suite, "paper, quick, tires, tires-quick, roads, families, full or a suite FILE.yaml")->required();
   app.add_option("--jobs", a->jobs, "Worker threads")->capture_default_str();
   app.add_option("--repetitions", a->repetitions,
                  "Times each job's estimator is timed (the first run gives the results; the gate needs 5 to test a slowdown)")

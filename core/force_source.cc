@@ -24,8 +24,9 @@ std::vector<TireSample> TireSamplesFromColumns(const Dataset& ds, const std::str
   const std::vector<double>* fx = ds.Find(prefix + "fx_" + w);  // optional: the grip traction or braking takes
   const std::vector<double>* mz = ds.Find(prefix + "mz_" + w);
   const std::vector<double>* kappa = ds.Find(prefix + "kappa_" + w);
-  // The column torque is a sensor: the truth has no column of it.
-  const std::vector<double>* torque = prefix.empty() && IsFront(wheel) ? ds.Find("steer_torque") : nullptr;
+  // The column torque is a sensor (there is no noise-free column of it); it
+  // goes with either force source, as the observers pass it on.
+  const std::vector<double>* torque = IsFront(wheel) ? ds.Find("steer_torque") : nullptr;
   const std::string pw(kWheelNames[wheel == kFL ? kFR : kFL]);
   const std::vector<double>*pfy = ds.Find(prefix + "fy_" + pw), *pfz = ds.Find(prefix + "fz_" + pw), *palpha = ds.Find(prefix + "alpha_" + pw);
   if (!pfy || !pfz || !palpha) torque = nullptr;

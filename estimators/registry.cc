@@ -18,6 +18,7 @@
 #include "estimators/lm_joint.h"
 #include "estimators/nlopt_fit.h"
 #include "estimators/rls.h"
+#include "estimators/slip_slope.h"
 #include "estimators/trail.h"
 
 namespace mubench {
@@ -61,6 +62,8 @@ std::vector<EstimatorInfo>& Registry() {
        "window", Describe<BrushLmOptions>(), CreateBrushLm, nullptr},
       {"trail", "joint window fit of lateral force and aligning moment with the brush tire: mu from the fall of the pneumatic trail, from mz or the steering-column torque (Hsu, Laws, Gerdes 2010)",
        "window", Describe<TrailOptions>(), CreateTrail, nullptr, "", {"mz|steer_torque"}},
+      {"slip_slope", "longitudinal slip slope and curvature under traction or braking: mu from the brush curve of Fx / Fz against kappa over a window, optionally a slope-to-mu map (Gustafsson 1997)",
+       "window", Describe<SlipSlopeOptions>(), CreateSlipSlope, nullptr, "", {"kappa", "fx"}},
       {"gradient_descent", "online normalised gradient descent on the Dugoff force error (Haffner, Kozek, Shi 2008)", "online",
        Describe<GradientDescentOptions>(), CreateGradientDescent, nullptr},
       {"rls", "online recursive least squares on Dugoff's linear-in-parameters form (after Liu, Peng 1996)", "online",
@@ -96,7 +99,7 @@ bool IsKnownInput(const std::string& s) { return s == "mz" || s == "steer_torque
 
 std::string InputWords(const std::string& s) {
   if (s == "mz") return "the tire's aligning moment (mz_* or true_mz_*)";
-  if (s == "steer_torque") return "the steering-column torque (steer_torque, front tires, a source other than truth)";
+  if (s == "steer_torque") return "the steering-column torque (steer_torque, front tires)";
   if (s == "kappa") return "the slip ratio (kappa_* or true_kappa_*)";
   return "a longitudinal force (fx_* or true_fx_*)";
 }

@@ -90,9 +90,7 @@ void Residuals(const TrailTerm& t, const double* p, double sf, double sm, F&& f)
 void TrailOptions::Bind(OptionBinder& b) {
   b.Add("moment", &moment, "moment source: tire (the tire's mz), steer_torque (the front axle's moment from the steering column), auto (tire where present)",
         {"auto", "tire", "steer_torque"});
-  b.Add("window", &window, "samples per window");
-  b.Add("step", &step, "samples between fits");
-  b.Add("min_samples", &min_samples, "usable samples with a moment a window needs for a fit");
+  cadence.Bind(b);
   b.Add("alpha_min_rad", &alpha_min_rad, "|alpha| below this is skipped (rad)");
   b.Add("min_slip_rad", &min_slip_rad, "a tenth of a window's samples must have |alpha| above this for an answer (rad; slip below it can be sensor noise)");
   b.Add("force_sigma_n", &force_sigma_n, "noise scale of the force in the first fit (N)");
@@ -122,9 +120,7 @@ bool TrailOptions::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (window < 10 || window > 1000000) return fail(fmt::format("window must be in [10, 1000000], found {}", window));
-  if (step < 1 || step > window) return fail(fmt::format("step must be in [1, window], found {}", step));
-  if (min_samples < 10 || min_samples > window) return fail(fmt::format("min_samples must be in [10, window], found {}", min_samples));
+  if (!cadence.IsValid(error)) return false;
   if (!(alpha_min_rad > 0 && alpha_min_rad < 0.5)) return fail("alpha_min_rad must be in (0, 0.5)");
   if (!(min_slip_rad >= 0 && min_slip_rad < 0.5)) return fail("min_slip_rad must be in [0, 0.5)");
   if (!(force_sigma_n > 0 && moment_sigma_nm > 0 && axle_sigma_nm > 0 && std::isfinite(force_sigma_n + moment_sigma_nm + axle_sigma_nm)))
@@ -271,10 +267,7 @@ TrailFit TrailSolver::FitReweighted(const std::vector<TrailTerm>& terms, bool ax
 }
 
 void TrailEstimator::Reset() {
-  ring_.clear();
-  at_.clear();
-  count_ = since_fit_ = 0;
-  skipped_ = 0;
+  win_.Reset();
   last_ = MuEstimate{};
   last_fit_ = TrailFit{};
 }
@@ -316,58 +309,32 @@ bool TrailEstimator::TermOf(const TireSample& s, TrailTerm* t) const {
 }
 
 MuEstimate TrailEstimator::Update(const TireSample& sample) {
-  if (sample.discontinuity) {
-    ring_.clear();
-    at_.clear();
-    since_fit_ = 0;
-  }
-  const long long i = count_++;
   TrailTerm t;
-  if (TermOf(sample, &t)) {
-    ring_.push_back(t);
-    at_.push_back(i);
-  } else {
-    ++skipped_;
-  }
-  // Drop what left the window (a vector used as a queue: amortised by erasing in blocks).
-  std::size_t drop = 0;
-  while (drop < at_.size() && at_[drop] <= i - o_.window) ++drop;
-  if (drop > 0 && (drop >= 64 || drop == at_.size())) {
-    ring_.erase(ring_.begin(), ring_.begin() + static_cast<std::ptrdiff_t>(drop));
-    at_.erase(at_.begin(), at_.begin() + static_cast<std::ptrdiff_t>(drop));
-    drop = 0;
-  }
-  ++since_fit_;
+  const bool usable = TermOf(sample, &t);
+  const bool due = win_.Add(usable, t, sample.discontinuity, o_.cadence);
   last_.fresh = last_.solved = false;
   last_.solve_ns = last_.fit_ns = 0;
-  last_.samples_skipped = skipped_;
-  const std::size_t live = ring_.size() - drop;
-  if (since_fit_ >= o_.step && live >= static_cast<std::size_t>(o_.min_samples)) {
-    if (drop > 0) {
-      ring_.erase(ring_.begin(), ring_.begin() + static_cast<std::ptrdiff_t>(drop));
-      at_.erase(at_.begin(), at_.begin() + static_cast<std::ptrdiff_t>(drop));
-    }
-    since_fit_ = 0;
+  last_.samples_skipped = win_.skipped();
+  if (due) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool change = RoadChanged();
     last_ = FitWindow();
     last_.road_change = change;
     last_.solve_ns = last_.fit_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-    last_.samples_skipped = skipped_;
+    last_.samples_skipped = win_.skipped();
     return last_;
   }
-  if (last_.status == MuStatus::kNoData && live > 0) {
-    // Before the first fit: the model-free bound of what the tire showed.
+  if (last_.status == MuStatus::kNoData && !win_.empty() && win_.count() % o_.cadence.step == 0) {
+    // Before the first fit, once a step: the model-free bound of what the tire showed.
     double bound = 0;
-    for (std::size_t k = drop; k < ring_.size(); ++k)
-      bound = std::max(bound, ring_[k].f_ratio - 2.0 * o_.force_sigma_n / ring_[k].fz);
+    for (const auto& k : win_.terms()) bound = std::max(bound, k.f_ratio - 2.0 * o_.force_sigma_n / k.fz);
     if (bound > 0) {
       MuEstimate e;
       e.status = MuStatus::kLowerBound;
       e.mu_lower = bound;
-      e.samples_used = live;
-      e.samples_skipped = skipped_;
-      e.fresh = since_fit_ % o_.step == 0;  // a new bound once a step, as the fits come
+      e.samples_used = win_.size();
+      e.samples_skipped = win_.skipped();
+      e.fresh = true;
       return e;  // not kept: the first fit replaces it
     }
   }
@@ -379,35 +346,34 @@ bool TrailEstimator::RoadChanged() {
   // change_ratio times the fit's own residuals (both channels normalised)
   // means another road, and the window keeps only those samples.
   const TrailFit& f = last_fit_;
-  if (!(o_.change_ratio > 0) || !f.ok || last_.status != MuStatus::kConverged || ring_.empty()) return false;
+  if (!(o_.change_ratio > 0) || !f.ok || last_.status != MuStatus::kConverged || win_.empty()) return false;
   const double sf = std::max(f.sf, 0.1 * o_.force_sigma_n);
-  const double sm = std::max(f.sm, 0.1 * (ring_.back().axle ? o_.axle_sigma_nm : o_.moment_sigma_nm));
-  const long long newest = at_.back() - o_.step;
-  std::size_t first = ring_.size();
-  while (first > 0 && at_[first - 1] > newest) --first;
-  const std::size_t n = ring_.size() - first;
-  if (n < static_cast<std::size_t>(std::max(10, o_.min_samples / 4))) return false;
+  const double sm = std::max(f.sm, 0.1 * (win_.terms().back().axle ? o_.axle_sigma_nm : o_.moment_sigma_nm));
+  const std::size_t first = win_.FirstWithin(o_.cadence.step);
+  const std::vector<TrailTerm>& ring = win_.terms();
+  const std::size_t n = ring.size() - first;
+  if (n < static_cast<std::size_t>(std::max(10, o_.cadence.min_samples / 4))) return false;
   double ss = 0;
   std::size_t cnt = 0;
   const double p[4] = {f.mu, f.k, f.tau, f.friction_nm};
-  for (std::size_t i = first; i < ring_.size(); ++i)
-    Residuals(ring_[i], p, sf, sm, [&](double r, const double*, int) {
+  for (std::size_t i = first; i < ring.size(); ++i)
+    Residuals(ring[i], p, sf, sm, [&](double r, const double*, int) {
       ss += r * r;
       ++cnt;
     });
   if (!(std::sqrt(ss / static_cast<double>(cnt)) > o_.change_ratio)) return false;
-  ring_.erase(ring_.begin(), ring_.begin() + static_cast<std::ptrdiff_t>(first));
-  at_.erase(at_.begin(), at_.begin() + static_cast<std::ptrdiff_t>(first));
+  win_.KeepFrom(first);
   return true;
 }
 
 MuEstimate TrailEstimator::FitWindow() {
   MuEstimate e;
   e.fresh = e.solved = true;
-  e.samples_used = ring_.size();
+  const std::vector<TrailTerm>& ring = win_.terms();
+  e.samples_used = ring.size();
   bool axle = false;
-  for (const auto& t : ring_) axle = axle || t.axle;
-  const TrailFit f = solver_.FitReweighted(ring_, axle);
+  for (const auto& t : ring) axle = axle || t.axle;
+  const TrailFit f = solver_.FitReweighted(ring, axle);
   last_fit_ = f;
   e.iterations = f.iterations;
   e.final_cost = f.cost;
@@ -415,7 +381,7 @@ MuEstimate TrailEstimator::FitWindow() {
   // The model-free bound, discounting the force noise the fit saw.
   const double noise = f.ok ? std::max(f.sf, 0.1 * o_.force_sigma_n) : o_.force_sigma_n;
   double bound = 0;
-  for (const auto& t : ring_) bound = std::max(bound, t.f_ratio - 2.0 * noise / t.fz);
+  for (const auto& t : ring) bound = std::max(bound, t.f_ratio - 2.0 * noise / t.fz);
   auto as_bound = [&]() {
     if (bound > 0) {
       e.status = MuStatus::kLowerBound;
@@ -438,8 +404,8 @@ MuEstimate TrailEstimator::FitWindow() {
   // Slip that is noise (straight driving) fits a tiny mu at full sliding
   // exactly: a tenth of the window must be steered beyond min_slip_rad.
   std::size_t slipping = 0;
-  for (const auto& t : ring_) slipping += t.slip >= std::tan(o_.min_slip_rad);
-  if (10 * slipping < ring_.size()) return as_bound();
+  for (const auto& t : ring) slipping += t.slip >= std::tan(o_.min_slip_rad);
+  if (10 * slipping < ring.size()) return as_bound();
   // Lack of fit: moments that the brush tire misses by much more than the
   // sensor's noise say the model (or the source's forces and slip) is wrong
   // here, and its small standard error would be a confident wrong answer.

@@ -50,14 +50,13 @@
 
 #include "core/mu_estimator.h"
 #include "core/options.h"
+#include "estimators/sample_window.h"
 
 namespace mubench {
 
 struct TrailOptions {
   std::string moment = "auto";     ///< moment source: auto, tire or steer_torque
-  int window = 1000;               ///< samples per window
-  int step = 250;                  ///< samples between fits
-  int min_samples = 100;           ///< usable samples (with a moment) a window needs for a fit
+  WindowCadence cadence;           ///< window 1000 samples, a fit every 250, at least 100 usable (with a moment)
   double alpha_min_rad = 1e-3;     ///< |alpha| below this is skipped (no information, sign undefined)
   double min_slip_rad = 0.01;      ///< a tenth of a window's samples must slip more than this for an answer (rad)
   double force_sigma_n = 50.0;     ///< noise scale of the force in the first fit (N)
@@ -145,10 +144,7 @@ class TrailEstimator : public MuEstimator {
 
   TrailOptions o_;
   TrailSolver solver_;
-  std::vector<TrailTerm> ring_;   ///< usable terms of the last `window` samples, oldest first
-  std::vector<long long> at_;     ///< their sample indices
-  long long count_ = 0, since_fit_ = 0;
-  std::size_t skipped_ = 0;
+  SampleWindow<TrailTerm> win_;
   MuEstimate last_;
   TrailFit last_fit_;
 };

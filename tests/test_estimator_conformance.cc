@@ -41,6 +41,14 @@ class Conformance : public ::testing::TestWithParam<std::string> {
     return false;
   }
   bool brush() const { return GetParam() == "brush_lm" || needs_moment(); }
+  // A longitudinal family (it needs the slip ratio: slip_slope) has its own
+  // sweeps (tests/test_slip_slope.cc); the lateral sweeps here say nothing of
+  // it, and on the simulator's manoeuvres it must still never be confidently wrong.
+  bool longitudinal() const {
+    for (const auto& in : FindEstimator(GetParam())->inputs)
+      if (in.find("kappa") != std::string::npos) return true;
+    return false;
+  }
   std::vector<TireSample> Sweep(const SweepSpec& s) const { return brush() ? testing::BrushSweep(s) : DugoffSweep(s); }
   std::unique_ptr<MuEstimator> Make(const OptionMap& o = {}) { return CreateEstimator(GetParam(), o); }
   static void CheckSane(const MuEstimate& e) {
@@ -61,6 +69,7 @@ class Conformance : public ::testing::TestWithParam<std::string> {
 // 1. Noise-free truth of the estimator's model (Dugoff for all but brush_lm)
 // with enough excitation.
 TEST_P(Conformance, RecoversMuFromExcitedDugoffData) {
+  if (longitudinal()) GTEST_SKIP() << GetParam() << ": a longitudinal family, tested on its own sweeps (tests/test_slip_slope.cc)";
   for (double mu : {0.05, 0.2, 0.6, 0.9, 1.2}) {
     auto est = Make();
     const auto data = Sweep({.mu = mu, .samples = online() ? 6000 : 2000, .alpha_amp_rad = 0.15});
@@ -78,6 +87,7 @@ TEST_P(Conformance, RecoversMuFromExcitedDugoffData) {
 
 // 2. Entirely below half the grip: only a bound, and a correct one.
 TEST_P(Conformance, BelowHalfTheGripGivesOnlyABound) {
+  if (longitudinal()) GTEST_SKIP() << GetParam() << ": a longitudinal family, tested on its own sweeps (tests/test_slip_slope.cc)";
   for (const bool own : {false, true}) {
     if (own && !brush()) continue;  // Dugoff is their own model
     if (!own && needs_moment()) continue;  // Dugoff data has no moment to run on
@@ -104,6 +114,7 @@ TEST_P(Conformance, BelowHalfTheGripGivesOnlyABound) {
 
 // 3. Unusable samples are skipped, never fed in, never NaN out.
 TEST_P(Conformance, SkipsBadSamples) {
+  if (longitudinal()) GTEST_SKIP() << GetParam() << ": a longitudinal family, tested on its own sweeps (tests/test_slip_slope.cc)";
   auto est = Make();
   const double nan = std::nan("");
   const std::vector<TireSample> bad = {
@@ -134,6 +145,7 @@ TEST_P(Conformance, SkipsBadSamples) {
 
 // 4. A step change of mu mid-stream.
 TEST_P(Conformance, ReconvergesAfterAStepChange) {
+  if (longitudinal()) GTEST_SKIP() << GetParam() << ": a longitudinal family, tested on its own sweeps (tests/test_slip_slope.cc)";
   auto est = Make();
   auto first = Sweep({.mu = 0.9, .samples = 4000, .alpha_amp_rad = 0.15});
   const auto second = Sweep({.mu = 0.2, .samples = 8000, .alpha_amp_rad = 0.15, .t0_s = 4000 / 426.0});
@@ -222,7 +234,9 @@ TEST_P(Conformance, MagicFormulaTruthNoConfidentWrongNumberInTheLinearRange) {
   ::testing::Test::RecordProperty("near_limit_mean_abs_error", near_converged ? near_err / near_converged : -1.0);
   EXPECT_GT(linear, 0);
   EXPECT_EQ(linear_wrong, 0) << GetParam();
-  EXPECT_GT(near_converged, 0) << GetParam() << ": never estimates, even near the limit";
+  if (!longitudinal()) {
+    EXPECT_GT(near_converged, 0) << GetParam() << ": never estimates, even near the limit";
+  }
 }
 
 // Plugins named by MUBENCH_PLUGIN_PATH join the suite like built-in

@@ -47,6 +47,32 @@ estimators:
   - {name: ukf_mu}
 )";
 
+const char* kFamilies = R"(name: families
+description: estimator families beyond Dugoff - the seed's chicane (about 4 m/s^2) on dry, wet, snow and ice and mild traction ramps (0.1, 0.2, 0.3 g), braking at 0.2 g, an ABS stop and brake-in-turn, on the Magic Formula, TMeasy, brush and Dugoff tires, truth, measured (hub forces, moments, slip) and ekf forces, front-left; lm, lm_joint and brush_lm against trail (from mz, and from the steering column) and slip_slope (docs/estimators.md)
+datasets:
+  - {label: chicane-mf, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: mf_default}
+  - {label: chicane-tmeasy, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: tmeasy_car}
+  - {label: chicane-brush, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: brush}
+  - {label: chicane-dugoff, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: dugoff}
+  - {label: traction-0.1g-mf, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: mf_default, params: {level_g: 0.1}}
+  - {label: traction-0.2g-mf, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: mf_default, params: {level_g: 0.2}}
+  - {label: traction-0.3g-mf, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: mf_default, params: {level_g: 0.3}}
+  - {label: traction-0.2g-tmeasy, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: tmeasy_car, params: {level_g: 0.2}}
+  - {label: traction-0.2g-brush, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: brush, params: {level_g: 0.2}}
+  - {label: braking-0.2g-mf, scenario: braking_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 23, tire: mf_default, params: {level_g: 0.2}}
+  - {label: abs-stop-mf, scenario: abs_stop, roads: [dry, wet, snow, ice], mode: concat, seed: 24, tire: mf_default}
+  - {label: brake-in-turn-mf, scenario: brake_in_turn, roads: [dry, wet, snow, ice], mode: concat, seed: 25, tire: mf_default}
+forces: [truth, measured, ekf]
+wheels: [fl]
+estimators:
+  - {name: lm}
+  - {name: lm_joint}
+  - {name: brush_lm}
+  - {name: trail}
+  - {name: trail, label: trail-column, options: {moment: steer_torque}}
+  - {name: slip_slope}
+)";
+
 const char* kQuick = R"(name: quick
 description: the CI subset - the seed's chicane on the four roads (also stitched at 60/60/40/30 km/h with drifting sensor biases) and a circle to the limit on a wet road, truth, linear_kf and ukf forces, four estimators
 datasets:
@@ -106,6 +132,8 @@ estimators:
   - {name: exact}
   - {name: lm_joint}
   - {name: brush_lm}
+  - {name: trail}
+  - {name: slip_slope}
   - {name: imm}
   - {name: gradient_descent}
   - {name: rls}
@@ -477,7 +505,7 @@ Suite ParseSuite(const std::string& text, const std::string& where) { return Par
 
 std::vector<std::pair<std::string, std::string>> BuiltinSuites() {
   std::vector<std::pair<std::string, std::string>> out;
-  for (const char* t : {kPaper, kQuick, kTires, kTiresQuick, kRoads, kFull}) {
+  for (const char* t : {kPaper, kQuick, kTires, kTiresQuick, kRoads, kFamilies, kFull}) {
     const Suite s = Parse(t, "built-in");
     out.push_back({s.name, s.description});
   }
@@ -491,8 +519,9 @@ Suite LoadSuite(const std::string& name_or_file) {
   if (name_or_file == "tires") return Parse(kTires, "built-in suite 'tires'");
   if (name_or_file == "tires-quick") return Parse(kTiresQuick, "built-in suite 'tires-quick'");
   if (name_or_file == "roads") return Parse(kRoads, "built-in suite 'roads'");
+  if (name_or_file == "families") return Parse(kFamilies, "built-in suite 'families'");
   std::ifstream in(name_or_file);
-  if (!in) throw InputError(fmt::format("{}: cannot open file (built-in suites: paper, quick, tires, tires-quick, roads, full)", name_or_file));
+  if (!in) throw InputError(fmt::format("{}: cannot open file (built-in suites: paper, quick, tires, tires-quick, roads, families, full)", name_or_file));
   std::stringstream ss;
   ss << in.rdbuf();
   return Parse(ss.str(), name_or_file);

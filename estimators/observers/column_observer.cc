@@ -15,7 +15,7 @@ TireStates ColumnObserver::Update(const SensorSample& s) {
     t.var_fy = t.var_fz = t.var_alpha = 0.0;
   }
   out.vx = s.vx;
-  out.steer_torque = s.steer_torque;  // a sensor: the truth source has no noise-free column of it
+  out.steer_torque = s.steer_torque;  // a sensor with either source: there is no noise-free column of it
   return out;
 }
 

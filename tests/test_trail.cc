@@ -1,0 +1,176 @@
+// `trail` (estimators/trail.h): its brush force and moment against the
+// project's brush truth (core/brush.h, written apart), exact recovery on brush
+// data from the moment where the force alone gives a bound, the front-axle
+// model from the steering column, honest bounds at low utilisation and on
+// straight driving, a road change, bad samples and options.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/brush.h"
+#include "core/error.h"
+#include "core/force_source.h"
+#include "datasets/simulator.h"
+#include "estimators/registry.h"
+#include "estimators/trail.h"
+#include "tests/estimator_data.h"
+
+namespace mubench {
+namespace {
+
+using testing::BrushSweep;
+using testing::SweepSpec;
+
+MuEstimate RunAll(MuEstimator& est, const std::vector<TireSample>& samples) {
+  MuEstimate e;
+  for (const auto& s : samples) e = est.Update(s);
+  return e;
+}
+
+TEST(Trail, BrushModelMatchesTheBrushTruth) {
+  // core/brush.cc's force and moment (half-length 0.075 sqrt(Fz / 4 kN), so
+  // t0 = 0.025 m at 4 kN) against the estimator's closed forms.
+  TireParams p;
+  p.cornering_stiffness_n_per_rad = testing::kNominalC;
+  p.load_sensitivity_p = 0.0;
+  const BrushTire tire(p);
+  const double tau = p.ContactHalfLength(4000.0) / 3.0;
+  for (double mu : {0.1, 0.5, 1.0})
+    for (double fz : {2500.0, 4000.0, 6000.0})
+      for (double alpha : {0.002, 0.01, 0.03, 0.08, 0.2}) {
+        const TireForces f = tire.ForcesMoment(fz, 0.0, alpha, mu);
+        double y, m;
+        TrailSolver::Brush(fz, testing::kNominalC * std::tan(alpha) / fz, mu, 1.0, tau, &y, &m);
+        EXPECT_NEAR(y, -f.fy_n, 1e-9 * fz) << mu << " " << fz << " " << alpha;
+        EXPECT_NEAR(m, f.mz_nm, 1e-9 * fz) << mu << " " << fz << " " << alpha;
+      }
+}
+
+TEST(Trail, RecoversMuFromTheMomentWhereTheForceGivesOnlyABound) {
+  // Peak utilisation 0.7: the force is within 10 % of the linear tire's, the
+  // trail has fallen to about half.
+  for (double mu : {0.2, 0.6, 1.0}) {
+    const double amp = std::atan(0.3 * 3.0 * mu * 4000.0 / testing::kNominalC * 0.9);
+    TrailEstimator est(TrailOptions{});
+    const MuEstimate e = RunAll(est, BrushSweep({.mu = mu, .samples = 3000, .alpha_amp_rad = amp}));
+    ASSERT_EQ(e.status, MuStatus::kConverged) << mu;
+    EXPECT_NEAR(*e.mu, mu, 2e-3 * mu) << mu;
+    EXPECT_LE(*e.mu_lower, mu);
+    EXPECT_GE(*e.mu_upper, mu);
+    auto lm = CreateEstimator("brush_lm");
+    EXPECT_NE(RunAll(*lm, BrushSweep({.mu = mu, .samples = 3000, .alpha_amp_rad = amp})).status, MuStatus::kConverged) << mu;
+  }
+}
+
+TEST(Trail, NoisyMomentsStillCoverTheTruth) {
+  // The hub's noise (50 N, 2 N m): the interval holds the truth.
+  for (double mu : {0.3, 0.9}) {
+    const double amp = std::atan(0.35 * 3.0 * mu * 4000.0 / testing::kNominalC);
+    TrailEstimator est(TrailOptions{});
+    const MuEstimate e = RunAll(est, BrushSweep({.mu = mu, .samples = 3000, .alpha_amp_rad = amp, .fy_noise_n = 50.0, .seed = 4}));
+    ASSERT_EQ(e.status, MuStatus::kConverged) << mu;
+    EXPECT_NEAR(*e.mu, mu, 0.05 * mu) << mu;
+    EXPECT_LE(*e.mu_lower, mu);
+    EXPECT_GE(*e.mu_upper, mu);
+  }
+}
+
+TEST(Trail, LowUtilisationAndStraightDrivingGiveOnlyBounds) {
+  for (double mu : {0.2, 0.9}) {
+    TrailEstimator est(TrailOptions{});
+    const auto data = BrushSweep({.mu = mu, .samples = 4000, .alpha_amp_rad = testing::LinearAmplitude(mu) * 0.6, .fy_noise_n = 50.0});
+    for (const auto& s : data) {
+      const MuEstimate e = est.Update(s);
+      ASSERT_NE(e.status, MuStatus::kConverged) << mu;
+      if (e.mu_lower) {
+        EXPECT_LE(*e.mu_lower, mu);
+      }
+    }
+  }
+  // Straight ahead: slip and forces are sensor noise.
+  TrailEstimator est(TrailOptions{});
+  Rng rng(3);
+  for (int i = 0; i < 4000; ++i) {
+    TireSample s{i / 426.0, 50.0 * rng.Gaussian(), 4000.0, 0.002 * rng.Gaussian(), testing::kNominalC};
+    s.mz_nm = 2.0 * rng.Gaussian();
+    ASSERT_NE(est.Update(s).status, MuStatus::kConverged) << i;
+  }
+}
+
+TEST(Trail, FollowsAStepChangeOfMu) {
+  TrailEstimator est(TrailOptions{});
+  const double amp = 0.15;
+  for (const auto& s : BrushSweep({.mu = 0.9, .samples = 3000, .alpha_amp_rad = amp})) est.Update(s);
+  const auto second = BrushSweep({.mu = 0.3, .samples = 3000, .alpha_amp_rad = amp, .t0_s = 3000 / 426.0});
+  long settled = -1;
+  MuEstimate e;
+  for (std::size_t i = 0; i < second.size(); ++i) {
+    e = est.Update(second[i]);
+    const bool close = e.mu && std::abs(*e.mu - 0.3) < 0.01;
+    if (close && settled < 0) settled = static_cast<long>(i);
+    if (!close && e.status == MuStatus::kConverged) settled = -1;
+  }
+  ASSERT_GE(settled, 0);
+  EXPECT_LE(settled, 1000);  // a window at most
+}
+
+TEST(Trail, FrontAxleModelFromTheSteeringColumn) {
+  // The simulator's brush car on a wet chicane: the column torque gives the
+  // front axle's moment; the truth forces with it recover mu within 0.1.
+  SimulationConfig cfg;
+  cfg.scenario = "chicane";
+  cfg.tire_model = "brush";
+  cfg.roads = {ParseRoadState("wet", "test")};
+  const Dataset ds = Simulate(cfg);
+  ASSERT_TRUE(ds.Has("steer_torque"));
+  const auto samples = TireSamplesFromColumns(ds, "true_", kFL);
+  std::size_t with_axle = 0;
+  for (const auto& s : samples) with_axle += std::isfinite(s.axle_mz_nm);
+  EXPECT_EQ(with_axle, samples.size());
+  // The column's moment is the truth's sum of front moments, but for the friction and noise.
+  double err = 0, sum = 0;
+  const auto& mz_fl = ds.Get("true_mz_fl");
+  const auto& mz_fr = ds.Get("true_mz_fr");
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    err += std::pow(samples[i].axle_mz_nm - (mz_fl[i] + mz_fr[i]), 2);
+    sum += std::pow(mz_fl[i] + mz_fr[i], 2);
+  }
+  EXPECT_LT(std::sqrt(err / sum), 0.35);
+  TrailOptions o;
+  o.moment = "steer_torque";
+  TrailEstimator est(o);
+  int converged = 0, wrong = 0;
+  for (const auto& s : samples) {
+    const MuEstimate e = est.Update(s);
+    if (e.fresh && e.status == MuStatus::kConverged) {
+      ++converged;
+      wrong += std::abs(*e.mu - 0.6) > 0.1;
+    }
+  }
+  EXPECT_GT(converged, 0);
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(Trail, WithoutAMomentThereIsNoData) {
+  TrailEstimator est(TrailOptions{});
+  for (auto s : BrushSweep({.mu = 0.5, .samples = 2000, .alpha_amp_rad = 0.1})) {
+    s.mz_nm = NAN;
+    const MuEstimate e = est.Update(s);
+    ASSERT_EQ(e.status, MuStatus::kNoData);
+  }
+  EXPECT_EQ(est.Update({}).samples_skipped, 2001u);
+}
+
+TEST(Trail, OptionsAreChecked) {
+  EXPECT_THROW(CreateEstimator("trail", {{"moment", "wheel"}}), InputError);
+  EXPECT_THROW(CreateEstimator("trail", {{"step", "0"}}), InputError);
+  EXPECT_THROW(CreateEstimator("trail", {{"mu_init", "5"}}), InputError);
+  EXPECT_THROW(CreateEstimator("trail", {{"tau_min", "0"}}), InputError);
+  EXPECT_NO_THROW(CreateEstimator("trail", {{"moment", "tire"}, {"fit_stiffness", "false"}}));
+  EXPECT_EQ(FindEstimator("trail")->inputs, std::vector<std::string>{"mz|steer_torque"});
+}
+
+}  // namespace
+}  // namespace mubench
