@@ -81,8 +81,10 @@ void Residuals(const TrailTerm& t, const double* p, double sf, double sm, F&& f)
   for (int j = 0; j < 4; ++j) row[j] = b.dy[j] / sf;
   f((b.y - t.y_p) / sf, row, 0);
   for (int j = 0; j < 3; ++j) row[j] = (t.sign * a.dm[j] + t.sign_p * b.dm[j]) / sm;
-  row[3] = t.fric / sm;
-  f((t.sign * a.m + t.sign_p * b.m + p[3] * t.fric - t.m) / sm, row, 1);
+  // The column friction opposes the steering: the moment read through the
+  // column is the tires' less F tanh(rate / w) (datasets/steering.h inverted).
+  row[3] = -t.fric / sm;
+  f((t.sign * a.m + t.sign_p * b.m - p[3] * t.fric - t.m) / sm, row, 1);
 }
 
 }  // namespace
@@ -111,7 +113,9 @@ void TrailOptions::Bind(OptionBinder& b) {
   b.Add("min_utilisation", &min_utilisation, "the fitted tire must use this share of its grip on some sample for an answer, else a bound");
   b.Add("max_relative_error", &max_relative_error, "largest relative standard error of mu for an answer, else a bound");
   b.Add("change_ratio", &change_ratio, "the newest step's RMS error over the last fit's residuals that means another road (the window restarts); 0: never");
+  b.Add("max_force_degradation", &max_force_degradation, "largest ratio of the joint fit's RMS force error to the forces' own brush fit's for an answer; 0: no limit");
   b.Add("max_misfit", &max_misfit, "largest RMS moment residual, in units of the nominal moment noise, for an answer, else a bound; 0: no limit");
+  b.Add("confirm", &confirm, "answer only when the window before passed every test with a mu inside this window's interval (a window across a road change fits neither road)");
   b.Add("model_error", &model_error, "share of mu added to each side of the interval for the brush model's own error");
 }
 
@@ -137,6 +141,8 @@ bool TrailOptions::IsValid(std::string* error) const {
   if (!(max_relative_error > 0)) return fail("max_relative_error must be positive");
   if (!(model_error >= 0 && model_error < 1)) return fail("model_error must be in [0, 1)");
   if (!(max_misfit >= 0 && std::isfinite(max_misfit))) return fail("max_misfit must be >= 0");
+  if (!(max_force_degradation == 0 || (max_force_degradation >= 1 && std::isfinite(max_force_degradation))))
+    return fail("max_force_degradation must be 0 or at least 1");
   if (!(change_ratio >= 0 && std::isfinite(change_ratio))) return fail("change_ratio must be >= 0");
   return true;
 }
@@ -147,7 +153,7 @@ void TrailSolver::Brush(double fz, double x, double mu, double k, double tau, do
   *m = e.m;
 }
 
-TrailFit TrailSolver::Fit(const std::vector<TrailTerm>& terms, double sf, double sm) const {
+TrailFit TrailSolver::Fit(const std::vector<TrailTerm>& terms, double sf, double sm, bool moments) const {
   // The fitted parameters among (mu, k, tau, friction): k with fit_stiffness,
   // the friction where a window holds front-axle terms.
   bool axle = false;
@@ -166,7 +172,8 @@ TrailFit TrailSolver::Fit(const std::vector<TrailTerm>& terms, double sf, double
   auto evaluate = [&](const double* q) {
     Normal n;
     for (const auto& t : terms)
-      Residuals(t, q, sf, sm, [&](double r, const double* row, int) {
+      Residuals(t, q, sf, sm, [&](double r, const double* row, int ch) {
+        if (ch == 1 && !moments) return;
         double v[4];
         for (int j = 0; j < np; ++j) v[j] = row[col(j)];
         for (int a = 0; a < np; ++a) {
@@ -268,6 +275,7 @@ TrailFit TrailSolver::FitReweighted(const std::vector<TrailTerm>& terms, bool ax
 
 void TrailEstimator::Reset() {
   win_.Reset();
+  previous_ok_ = false;
   last_ = MuEstimate{};
   last_fit_ = TrailFit{};
 }
@@ -374,6 +382,8 @@ MuEstimate TrailEstimator::FitWindow() {
   bool axle = false;
   for (const auto& t : ring) axle = axle || t.axle;
   const TrailFit f = solver_.FitReweighted(ring, axle);
+  const bool had_previous = previous_ok_;
+  previous_ok_ = false;  // set again below by a window that passes every other test
   last_fit_ = f;
   e.iterations = f.iterations;
   e.final_cost = f.cost;
@@ -410,9 +420,22 @@ MuEstimate TrailEstimator::FitWindow() {
   // sensor's noise say the model (or the source's forces and slip) is wrong
   // here, and its small standard error would be a confident wrong answer.
   if (o_.max_misfit > 0 && f.sm > o_.max_misfit * (axle ? o_.axle_sigma_nm : o_.moment_sigma_nm)) return as_bound();
+  // The channels must agree: a mu that the moments want but that fits the
+  // forces clearly worse than the forces' own best brush tire is the
+  // moment's model error (a column friction, another tire's trail), not mu.
+  if (o_.max_force_degradation > 0) {
+    const TrailFit forces = solver_.Fit(ring, std::max(f.sf, 0.1 * o_.force_sigma_n), 1.0, false);
+    if (forces.ok && f.sf > o_.max_force_degradation * std::max(forces.sf, 0.1 * o_.force_sigma_n)) return as_bound();
+  }
+  const double half = kZ90 * f.sigma_mu + o_.model_error * f.mu;
+  // Two windows in a row must agree: one that straddles a road change (or a
+  // moment's transient) fits a mu of neither, with a small standard error.
+  const bool agrees = !o_.confirm || (had_previous && std::abs(previous_mu_ - f.mu) <= half);
+  previous_ok_ = true;
+  previous_mu_ = f.mu;
+  if (!agrees) return as_bound();
   e.status = MuStatus::kConverged;
   e.mu = f.mu;
-  const double half = kZ90 * f.sigma_mu + o_.model_error * f.mu;
   e.mu_lower = std::max(0.0, f.mu - half);
   e.mu_upper = f.mu + half;
   return e;

@@ -77,7 +77,9 @@ struct TrailOptions {
   double min_utilisation = 0.6;    ///< the fitted tire must use this share of its grip on some sample (1)
   double max_relative_error = 0.05;  ///< largest sigma_mu / mu for an answer (1)
   double model_error = 0.1;        ///< share of mu added to each side of the interval for the model's own error (1)
+  double max_force_degradation = 1.3;  ///< largest ratio of the joint fit's RMS force error to the forces' own fit's (1; 0: no limit)
   double max_misfit = 2.5;         ///< largest RMS moment residual over its nominal noise for an answer (1; 0: no limit)
+  bool confirm = true;             ///< answer only when the window before passed every test with a mu inside this one's interval
   double change_ratio = 3.0;       ///< newest step's normalised RMS error against the last fit that means another road (1; 0: never)
 
   void Bind(OptionBinder& b);
@@ -113,8 +115,9 @@ struct TrailFit {
 class TrailSolver {
  public:
   explicit TrailSolver(const TrailOptions& o) : o_(o) {}
-  /// Fits mu, k and tau to the terms (weights 1/sf^2 and 1/sm^2).
-  TrailFit Fit(const std::vector<TrailTerm>& terms, double sf, double sm) const;
+  /// Fits mu, k and tau to the terms (weights 1/sf^2 and 1/sm^2); without
+  /// `moments`, to the forces alone (tau is then not determined).
+  TrailFit Fit(const std::vector<TrailTerm>& terms, double sf, double sm, bool moments = true) const;
   /// The reweighted fit: a first fit with the options' noise scales, then one
   /// with each channel's RMS residual.
   TrailFit FitReweighted(const std::vector<TrailTerm>& terms, bool axle) const;
@@ -145,6 +148,8 @@ class TrailEstimator : public MuEstimator {
   TrailOptions o_;
   TrailSolver solver_;
   SampleWindow<TrailTerm> win_;
+  bool previous_ok_ = false;  ///< the window before passed every test (confirm)
+  double previous_mu_ = 0;
   MuEstimate last_;
   TrailFit last_fit_;
 };
