@@ -94,6 +94,8 @@ void TrailOptions::Bind(OptionBinder& b) {
         {"auto", "tire", "steer_torque"});
   cadence.Bind(b);
   b.Add("alpha_min_rad", &alpha_min_rad, "|alpha| below this is skipped (rad)");
+  b.Add("smooth", &smooth, "the fit averages each sample's measurements with this many neighbours on either side (0: none)");
+  b.Add("smooth_above_n", &smooth_above_n, "average only where the force's noise (from its second differences) exceeds this (N)");
   b.Add("min_slip_rad", &min_slip_rad, "a tenth of a window's samples must have |alpha| above this for an answer (rad; slip below it can be sensor noise)");
   b.Add("force_sigma_n", &force_sigma_n, "noise scale of the force in the first fit (N)");
   b.Add("moment_sigma_nm", &moment_sigma_nm, "noise scale of a tire's aligning moment in the first fit (N m)");
@@ -126,6 +128,8 @@ bool TrailOptions::IsValid(std::string* error) const {
   };
   if (!cadence.IsValid(error)) return false;
   if (!(alpha_min_rad > 0 && alpha_min_rad < 0.5)) return fail("alpha_min_rad must be in (0, 0.5)");
+  if (smooth < 0 || smooth > 1000) return fail("smooth must be in [0, 1000]");
+  if (!(smooth_above_n >= 0 && std::isfinite(smooth_above_n))) return fail("smooth_above_n must be >= 0");
   if (!(min_slip_rad >= 0 && min_slip_rad < 0.5)) return fail("min_slip_rad must be in [0, 0.5)");
   if (!(force_sigma_n > 0 && moment_sigma_nm > 0 && axle_sigma_nm > 0 && std::isfinite(force_sigma_n + moment_sigma_nm + axle_sigma_nm)))
     return fail("force_sigma_n, moment_sigma_nm and axle_sigma_nm must be positive");
@@ -273,6 +277,41 @@ TrailFit TrailSolver::FitReweighted(const std::vector<TrailTerm>& terms, bool ax
   return Fit(terms, sf, sm);
 }
 
+std::vector<TrailTerm> Smoothed(const std::vector<TrailTerm>& terms, int half) {
+  if (half <= 0) return terms;
+  std::vector<TrailTerm> out = terms;
+  const std::size_t n = terms.size(), h = static_cast<std::size_t>(half);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = i >= h ? i - h : 0, b = std::min(n - 1, i + h);
+    double w = 0, ta = 0, fy = 0, fz = 0, mz = 0, rx = 0, fric = 0, tp = 0, fyp = 0, fzp = 0;
+    for (std::size_t j = a; j <= b; ++j) {
+      const TrailTerm& t = terms[j];
+      if (t.axle != terms[i].axle) continue;
+      w += 1, ta += t.tan_alpha, fy += t.fy, fz += t.fz, mz += t.mz, rx += t.rx, fric += t.fric;
+      tp += t.tan_alpha_p, fyp += t.fy_p, fzp += t.fz_p;
+    }
+    TrailTerm& o = out[i];
+    ta /= w, fy /= w, fz /= w, mz /= w;
+    const double sg = ta >= 0 ? 1.0 : -1.0;
+    o.tan_alpha = ta, o.fy = fy, o.fz = fz, o.mz = mz, o.rx = rx / w, o.fric = fric / w;
+    o.sign = sg;
+    o.x = o.c * std::abs(ta) / fz;
+    o.y = -sg * fy;
+    o.slip = std::abs(ta);
+    if (!o.axle) {
+      o.m = sg * mz;
+      continue;
+    }
+    o.m = mz;
+    tp /= w, fyp /= w, fzp /= w;
+    const double sp = tp >= 0 ? 1.0 : -1.0;
+    o.tan_alpha_p = tp, o.fy_p = fyp, o.fz_p = fzp, o.sign_p = sp;
+    o.x_p = o.c * std::abs(tp) / fzp;
+    o.y_p = -sp * fyp;
+  }
+  return out;
+}
+
 void TrailEstimator::Reset() {
   win_.Reset();
   previous_ok_ = false;
@@ -293,9 +332,13 @@ bool TrailEstimator::TermOf(const TireSample& s, TrailTerm* t) const {
   t->f_ratio = std::hypot(s.fy_n, s.fx_n) / s.fz_n;
   t->rx = std::abs(s.fx_n) / s.fz_n;
   t->slip = std::abs(ta);
+  t->tan_alpha = ta;
+  t->fy = s.fy_n;
+  t->c = s.c_alpha_n_per_rad;
   if (tire) {
     t->axle = false;
     t->m = sg * s.mz_nm;
+    t->mz = s.mz_nm;
     return true;
   }
   TireSample p = s;  // the other front tire, checked as a sample of its own
@@ -307,6 +350,9 @@ bool TrailEstimator::TermOf(const TireSample& s, TrailTerm* t) const {
   const double tp = std::tan(p.alpha_rad), sp = tp >= 0 ? 1.0 : -1.0;
   t->axle = true;
   t->m = s.axle_mz_nm;
+  t->mz = s.axle_mz_nm;
+  t->tan_alpha_p = tp;
+  t->fy_p = p.fy_n;
   t->fz_p = p.fz_n;
   t->x_p = p.c_alpha_n_per_rad * std::abs(tp) / p.fz_n;
   t->y_p = -sp * p.fy_n;
@@ -381,7 +427,25 @@ MuEstimate TrailEstimator::FitWindow() {
   e.samples_used = ring.size();
   bool axle = false;
   for (const auto& t : ring) axle = axle || t.axle;
-  const TrailFit f = solver_.FitReweighted(ring, axle);
+  // Noisy measurements are averaged (Smoothed): the force's noise above
+  // smooth_above_n. Noise-free signals (a
+  // simulation's truth) are fitted as they are: averaging bends a curve
+  // that is sampled coarsely.
+  // The noise from second differences (6 sigma^2 for white noise; a smooth
+  // signal's own second difference is small at these rates).
+  double d2 = 0;
+  for (std::size_t i = 1; i + 1 < ring.size(); ++i) {
+    const double d = ring[i + 1].fy - 2.0 * ring[i].fy + ring[i - 1].fy;
+    d2 += d * d;
+  }
+  const double step_noise = ring.size() > 2 ? std::sqrt(d2 / (6.0 * static_cast<double>(ring.size() - 2))) : 0.0;
+  const int averaged = step_noise > o_.smooth_above_n ? o_.smooth : 0;
+  const std::vector<TrailTerm> fitted = Smoothed(ring, averaged);
+  TrailFit f = solver_.FitReweighted(fitted, axle);
+  // Averaged neighbours share their noise: the window holds 2 averaged + 1 times
+  // fewer independent samples than terms, and the standard error is that
+  // much larger than the fit's.
+  f.sigma_mu *= std::sqrt(2.0 * averaged + 1.0);
   const bool had_previous = previous_ok_;
   previous_ok_ = false;  // set again below by a window that passes every other test
   last_fit_ = f;
@@ -424,7 +488,7 @@ MuEstimate TrailEstimator::FitWindow() {
   // forces clearly worse than the forces' own best brush tire is the
   // moment's model error (a column friction, another tire's trail), not mu.
   if (o_.max_force_degradation > 0) {
-    const TrailFit forces = solver_.Fit(ring, std::max(f.sf, 0.1 * o_.force_sigma_n), 1.0, false);
+    const TrailFit forces = solver_.Fit(fitted, std::max(f.sf, 0.1 * o_.force_sigma_n), 1.0, false);
     if (forces.ok && f.sf > o_.max_force_degradation * std::max(forces.sf, 0.1 * o_.force_sigma_n)) return as_bound();
   }
   const double half = kZ90 * f.sigma_mu + o_.model_error * f.mu;

@@ -58,6 +58,8 @@ struct TrailOptions {
   std::string moment = "auto";     ///< moment source: auto, tire or steer_torque
   WindowCadence cadence;           ///< window 1000 samples, a fit every 250, at least 100 usable (with a moment)
   double alpha_min_rad = 1e-3;     ///< |alpha| below this is skipped (no information, sign undefined)
+  int smooth = 10;                 ///< noisy windows: the fit averages each sample with this many neighbours on either side (0: none)
+  double smooth_above_n = 10.0;    ///< a window is noisy when its force's noise (from second differences) exceeds this (N)
   double min_slip_rad = 0.01;      ///< a tenth of a window's samples must slip more than this for an answer (rad)
   double force_sigma_n = 50.0;     ///< noise scale of the force in the first fit (N)
   double moment_sigma_nm = 2.0;    ///< noise scale of a tire's moment in the first fit (N m)
@@ -97,6 +99,9 @@ struct TrailTerm {
   double f_ratio = 0;               ///< max over the tires of |F| / Fz (the model-free bound)
   double fric = 0;                  ///< axle mode: tanh(steer rate / friction_rate_rad_s), the friction's sign and share
   double slip = 0;                  ///< |tan alpha| of this tire
+  // The signed measurements the fields above derive from (Smoothed averages them).
+  double tan_alpha = 0, fy = 0, mz = 0, c = 0;  ///< tan alpha, Fy (N), Mz or the axle's moment (N m), C_alpha (N/rad)
+  double tan_alpha_p = 0, fy_p = 0;             ///< the other front tire's (axle mode)
   double rx = 0;                    ///< |Fx| / Fz of this tire (the other front tire's Fx is not passed on: 0)
 };
 
@@ -111,6 +116,13 @@ struct TrailFit {
   double mean_abs_force_error = 0;  ///< N
   bool ok = false;
 };
+
+/// The terms with their measurements averaged over 2 half + 1 neighbours of
+/// the same kind (tire or axle) and the fit's fields derived again: noise on
+/// the slip angle and the load biases a fit towards a low mu (the samples of
+/// the largest measured slip are, on average, those the noise pushed out),
+/// and the average divides that noise by sqrt(2 half + 1).
+std::vector<TrailTerm> Smoothed(const std::vector<TrailTerm>& terms, int half);
 
 class TrailSolver {
  public:

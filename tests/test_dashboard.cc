@@ -71,7 +71,7 @@ TEST(Dashboard, EveryLabelIsEscaped) {
 }
 
 TEST(Dashboard, OneLeaderboardRowPerJobAndSegment) {
-  const J r = PaperResults(46);
+  const J r = PaperResults(1000);  // every job of the committed paper run, the vehicle-level (sensors) ones too
   const Dashboard d = BuildDashboard(r, nullptr, {});
   EXPECT_EQ(d.rows, r["jobs"].size());
   EXPECT_EQ(Count(d.html, "<tr id='job-"), r["jobs"].size());
