@@ -43,6 +43,8 @@ J HostileResults() {
   }
   r["jobs"][5]["segments"][0]["road"] = "<script>alert(2)</script>";
   r["suite"] = "<b>suite</b>";
+  r["not_run"] = J::array({J{{"estimator", "<script>alert(3)</script>"}, {"force", "a,b"}, {"dataset", "../x"}, {"wheel", "fl"},
+                             {"not_run", "needs q\"uo'te"}}});
   return r;
 }
 
@@ -53,6 +55,7 @@ TEST(Dashboard, EveryLabelIsEscaped) {
   EXPECT_EQ(d.html.find("<b>suite"), std::string::npos);
   EXPECT_NE(d.html.find("&lt;script&gt;alert(1)&lt;/script&gt;"), std::string::npos);
   EXPECT_NE(d.html.find("&lt;script&gt;alert(2)&lt;/script&gt;"), std::string::npos);
+  EXPECT_NE(d.html.find("&lt;script&gt;alert(3)&lt;/script&gt;"), std::string::npos);  // a job that did not run
   EXPECT_NE(d.html.find("q&quot;uo&apos;te"), std::string::npos);
   EXPECT_NE(d.html.find("fish &amp; chips"), std::string::npos);
   EXPECT_EQ(d.html.find("fish & chips"), std::string::npos);
@@ -82,6 +85,21 @@ TEST(Dashboard, OneLeaderboardRowPerJobAndSegment) {
   // Filters for every road, force source and wheel of the run.
   for (const char* v : {"value='dry'", "value='ice'", "value='ukf'", "value='sensors'", "value='fl'"}) EXPECT_NE(d.html.find(v), std::string::npos) << v;
   for (const char* id : {"filter-roads", "filter-forces", "filter-wheels"}) EXPECT_NE(d.html.find(id), std::string::npos);
+}
+
+TEST(Dashboard, JobsThatDidNotRunAreListedWithTheirReason) {
+  J r = PaperResults(6);
+  EXPECT_EQ(BuildDashboard(r, nullptr, {}).html.find("id='not-run'"), std::string::npos);  // none: no table
+  r["not_run"] = J::array({J{{"estimator", "trail"}, {"force", "ekf"}, {"dataset", "chicane-dugoff"}, {"wheel", "fl"},
+                             {"not_run", "needs the tire's aligning moment"}},
+                           J{{"estimator", "slip_slope"}, {"force", "ekf"}, {"dataset", "chicane-mf"}, {"wheel", "fl"},
+                             {"not_run", "needs the slip ratio"}}});
+  const Dashboard d = BuildDashboard(r, nullptr, {});
+  const auto table = d.html.substr(d.html.find("id='not-run'"));
+  EXPECT_NE(d.html.find("<h2>Not run (2 jobs)</h2>"), std::string::npos);
+  EXPECT_EQ(Count(table.substr(0, table.find("</table>")), "<tr data-forces="), 2u);
+  EXPECT_NE(table.find("<td>needs the slip ratio</td>"), std::string::npos);
+  EXPECT_EQ(d.rows, 6u);  // the leaderboard's rows are the jobs that ran
 }
 
 TEST(Dashboard, PlotsBeyondTheCapAreLinkedFiles) {

@@ -301,6 +301,22 @@ Dashboard BuildDashboard(const J& results, const HistoryDb* db, const std::vecto
   }
   h += "</tbody></table>\n";
 
+  // Jobs that did not run: their estimator needs a signal this tire and source lack.
+  if (results.contains("not_run") && results["not_run"].is_array() && !results["not_run"].empty()) {
+    h += fmt::format("<h2>Not run ({} jobs)</h2>\n<p>These estimators need a signal that these tires and sources do not have, so their rows "
+                     "are absent, not zero.</p>\n<table id='not-run' class='sortable'>\n",
+                     results["not_run"].size());
+    h += Head({"estimator", "forces", "dataset", "wheel", "why"});
+    h += "<tbody>\n";
+    for (const auto& j : results["not_run"]) {
+      if (!j.is_object()) continue;
+      h += fmt::format("<tr data-forces='{}' data-wheels='{}'>", ListAttr({Str(j, "force")}), ListAttr({Str(j, "wheel")}));
+      h += TextCell(Str(j, "estimator")) + TextCell(Str(j, "force")) + TextCell(Str(j, "dataset")) + TextCell(Str(j, "wheel")) +
+           TextCell(Str(j, "not_run")) + "</tr>\n";
+    }
+    h += "</tbody></table>\n";
+  }
+
   // Plots, one per job, in job order: inline up to the cap, files beyond.
   h += fmt::format("<h2>mu estimate vs time, per job</h2>\n<p>The first {} plots are in the page; the others are files in plots/, linked.</p>\n"
                    "<div class='plots'>\n",
