@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "estimators/levenberg_marquardt.h"
 
 namespace mubench {
 
@@ -107,6 +108,10 @@ WindowFit BrushLmSolver::Fit(const DugoffWindow& w) {
   return fit;
 }
 
+LmControl BrushLmSolver::Control() const {
+  return {o_.max_iterations, o_.residual_tol_n, o_.step_tol, o_.initial_damping, o_.damping_up, o_.damping_down, "zero Jacobian"};
+}
+
 WindowFit BrushLmSolver::FitMu(const DugoffWindow& w) const {
   // The seed's one-parameter LM (as lm.cc), on the brush model: cost, J'eps
   // and J'J in one pass per trial.
@@ -128,51 +133,10 @@ WindowFit BrushLmSolver::FitMu(const DugoffWindow& w) const {
     return 0.5 * cost;
   };
   WindowFit fit;
-  double mu = o_.bounds.mu_init, lambda = o_.initial_damping, g = 0, h = 0;
-  double cost = evaluate(mu, &g, &h);
-  const double n = static_cast<double>(w.size());
-  for (int it = 1; it <= o_.max_iterations; ++it) {
-    fit.iterations = it;
-    if (std::sqrt(2.0 * cost / n) < o_.residual_tol_n) {
-      fit.message = "residual below tolerance";
-      fit.ok = true;
-      break;
-    }
-    if (h == 0.0) {  // only with no sample at all: every sample with alpha != 0 depends on mu
-      fit.message = "zero Jacobian";
-      fit.ok = true;
-      break;
-    }
-    bool accepted = false;
-    double step = 0;
-    const double cost_before = cost;
-    while (lambda < 1e16) {
-      step = -g / (h * (1.0 + lambda));
-      const double mu_new = std::clamp(mu + step, o_.bounds.mu_min, o_.bounds.mu_max);
-      step = mu_new - mu;
-      double g_new = 0, h_new = 0;
-      const double cost_new = evaluate(mu_new, &g_new, &h_new);
-      if (cost_new <= cost) {
-        mu = mu_new;
-        cost = cost_new;
-        g = g_new;
-        h = h_new;
-        lambda = std::max(lambda / o_.damping_down, 1e-12);
-        accepted = true;
-        break;
-      }
-      lambda *= o_.damping_up;
-    }
-    const bool stalled = accepted && cost_before - cost <= 1e-15 * cost_before;
-    if (!accepted || stalled || std::abs(step) <= o_.step_tol * (1.0 + std::abs(mu))) {
-      fit.message = !accepted ? "no step lowers the cost" : stalled ? "cost no longer decreases" : "step below tolerance";
-      fit.ok = true;
-      break;
-    }
-    if (it == o_.max_iterations) fit.message = "iteration limit reached";
-  }
-  fit.mu = mu;
-  fit.cost = cost;
+  double g = 0, h = 0;
+  const double cost = evaluate(o_.bounds.mu_init, &g, &h);
+  // Only with no sample at all is J'J zero: every sample with alpha != 0 depends on mu.
+  LmMu(evaluate, o_.bounds.mu_init, cost, g, h, static_cast<double>(w.size()), o_.bounds.mu_min, o_.bounds.mu_max, Control(), &fit);
   return fit;
 }
 
@@ -198,56 +162,12 @@ WindowFit BrushLmSolver::FitJoint(const DugoffWindow& w) const {
     return s;
   };
   WindowFit fit;
-  double mu = o_.bounds.mu_init, k = o_.k_init, lambda = o_.initial_damping;
-  Normal s = evaluate(mu, k);
-  const double n = static_cast<double>(w.size());
-  for (int it = 1; it <= o_.max_iterations; ++it) {
-    fit.iterations = it;
-    if (std::sqrt(2.0 * s.cost / n) < o_.residual_tol_n) {
-      fit.message = "residual below tolerance";
-      fit.ok = true;
-      break;
-    }
-    if (s.hmm == 0.0 && s.hkk == 0.0) {
-      fit.message = "zero Jacobian";
-      fit.ok = true;
-      break;
-    }
-    bool accepted = false;
-    double dm = 0, dk = 0;
-    const double cost_before = s.cost;
-    while (lambda < 1e16) {
-      // A floor on the diagonal for a zero k column (every sample sliding).
-      const double a11 = s.hmm * (1 + lambda) + 1e-12 * (s.hkk + 1.0), a22 = s.hkk * (1 + lambda) + 1e-12 * (s.hmm + 1.0);
-      const double det = a11 * a22 - s.hmk * s.hmk;
-      dm = (-s.gm * a22 + s.gk * s.hmk) / det;
-      dk = (-s.gk * a11 + s.gm * s.hmk) / det;
-      const double mu_new = std::clamp(mu + dm, o_.bounds.mu_min, o_.bounds.mu_max);
-      const double k_new = std::clamp(k + dk, o_.k_min, o_.k_max);
-      dm = mu_new - mu;
-      dk = k_new - k;
-      const Normal s_new = evaluate(mu_new, k_new);
-      if (s_new.cost <= s.cost) {
-        mu = mu_new;
-        k = k_new;
-        s = s_new;
-        lambda = std::max(lambda / o_.damping_down, 1e-12);
-        accepted = true;
-        break;
-      }
-      lambda *= o_.damping_up;
-    }
-    const bool stalled = accepted && cost_before - s.cost <= 1e-15 * cost_before;
-    if (!accepted || stalled || (std::abs(dm) <= o_.step_tol * (1 + mu) && std::abs(dk) <= o_.step_tol * (1 + k))) {
-      fit.message = !accepted ? "no step lowers the cost" : stalled ? "cost no longer decreases" : "step below tolerance";
-      fit.ok = true;
-      break;
-    }
-    if (it == o_.max_iterations) fit.message = "iteration limit reached";
-  }
-  fit.mu = mu;
-  fit.stiffness_scale = k;
-  fit.cost = s.cost;
+  LmMuK([&](double mu, double k) { return evaluate(mu, k).cost; },
+        [&](double mu, double k) {
+          const Normal s = evaluate(mu, k);
+          return LmNormal2{s.hmm, s.hmk, s.hkk, s.gm, s.gk};
+        },
+        o_.bounds.mu_init, o_.k_init, static_cast<double>(w.size()), o_.bounds.mu_min, o_.bounds.mu_max, o_.k_min, o_.k_max, Control(), &fit);
   return fit;
 }
 

@@ -53,6 +53,8 @@
 
 namespace mubench {
 
+struct LmControl;  // estimators/levenberg_marquardt.h
+
 struct BrushLmOptions {
   SlidingWindowOptions window;
   ExcitationOptions excitation;
@@ -94,6 +96,7 @@ class BrushLmSolver : public WindowSolver {
 
  private:
   WindowFit FitMu(const DugoffWindow& w) const;
+  LmControl Control() const;
   WindowFit FitJoint(const DugoffWindow& w) const;
   /// Applies the honesty rules to a finished fit (sets bound_only and says why).
   void Judge(const DugoffWindow& w, WindowFit* fit) const;

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "estimators/levenberg_marquardt.h"
 
 namespace mubench {
 
@@ -35,7 +36,6 @@ bool LmOptions::IsValid(std::string* error) const {
 WindowFit LmSolver::Fit(const DugoffWindow& w) {
   WindowFit fit;
   double mu = o_.bounds.mu_init;
-  double lambda = o_.initial_damping;
   double g = 0, h = 0;  // J' eps and J'J at mu
   double cost = 0;
   bool started = false;
@@ -48,53 +48,12 @@ WindowFit LmSolver::Fit(const DugoffWindow& w) {
     if (started) mu = mu_warm;
   }
   if (!started) cost = w.CostGradientCurvature(mu, &g, &h);
-  const double n = static_cast<double>(w.size());
-  for (int it = 1; it <= o_.max_iterations; ++it) {
-    fit.iterations = it;
-    if (std::sqrt(2.0 * cost / n) < o_.residual_tol_n) {
-      fit.message = "residual below tolerance";
-      fit.ok = true;
-      break;
-    }
-    if (h == 0.0) {
-      fit.message = "zero Jacobian: no sample depends on mu";
-      fit.ok = true;
-      break;
-    }
-    // Damped steps until one lowers the cost (or the damping gives up). Each
-    // trial evaluates cost, gradient and curvature in one pass over the window.
-    bool accepted = false;
-    double step = 0;
-    const double cost_before = cost;
-    while (lambda < 1e16) {
-      step = -g / (h * (1.0 + lambda));
-      const double mu_new = std::clamp(mu + step, o_.bounds.mu_min, o_.bounds.mu_max);
-      step = mu_new - mu;
-      double g_new = 0, h_new = 0;
-      const double cost_new = w.CostGradientCurvature(mu_new, &g_new, &h_new);
-      if (cost_new <= cost) {
-        mu = mu_new;
-        cost = cost_new;
-        g = g_new;
-        h = h_new;
-        lambda = std::max(lambda / o_.damping_down, 1e-12);
-        accepted = true;
-        break;
-      }
-      lambda *= o_.damping_up;
-    }
-    const bool stalled = accepted && cost_before - cost <= 1e-15 * cost_before;
-    if (!accepted || stalled || std::abs(step) <= o_.step_tol * (1.0 + std::abs(mu))) {
-      fit.message = !accepted ? "no step lowers the cost" : stalled ? "cost no longer decreases" : "step below tolerance";
-      fit.ok = true;
-      break;
-    }
-    if (it == o_.max_iterations) fit.message = "iteration limit reached";
-  }
-  fit.mu = mu;
-  fit.cost = cost;
-  has_previous_ = fit.ok && std::isfinite(mu);
-  previous_mu_ = mu;
+  const LmControl c{o_.max_iterations, o_.residual_tol_n, o_.step_tol, o_.initial_damping, o_.damping_up, o_.damping_down,
+              "zero Jacobian: no sample depends on mu"};
+  LmMu([&w](double m, double* gm, double* hm) { return w.CostGradientCurvature(m, gm, hm); }, mu, cost, g, h, static_cast<double>(w.size()),
+       o_.bounds.mu_min, o_.bounds.mu_max, c, &fit);
+  has_previous_ = fit.ok && std::isfinite(fit.mu);
+  previous_mu_ = fit.mu;
   return fit;
 }
 

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "estimators/levenberg_marquardt.h"
 
 namespace mubench {
 
@@ -33,68 +34,23 @@ bool LmJointOptions::IsValid(std::string* error) const {
 
 WindowFit LmJointSolver::Fit(const DugoffWindow& w) {
   WindowFit fit;
-  double mu = o_.bounds.mu_init, k = o_.k_init;
-  double lambda = o_.initial_damping;
-  double cost = w.Cost(mu, k);
-  const double n = static_cast<double>(w.size());
-  for (int it = 1; it <= o_.max_iterations; ++it) {
-    fit.iterations = it;
-    if (std::sqrt(2.0 * cost / n) < o_.residual_tol_n) {
-      fit.message = "residual below tolerance";
-      fit.ok = true;
-      break;
-    }
-    // Normal equations of the 2-parameter Gauss-Newton model.
-    double hmm = 0, hmk = 0, hkk = 0, gm = 0, gk = 0;
+  // Normal equations of the 2-parameter Gauss-Newton model.
+  auto normal = [&w](double mu, double k) {
+    LmNormal2 s;
     for (const auto& t : w.terms()) {
       const double r = DugoffWindow::Model(t, mu, k) - t.y;
       const double jm = DugoffWindow::ModelDmu(t, mu, k), jk = DugoffWindow::ModelDk(t, mu, k);
-      hmm += jm * jm;
-      hmk += jm * jk;
-      hkk += jk * jk;
-      gm += jm * r;
-      gk += jk * r;
+      s.hmm += jm * jm;
+      s.hmk += jm * jk;
+      s.hkk += jk * jk;
+      s.gm += jm * r;
+      s.gk += jk * r;
     }
-    if (hmm == 0.0 && hkk == 0.0) {
-      fit.message = "zero Jacobian";
-      fit.ok = true;
-      break;
-    }
-    bool accepted = false;
-    double dm = 0, dk = 0;
-    const double cost_before = cost;
-    while (lambda < 1e16) {
-      // (H + lambda diag(H)) d = -g, with a floor on the diagonal for a zero mu column.
-      const double a11 = hmm * (1 + lambda) + 1e-12 * (hkk + 1.0), a22 = hkk * (1 + lambda) + 1e-12 * (hmm + 1.0);
-      const double det = a11 * a22 - hmk * hmk;
-      dm = (-gm * a22 + gk * hmk) / det;
-      dk = (-gk * a11 + gm * hmk) / det;
-      const double mu_new = std::clamp(mu + dm, o_.bounds.mu_min, o_.bounds.mu_max);
-      const double k_new = std::clamp(k + dk, o_.k_min, o_.k_max);
-      dm = mu_new - mu;
-      dk = k_new - k;
-      const double cost_new = w.Cost(mu_new, k_new);
-      if (cost_new <= cost) {
-        mu = mu_new;
-        k = k_new;
-        cost = cost_new;
-        lambda = std::max(lambda / 10.0, 1e-12);
-        accepted = true;
-        break;
-      }
-      lambda *= 10.0;
-    }
-    const bool stalled = accepted && cost_before - cost <= 1e-15 * cost_before;
-    if (!accepted || stalled || (std::abs(dm) <= o_.step_tol * (1 + mu) && std::abs(dk) <= o_.step_tol * (1 + k))) {
-      fit.message = !accepted ? "no step lowers the cost" : stalled ? "cost no longer decreases" : "step below tolerance";
-      fit.ok = true;
-      break;
-    }
-    if (it == o_.max_iterations) fit.message = "iteration limit reached";
-  }
-  fit.mu = mu;
-  fit.stiffness_scale = k;
-  fit.cost = cost;
+    return s;
+  };
+  const LmControl c{o_.max_iterations, o_.residual_tol_n, o_.step_tol, o_.initial_damping, 10.0, 10.0, "zero Jacobian"};
+  LmMuK([&w](double mu, double k) { return w.Cost(mu, k); }, normal, o_.bounds.mu_init, o_.k_init, static_cast<double>(w.size()),
+        o_.bounds.mu_min, o_.bounds.mu_max, o_.k_min, o_.k_max, c, &fit);
   return fit;
 }
 

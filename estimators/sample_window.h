@@ -3,10 +3,12 @@
 // slip_slope): the usable terms of the last `window` samples in time order,
 // a fit due every `step` samples once `min_samples` usable ones are in, and
 // a restart at a source's discontinuity or a detected road change.
+#include <chrono>
 #include <cstddef>
 #include <string>
 #include <vector>
 
+#include "core/mu_estimator.h"
 #include "core/options.h"
 
 namespace mubench {
@@ -19,6 +21,21 @@ struct WindowCadence {
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
 };
+
+/// One update's estimate: the last one with its per-update flags cleared,
+/// or, when a fit is `due`, what `solve()` returns (the change test and the
+/// fit), timed as the update's solve.
+template <class Solve>
+void NextEstimate(MuEstimate* last, bool due, std::size_t skipped, const Solve& solve) {
+  last->fresh = last->solved = false;
+  last->solve_ns = last->fit_ns = 0;
+  if (due) {
+    const auto t0 = std::chrono::steady_clock::now();
+    *last = solve();
+    last->solve_ns = last->fit_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+  }
+  last->samples_skipped = skipped;
+}
 
 template <class Term>
 class SampleWindow {

@@ -275,17 +275,12 @@ MuEstimate SlipSlopeEstimator::Update(const TireSample& s) {
                       s.fz_n <= 1e6 && std::abs(s.fx_n) <= 5 * s.fz_n && std::isfinite(s.fy_n) && std::abs(s.fy_n) <= 5 * s.fz_n;
   const SlipSlopeTerm t = usable ? SlipSlopeTerm{s.fx_n / s.fz_n, s.kappa, s.fz_n, std::hypot(s.fx_n, s.fy_n) / s.fz_n} : SlipSlopeTerm{};
   const bool due = win_.Add(usable, t, s.discontinuity, o_.cadence);
-  last_.fresh = last_.solved = false;
-  last_.solve_ns = last_.fit_ns = 0;
-  last_.samples_skipped = win_.skipped();
-  if (due) {
-    const auto t0 = std::chrono::steady_clock::now();
+  NextEstimate(&last_, due, win_.skipped(), [this] {
     const bool change = RoadChanged();
-    last_ = FitWindow();
-    last_.road_change = change;
-    last_.solve_ns = last_.fit_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-    last_.samples_skipped = win_.skipped();
-  }
+    MuEstimate e = FitWindow();
+    e.road_change = change;
+    return e;
+  });
   return last_;
 }
 

@@ -366,18 +366,13 @@ MuEstimate TrailEstimator::Update(const TireSample& sample) {
   TrailTerm t;
   const bool usable = TermOf(sample, &t);
   const bool due = win_.Add(usable, t, sample.discontinuity, o_.cadence);
-  last_.fresh = last_.solved = false;
-  last_.solve_ns = last_.fit_ns = 0;
-  last_.samples_skipped = win_.skipped();
-  if (due) {
-    const auto t0 = std::chrono::steady_clock::now();
+  NextEstimate(&last_, due, win_.skipped(), [this] {
     const bool change = RoadChanged();
-    last_ = FitWindow();
-    last_.road_change = change;
-    last_.solve_ns = last_.fit_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-    last_.samples_skipped = win_.skipped();
-    return last_;
-  }
+    MuEstimate e = FitWindow();
+    e.road_change = change;
+    return e;
+  });
+  if (due) return last_;
   if (last_.status == MuStatus::kNoData && !win_.empty() && win_.count() % o_.cadence.step == 0) {
     // Before the first fit, once a step: the model-free bound of what the tire showed.
     double bound = 0;

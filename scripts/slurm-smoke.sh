@@ -15,10 +15,7 @@ set -euo pipefail
 SMOKE_NAME=slurm-smoke
 . "$(dirname "$0")/smoke-common.sh"
 
-MB=$(realpath "${1:-build/release/mubench}") || smoke_fail "no mubench binary '${1:-build/release/mubench}'"
-SUITE=${2:-quick}
-[ -x "$MB" ] || smoke_fail "$MB is not an executable"
-[[ "$SUITE" == */* || "$SUITE" == *.yaml ]] && SUITE=$(realpath "$SUITE")
+smoke_args "$@"  # MB, SUITE
 TIMEOUT=${SMOKE_TIMEOUT:-300}
 SHARDS=4
 start=$SECONDS

@@ -9,6 +9,15 @@ smoke_log() { echo "$SMOKE_NAME: $*" >&2; }
 smoke_skip() { smoke_log "SKIP: $*"; exit "$SMOKE_SKIP"; }
 smoke_fail() { smoke_log "FAIL: $*"; exit 1; }
 
+# smoke_args [MUBENCH [SUITE]]: sets MB (the binary, absolute; default
+# build/release/mubench) and SUITE (default quick; a suite file made absolute).
+smoke_args() {
+  MB=$(realpath "${1:-build/release/mubench}") || smoke_fail "no mubench binary '${1:-build/release/mubench}'"
+  SUITE=${2:-quick}
+  [ -x "$MB" ] || smoke_fail "$MB is not an executable"
+  if [[ "$SUITE" == */* || "$SUITE" == *.yaml ]]; then SUITE=$(realpath "$SUITE"); fi
+}
+
 # smoke_install PKG...: apt-get install the packages that are not installed yet.
 smoke_install() {
   local missing=() p

@@ -137,7 +137,7 @@ TEST(Trail, FrontAxleModelFromTheSteeringColumn) {
     err += std::pow(samples[i].axle_mz_nm - (mz_fl[i] + mz_fr[i]), 2);
     sum += std::pow(mz_fl[i] + mz_fr[i], 2);
   }
-  EXPECT_LT(std::sqrt(err / sum), 0.35);
+  EXPECT_LT(std::sqrt(err / sum), 0.25);  // 0.18 measured: the column friction (6.4 N m at the axle) and the sensor noise
   TrailOptions o;
   o.moment = "steer_torque";
   TrailEstimator est(o);
