@@ -116,6 +116,8 @@ void TrailOptions::Bind(OptionBinder& b) {
   b.Add("max_relative_error", &max_relative_error, "largest relative standard error of mu for an answer, else a bound");
   b.Add("change_ratio", &change_ratio, "the newest step's RMS error over the last fit's residuals that means another road (the window restarts); 0: never");
   b.Add("max_force_degradation", &max_force_degradation, "largest ratio of the joint fit's RMS force error to the forces' own brush fit's for an answer; 0: no limit");
+  b.Add("residual_correlation", &residual_correlation, "widen the standard error of mu by (1 + rho) / (1 - rho), rho the residuals' lag-one autocorrelation (a missed curve shape or a drifting slip leaves fewer independent samples than the window holds)");
+  b.Add("channels_agree", &channels_agree, "answer only when the forces' own brush fit, where it has an answer, agrees on mu with the joint fit (within both 90 % intervals and model_error)");
   b.Add("max_misfit", &max_misfit, "largest RMS moment residual, in units of the nominal moment noise, for an answer, else a bound; 0: no limit");
   b.Add("confirm", &confirm, "answer only when the window before passed every test with a mu inside this window's interval (a window across a road change fits neither road)");
   b.Add("model_error", &model_error, "share of mu added to each side of the interval for the brush model's own error");
@@ -165,8 +167,10 @@ TrailFit TrailSolver::Fit(const std::vector<TrailTerm>& terms, double sf, double
   int cols[4], np = 0;
   cols[np++] = 0;
   if (o_.fit_stiffness) cols[np++] = 1;
-  cols[np++] = 2;
-  if (axle && o_.friction_max_nm > 0) cols[np++] = 3;
+  // Without the moments the trail and the column friction are not determined:
+  // the forces' fit has mu and k alone.
+  if (moments) cols[np++] = 2;
+  if (moments && axle && o_.friction_max_nm > 0) cols[np++] = 3;
   auto col = [&](int j) { return cols[j]; };
   struct Normal {
     Eigen::Matrix4d h = Eigen::Matrix4d::Zero();
@@ -265,6 +269,30 @@ TrailFit TrailSolver::Fit(const std::vector<TrailTerm>& terms, double sf, double
   }
   fit.ok = fit.ok && std::isfinite(fit.mu) && std::isfinite(n.cost);
   return fit;
+}
+
+double TrailSolver::ResidualCorrelation(const std::vector<TrailTerm>& terms, const TrailFit& fit) {
+  // Each residual of a term (its force, the moment, and in axle mode the
+  // other tire's force) is one series over the window, in time order.
+  const double p[4] = {fit.mu, fit.k, fit.tau, fit.friction_nm};
+  constexpr int kSeries = 3;
+  double prev[kSeries] = {0, 0, 0}, lag[kSeries] = {0, 0, 0}, sq[kSeries] = {0, 0, 0};
+  bool have[kSeries] = {false, false, false};
+  for (const auto& t : terms) {
+    int j = 0;
+    Residuals(t, p, 1.0, 1.0, [&](double r, const double*, int) {
+      if (j >= kSeries) return;
+      if (have[j]) lag[j] += r * prev[j];
+      sq[j] += r * r;
+      prev[j] = r;
+      have[j] = true;
+      ++j;
+    });
+  }
+  double rho = 0;
+  for (int j = 0; j < kSeries; ++j)
+    if (sq[j] > 0) rho = std::max(rho, lag[j] / sq[j]);
+  return std::min(rho, 0.999);
 }
 
 TrailFit TrailSolver::FitReweighted(const std::vector<TrailTerm>& terms, bool axle) const {
@@ -440,7 +468,13 @@ MuEstimate TrailEstimator::FitWindow() {
   // Averaged neighbours share their noise: the window holds 2 averaged + 1 times
   // fewer independent samples than terms, and the standard error is that
   // much larger than the fit's.
-  f.sigma_mu *= std::sqrt(2.0 * averaged + 1.0);
+  // Residuals that follow each other (a model that misses the curve's shape,
+  // or an observer's slip that drifts) carry fewer independent samples than
+  // the window holds: the variance of a mean of an AR(1) series grows by
+  // (1 + rho) / (1 - rho), rho the lag-one autocorrelation. The larger of the
+  // two inflations is applied (averaging alone gives rho near 1 - 1 / (2 averaged + 1)).
+  const double rho = f.ok && o_.residual_correlation ? TrailSolver::ResidualCorrelation(fitted, f) : 0.0;
+  f.sigma_mu *= std::max(std::sqrt(2.0 * averaged + 1.0), std::sqrt((1.0 + rho) / (1.0 - rho)));
   const bool had_previous = previous_ok_;
   previous_ok_ = false;  // set again below by a window that passes every other test
   last_fit_ = f;
@@ -482,9 +516,22 @@ MuEstimate TrailEstimator::FitWindow() {
   // The channels must agree: a mu that the moments want but that fits the
   // forces clearly worse than the forces' own best brush tire is the
   // moment's model error (a column friction, another tire's trail), not mu.
-  if (o_.max_force_degradation > 0) {
+  if (o_.max_force_degradation > 0 || o_.channels_agree) {
     const TrailFit forces = solver_.Fit(fitted, std::max(f.sf, 0.1 * o_.force_sigma_n), 1.0, false);
-    if (forces.ok && f.sf > o_.max_force_degradation * std::max(forces.sf, 0.1 * o_.force_sigma_n)) return as_bound();
+    if (o_.max_force_degradation > 0 && forces.ok && f.sf > o_.max_force_degradation * std::max(forces.sf, 0.1 * o_.force_sigma_n))
+      return as_bound();
+    // The forces' own brush fit sees mu in the force's bend, the joint fit
+    // mostly in the trail's fall. On the brush tire both say the same; on a
+    // tire whose force bends earlier (or later) than the brush's, or with
+    // forces and slip from an observer's model, they part, and the joint mu
+    // is the model's error: on the Magic Formula's dry chicane the forces say
+    // 0.45-0.55 and the joint fit 0.6-0.9. Where the forces' fit has an
+    // answer inside the range (one at an end has seen no bend: no test), the
+    // two must agree within their 90 % intervals and the model error.
+    const bool forces_answered = forces.ok && forces.mu > o_.mu_min + 1e-6 * span && forces.mu < o_.mu_max - 1e-6 * span;
+    if (o_.channels_agree && forces_answered && std::isfinite(forces.sigma_mu) &&
+        std::abs(forces.mu - f.mu) > kZ90 * std::hypot(f.sigma_mu, forces.sigma_mu) + o_.model_error * f.mu)
+      return as_bound();
   }
   const double half = kZ90 * f.sigma_mu + o_.model_error * f.mu;
   // Two windows in a row must agree: one that straddles a road change (or a

@@ -80,6 +80,8 @@ struct TrailOptions {
   double max_relative_error = 0.05;  ///< largest sigma_mu / mu for an answer (1)
   double model_error = 0.1;        ///< share of mu added to each side of the interval for the model's own error (1)
   double max_force_degradation = 1.3;  ///< largest ratio of the joint fit's RMS force error to the forces' own fit's (1; 0: no limit)
+  bool residual_correlation = true;  ///< widen the standard error by the residuals' lag-one autocorrelation (AR(1) variance factor)
+  bool channels_agree = true;      ///< the forces' own fit (mu, k) and the joint fit must agree on mu within their 90 % intervals and model_error
   double max_misfit = 2.5;         ///< largest RMS moment residual over its nominal noise for an answer (1; 0: no limit)
   bool confirm = true;             ///< answer only when the window before passed every test with a mu inside this one's interval
   double change_ratio = 3.0;       ///< newest step's normalised RMS error against the last fit that means another road (1; 0: never)
@@ -134,6 +136,9 @@ class TrailSolver {
   /// with each channel's RMS residual.
   TrailFit FitReweighted(const std::vector<TrailTerm>& terms, bool axle) const;
 
+  /// The largest lag-one autocorrelation, over the window's residual series
+  /// (force, moment, the other tire's force), of the fit's residuals, in [0, 0.999].
+  static double ResidualCorrelation(const std::vector<TrailTerm>& terms, const TrailFit& fit);
   /// The brush tire's force y and moment m (tire frame magnitudes) at one
   /// load and slip demand x = C|t| / Fz.
   static void Brush(double fz, double x, double mu, double k, double tau, double* y, double* m);

@@ -13,7 +13,9 @@
 #include "core/error.h"
 #include "core/force_source.h"
 #include "datasets/simulator.h"
+#include "estimators/observers/observer_registry.h"
 #include "estimators/registry.h"
+#include "core/rng.h"
 #include "estimators/trail.h"
 #include "tests/estimator_data.h"
 
@@ -151,6 +153,103 @@ TEST(Trail, FrontAxleModelFromTheSteeringColumn) {
   }
   EXPECT_GT(converged, 0);
   EXPECT_EQ(wrong, 0);
+}
+
+// Every fresh converged answer of `trail` over the samples: how many, and how
+// many whose 90 % interval misses the truth.
+struct Answers {
+  int converged = 0, missed = 0;
+};
+Answers Count(TrailEstimator& est, const std::vector<TireSample>& samples, const std::vector<double>& mu) {
+  Answers a;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const MuEstimate e = est.Update(samples[i]);
+    if (!e.fresh || e.status != MuStatus::kConverged) continue;
+    ++a.converged;
+    a.missed += !(*e.mu_lower <= mu[i] && mu[i] <= *e.mu_upper);
+  }
+  return a;
+}
+
+TEST(Trail, AnotherTiresBendGivesABoundNotAWrongAnswer) {
+  // The Magic Formula truth bends its force earlier than the brush at the
+  // same utilisation: on the dry chicane (about 45 % of the grip) a brush fit
+  // of the forces alone says mu 0.45-0.55 while the joint fit of force and
+  // column moment said 0.6-0.9, and it answered 0.68 with a +-0.08 interval.
+  // The channels' disagreement makes it a bound, and nowhere on the four
+  // roads does an interval miss the truth by more than a road change's lag.
+  SimulationConfig cfg;
+  cfg.scenario = "chicane";
+  cfg.roads = {ParseRoadState("dry", "test"), ParseRoadState("wet", "test")};
+  cfg.mode = RoadMode::kConcat;
+  const Dataset ds = Simulate(cfg);
+  for (const char* moment : {"steer_torque", "tire"}) {
+    TrailOptions o;
+    o.moment = moment;
+    TrailEstimator est(o);
+    const Answers a = Count(est, TireSamplesFromColumns(ds, "true_", kFL), TrueMu(ds, kFL));
+    EXPECT_EQ(a.missed, 0) << moment << ": " << a.converged << " answers";
+    // Without the two checks the column route answers wrongly on the dry
+    // road; either check alone is enough here.
+    for (int checks = 0; checks < 3; ++checks) {
+      o.channels_agree = checks == 1;
+      o.residual_correlation = checks == 2;
+      TrailEstimator other(o);
+      const Answers b = Count(other, TireSamplesFromColumns(ds, "true_", kFL), TrueMu(ds, kFL));
+      if (std::string(moment) == "steer_torque") {
+        if (checks == 0) {
+          EXPECT_GT(b.missed, 0);
+        } else {
+          EXPECT_EQ(b.missed, 0) << checks;
+        }
+      }
+    }
+  }
+}
+
+TEST(Trail, AnObserversSlipIsABoundNotAWrongAnswer) {
+  // The EKF's forces and slip angles on the brush car: both channels rest on
+  // the filter's slip, so they agree with each other and miss the truth
+  // together (dry read as 0.55-0.7, wet as 0.5). Their residuals follow each
+  // other (lag-one autocorrelation 0.997-0.999): the window holds a few
+  // independent samples, the standard error says so, and the answer is a bound.
+  SimulationConfig cfg;
+  cfg.scenario = "chicane";
+  cfg.tire_model = "brush";
+  cfg.roads = {ParseRoadState("dry", "test"), ParseRoadState("wet", "test")};
+  cfg.mode = RoadMode::kConcat;
+  const Dataset ds = Simulate(cfg);
+  auto obs = CreateObserver("ekf");
+  const auto states = RunObserver(*obs, ds);
+  const auto samples = TireSamplesFromStates(ds, states, kFL);
+  TrailEstimator est(TrailOptions{});
+  const Answers a = Count(est, samples, TrueMu(ds, kFL));
+  EXPECT_EQ(a.missed, 0) << a.converged << " answers";
+}
+
+TEST(Trail, ResidualCorrelationTellsNoiseFromAMissedShape) {
+  // White force and moment noise about the right model: rho near 0. The same
+  // data against a mu 20 % off: the residuals are the curves' difference,
+  // smooth along the sweep, rho near 1.
+  Rng rng(7);
+  std::vector<TrailTerm> terms;
+  const double mu = 0.6, tau = 0.025;
+  for (int i = 0; i < 1000; ++i) {
+    TrailTerm t;
+    t.fz = 4000.0;
+    t.x = 0.5 * 3.0 * mu * std::abs(std::sin(2.0 * M_PI * i / 400.0)) + 1e-3;
+    TrailSolver::Brush(t.fz, t.x, mu, 1.0, tau, &t.y, &t.m);
+    t.y += 20.0 * rng.Gaussian();
+    t.m += 1.0 * rng.Gaussian();
+    terms.push_back(t);
+  }
+  TrailFit right;
+  right.mu = mu;
+  right.tau = tau;
+  EXPECT_LT(TrailSolver::ResidualCorrelation(terms, right), 0.1);
+  TrailFit wrong = right;
+  wrong.mu = 0.8 * mu;
+  EXPECT_GT(TrailSolver::ResidualCorrelation(terms, wrong), 0.9);
 }
 
 TEST(Trail, WithoutAMomentThereIsNoData) {
