@@ -15,7 +15,7 @@ struct Slips {
 
 Slips SlipsOf(const TireParams& p, double fz_n, double kappa, double tan_alpha, double mu) {
   const double c_alpha = p.CorneringStiffness(fz_n);
-  const double c_kappa = p.longitudinal_stiffness_per_n * fz_n;
+  const double c_kappa = p.LongitudinalStiffnessPerN(mu) * fz_n;
   const double one_k = 1.0 + std::max(kappa, -0.99);
   const double sx = c_kappa * kappa / one_k;
   const double sy = c_alpha * tan_alpha / one_k;

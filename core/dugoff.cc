@@ -16,7 +16,7 @@ double DugoffLateralForce(double c_alpha, double tan_alpha, double fz_n, double 
 TireForces DugoffTire::ForcesTan(double fz_n, double kappa, double tan_alpha, double mu) const {
   if (!(fz_n > 0.0) || !(mu > 0.0)) return {};
   const double c_alpha = p_.CorneringStiffness(fz_n);
-  const double c_kappa = p_.longitudinal_stiffness_per_n * fz_n;
+  const double c_kappa = p_.LongitudinalStiffnessPerN(mu) * fz_n;
   const double one_k = 1.0 + std::max(kappa, -0.99);
   const double sx = c_kappa * kappa / one_k;
   const double sy = c_alpha * tan_alpha / one_k;

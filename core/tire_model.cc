@@ -37,6 +37,7 @@ const std::vector<TireParams::Key>& TireParams::Keys() {
   static const std::vector<Key> keys = {
       {"stiffness_scale", &TireParams::stiffness_scale, "truth C_alpha over the dataset's nominal value"},
       {"longitudinal_stiffness_per_n", &TireParams::longitudinal_stiffness_per_n, "C_kappa / Fz"},
+      {"longitudinal_stiffness_mu_exponent", &TireParams::longitudinal_stiffness_mu_exponent, "q: C_kappa x mu_road^q (slip stiffness lower on slippery roads), in [0, 2]; 0: the same on every road"},
       {"mf_shape_lateral", &TireParams::mf_shape_lateral, "Magic Formula C_y, in (1, 2)"},
       {"mf_curvature_lateral", &TireParams::mf_curvature_lateral, "Magic Formula E_y, below 1"},
       {"mf_shape_longitudinal", &TireParams::mf_shape_longitudinal, "Magic Formula C_x, in (1, 2)"},
@@ -80,6 +81,8 @@ bool TireParams::IsValid(std::string* error) const {
   if (!(stiffness_scale > 0)) return fail("stiffness_scale", stiffness_scale, "a positive number");
   if (!(load_sensitivity_p >= 0)) return fail("load_sensitivity_p", load_sensitivity_p, "a non-negative number");
   if (!(longitudinal_stiffness_per_n > 0)) return fail("longitudinal_stiffness_per_n", longitudinal_stiffness_per_n, "a positive number");
+  if (!(longitudinal_stiffness_mu_exponent >= 0.0 && longitudinal_stiffness_mu_exponent <= 2.0))
+    return fail("longitudinal_stiffness_mu_exponent", longitudinal_stiffness_mu_exponent, "a number in [0, 2]");
   if (!(mf_shape_lateral > 1.0 && mf_shape_lateral < 2.0)) return fail("mf_shape_lateral", mf_shape_lateral, "a number in (1, 2)");
   if (!(mf_shape_longitudinal > 1.0 && mf_shape_longitudinal < 2.0)) return fail("mf_shape_longitudinal", mf_shape_longitudinal, "a number in (1, 2)");
   if (!(mf_curvature_lateral < 1.0)) return fail("mf_curvature_lateral", mf_curvature_lateral, "a number below 1");

@@ -35,6 +35,14 @@ struct TireParams {
   /// (MF 5.2's Kya form); 0 keeps C_alpha constant.
   double load_sensitivity_p = 2.0;
   double longitudinal_stiffness_per_n = 16.0;  ///< C_kappa / Fz (N per unit slip, per N of load)
+  /// Slip stiffness falling on slippery roads: C_kappa = longitudinal_stiffness_per_n
+  /// Fz mu^q, q this exponent and mu the road's friction (so the value above is
+  /// the stiffness at mu 1). The hypothesis behind slip-slope friction
+  /// estimation (Gustafsson 1997; Mueller, Uchanski, Hedrick 2003): on real
+  /// tires the initial slope of Fx against the slip is lower on snow than on
+  /// asphalt. 0 (default): the same stiffness on every road, as MF 5.2's B C D.
+  /// Longitudinal only: the cornering stiffness stays as given.
+  double longitudinal_stiffness_mu_exponent = 0.0;
   double mf_shape_lateral = 1.3;               ///< Magic Formula C_y
   double mf_curvature_lateral = -0.5;          ///< Magic Formula E_y (< 1)
   double mf_shape_longitudinal = 1.65;         ///< Magic Formula C_x
@@ -83,6 +91,11 @@ struct TireParams {
   /// Peak friction over the road's friction at load fz_n (exactly 1 when
   /// mu_load_sensitivity is 0).
   double PeakFrictionFactor(double fz_n) const;
+  /// C_kappa / Fz on a road of friction mu_road (longitudinal_stiffness_mu_exponent).
+  double LongitudinalStiffnessPerN(double mu_road) const {
+    return longitudinal_stiffness_mu_exponent == 0.0 ? longitudinal_stiffness_per_n
+                                                     : longitudinal_stiffness_per_n * std::pow(mu_road, longitudinal_stiffness_mu_exponent);
+  }
   /// Half the contact length at load fz_n (m): a0 sqrt(Fz / Fz0).
   double ContactHalfLength(double fz_n) const;
   bool IsValid(std::string* error) const;

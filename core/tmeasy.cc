@@ -34,7 +34,7 @@ TmeasyTire::Curve TmeasyTire::Lateral(double fz_n, double mu) const {
 
 TmeasyTire::Curve TmeasyTire::Longitudinal(double fz_n, double mu) const {
   const double mu_peak = mu * p_.PeakFrictionFactor(fz_n);
-  return Make(p_.longitudinal_stiffness_per_n * fz_n, p_.tm_peak_slip_longitudinal * mu_peak,
+  return Make(p_.LongitudinalStiffnessPerN(mu) * fz_n, p_.tm_peak_slip_longitudinal * mu_peak,
               p_.tm_sliding_slip_longitudinal * mu_peak, p_.tm_sliding_ratio_longitudinal, mu_peak * fz_n);
 }
 

@@ -13,6 +13,9 @@
 
 namespace mubench {
 
+/// The two-sided 90 % normal quantile: a 90 % interval is +- kZ90 sigma.
+inline constexpr double kZ90 = 1.6448536269514722;
+
 struct WindowCadence {
   int window = 1000;      ///< samples per window
   int step = 250;         ///< samples between fits

@@ -13,7 +13,6 @@ namespace mubench {
 
 namespace {
 
-constexpr double kZ90 = 1.6448536269514722;
 constexpr std::size_t kSmooth = 10;  // the peak rule averages 21 samples
 
 // rho and d rho / d mu at one slip (s already offset).
@@ -74,7 +73,10 @@ void SlipSlopeOptions::Bind(OptionBinder& b) {
   b.Add("max_relative_error", &max_relative_error, "largest relative standard error of mu for an answer");
   b.Add("model_error", &model_error, "share of mu added to each side of the interval for the model's own error");
   b.Add("slope_map", &slope_map, "slope-to-mu map 'k1:mu1,k2:mu2,...' (slopes increasing; tire dependent); empty: none", {});
-  b.Add("map_error", &map_error, "half-width of the interval of a mapped answer");
+  b.Add("map_error", &map_error, "added to each side of a mapped answer's interval (the map's own error)");
+  b.Add("smooth", &smooth, "the slip slope's regression averages each sample with this many neighbours on either side (the slip's noise would flatten it)");
+  b.Add("confirm", &confirm, "a mapped answer only when the window before mapped to a mu inside this window's interval (a window across a road change fits neither road)");
+  b.Add("max_slope_error", &max_slope_error, "largest relative standard error of the slip slope for a mapped answer, else a bound");
 }
 
 std::vector<std::pair<double, double>> SlipSlopeOptions::Map() const {
@@ -118,12 +120,75 @@ bool SlipSlopeOptions::IsValid(std::string* error) const {
   if (!(max_relative_error > 0)) return fail("max_relative_error must be positive");
   if (!(model_error >= 0 && model_error < 1)) return fail("model_error must be in [0, 1)");
   if (!(map_error > 0 && map_error < 10)) return fail("map_error must be in (0, 10)");
+  if (!(smooth >= 0 && smooth <= 1000)) return fail("smooth must be in [0, 1000]");
+  if (!(max_slope_error > 0 && max_slope_error < 1)) return fail("max_slope_error must be in (0, 1)");
   try {
     (void)Map();
   } catch (const InputError& e) {
     return fail(e.what());
   }
   return true;
+}
+
+LinearSlope FitLinearSlope(const std::vector<SlipSlopeTerm>& terms, const SlipSlopeOptions& o) {
+  // Averages over 2 smooth + 1 neighbours: the slip's noise (0.002 from the
+  // wheel speeds, against a spread of about 0.003 in the linear range) would
+  // flatten a regression on the raw samples by a third (errors in variables:
+  // the slope shrinks by var(kappa) / (var(kappa) + var(noise))).
+  LinearSlope out;
+  const std::size_t n = terms.size(), h = static_cast<std::size_t>(std::max(0, o.smooth));
+  std::vector<double> r, k;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = i >= h ? i - h : 0, b = std::min(n - 1, i + h);
+    double sr = 0, sk = 0;
+    for (std::size_t j = a; j <= b; ++j) sr += terms[j].rho, sk += terms[j].kappa;
+    const double w = static_cast<double>(b - a + 1);
+    if (std::abs(sr / w) <= o.rho_linear && std::abs(sk / w) <= o.kappa_linear) r.push_back(sr / w), k.push_back(sk / w);
+  }
+  const double m = static_cast<double>(r.size());
+  out.samples = r.size();
+  if (r.size() < 10) return out;
+  double mk = 0, mr = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) mk += k[i], mr += r[i];
+  mk /= m, mr /= m;
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) sxx += (k[i] - mk) * (k[i] - mk), sxy += (k[i] - mk) * (r[i] - mr);
+  // No floor on the spread: the standard error below says whether the
+  // slip moved enough against its noise (a ramp's first second on a dry road
+  // moves it by 0.002 only).
+  // What is left of the slip's noise in the averages still flattens the
+  // line; its variance, from the raw slip's second differences (6 sigma^2
+  // for white noise; the slip's own second difference is small at these
+  // rates), comes off sxx (the method-of-moments correction for errors in
+  // variables). A window whose spread is not clearly above that noise has
+  // no slope.
+  double d2 = 0;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const double d = terms[i + 1].kappa - 2.0 * terms[i].kappa + terms[i - 1].kappa;
+    d2 += d * d;
+  }
+  const double noise_var = n > 2 ? d2 / (6.0 * static_cast<double>(n - 2)) / (2.0 * static_cast<double>(h) + 1.0) : 0.0;
+  out.spread = std::sqrt(sxx / m);
+  if (!(sxx > 2.0 * m * noise_var) || !(sxx > 0)) return out;
+  sxx -= m * noise_var;
+  out.slope = sxy / sxx;
+  out.offset = mk - mr / out.slope;
+  // Residuals, their variance and lag-one autocorrelation: averaged
+  // neighbours share their noise, a bend that the line misses follows
+  // itself; the larger of sqrt(2 smooth + 1) and the AR(1) factor widens the
+  // standard error (as trail's).
+  double ss = 0, lag = 0, prev = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const double e = r[i] - (mr + out.slope * (k[i] - mk));
+    ss += e * e;
+    if (i > 0) lag += e * prev;
+    prev = e;
+  }
+  const double rho = ss > 0 ? std::clamp(lag / ss, 0.0, 0.999) : 0.0;
+  const double inflation = std::max(std::sqrt(2.0 * static_cast<double>(h) + 1.0), std::sqrt((1.0 + rho) / (1.0 - rho)));
+  out.sigma = std::sqrt(ss / std::max(1.0, m - 2.0) / sxx) * inflation;
+  out.ok = std::isfinite(out.slope) && out.slope > 0 && std::isfinite(out.sigma);
+  return out;
 }
 
 SlipSlopeFit FitSlipSlope(const std::vector<SlipSlopeTerm>& terms, const SlipSlopeOptions& o) {
@@ -266,6 +331,8 @@ SlipSlopeFit FitSlipSlope(const std::vector<SlipSlopeTerm>& terms, const SlipSlo
 
 void SlipSlopeEstimator::Reset() {
   win_.Reset();
+  previous_ok_ = false;
+  previous_mu_ = 0;
   last_ = MuEstimate{};
   last_fit_ = SlipSlopeFit{};
 }
@@ -385,57 +452,75 @@ MuEstimate SlipSlopeEstimator::FitWindow() {
     }
     return e;
   };
-  if (!f.slope_ok) return as_bound();  // coasting or no traction curve: the slope is unobservable
-  if (!f.mu_ok) {
+  // The brush stage needs the slip to move over the window (else coasting:
+  // its slope is unobservable); the map's linear slope judges its own
+  // excitation by its standard error.
+  if (f.slope_ok && !f.mu_ok && map_.empty()) {
     e.status = MuStatus::kDiverged;
     return e;
   }
-  // The peak, seen: the window rises through a largest force and goes on to
-  // more slip without more force (wheel spin, a locking wheel). Then mu is
-  // that largest force ratio, whatever the tire's curve; it is the rule on
-  // every tire family, since past the peak a real (Magic Formula) tire's force
-  // falls and the brush curve's plateau would read its sliding level as mu.
-  const PeakSeen peak = FindPeak(ring, o_, f.slope);
-  if (peak.seen) {
-    e.status = MuStatus::kConverged;
-    e.mu = peak.mu;
-    e.mu_lower = std::max(0.0, peak.mu - peak.noise);
-    e.mu_upper = peak.mu * (1.0 + o_.model_error) + peak.noise;
-    return e;
-  }
-  const double span = std::log(o_.mu_max / o_.mu_min);
-  const bool at_end = std::log(f.mu / o_.mu_min) < 1e-6 * span || std::log(o_.mu_max / f.mu) < 1e-6 * span;
-  // The curvature alone, below the peak: the fitted curve must bend (a
-  // sliding fit, utilisation 1, is the plateau case, which FindPeak judges).
-  if (o_.use_curvature && !at_end && f.utilisation >= o_.min_utilisation && f.utilisation < 1.0 && f.sigma_mu <= o_.max_relative_error * f.mu) {
-    e.status = MuStatus::kConverged;
-    e.mu = f.mu;
-    const double half = kZ90 * f.sigma_mu + o_.model_error * f.mu;
-    e.mu_lower = std::max(0.0, f.mu - half);
-    e.mu_upper = f.mu + half;
-    return e;
+  if (f.slope_ok && f.mu_ok) {
+    // The peak, seen: the window rises through a largest force and goes on to
+    // more slip without more force (wheel spin, a locking wheel). Then mu is
+    // that largest force ratio, whatever the tire's curve; it is the rule on
+    // every tire family, since past the peak a real (Magic Formula) tire's force
+    // falls and the brush curve's plateau would read its sliding level as mu.
+    const PeakSeen peak = FindPeak(ring, o_, f.slope);
+    if (peak.seen) {
+      e.status = MuStatus::kConverged;
+      e.mu = peak.mu;
+      e.mu_lower = std::max(0.0, peak.mu - peak.noise);
+      e.mu_upper = peak.mu * (1.0 + o_.model_error) + peak.noise;
+      return e;
+    }
+    const double span = std::log(o_.mu_max / o_.mu_min);
+    const bool at_end = std::log(f.mu / o_.mu_min) < 1e-6 * span || std::log(o_.mu_max / f.mu) < 1e-6 * span;
+    // The curvature alone, below the peak: the fitted curve must bend (a
+    // sliding fit, utilisation 1, is the plateau case, which FindPeak judges).
+    if (o_.use_curvature && !at_end && f.utilisation >= o_.min_utilisation && f.utilisation < 1.0 && f.sigma_mu <= o_.max_relative_error * f.mu) {
+      e.status = MuStatus::kConverged;
+      e.mu = f.mu;
+      const double half = kZ90 * f.sigma_mu + o_.model_error * f.mu;
+      e.mu_lower = std::max(0.0, f.mu - half);
+      e.mu_upper = f.mu + half;
+      return e;
+    }
   }
   if (!map_.empty()) {
-    // The slope-to-mu map, piecewise linear, held at its ends.
-    double mu = map_.front().second;
-    if (f.slope >= map_.back().first) {
-      mu = map_.back().second;
-    } else if (f.slope > map_.front().first) {
-      for (std::size_t j = 1; j < map_.size(); ++j)
-        if (f.slope <= map_[j].first) {
-          const double w = (f.slope - map_[j - 1].first) / (map_[j].first - map_[j - 1].first);
-          mu = map_[j - 1].second + w * (map_[j].second - map_[j - 1].second);
-          break;
-        }
-    }
-    mu = std::max(mu, bound);  // never below what the tire showed
+    // The slope-to-mu map, piecewise linear, held at its ends, at the linear
+    // range's slope (Gustafsson's slip slope) and at its 90 % interval's ends.
+    const LinearSlope ls = FitLinearSlope(ring, o_);
+    last_fit_.linear_slope = ls;
+    const bool had_previous = previous_ok_;
+    previous_ok_ = false;
+    if (!ls.ok || !(ls.sigma <= o_.max_slope_error * ls.slope)) return as_bound();
+    const double mu = std::max(MapSlope(ls.slope), bound);  // never below what the tire showed
+    const double lower = std::max(0.0, std::min(mu, MapSlope(ls.slope - kZ90 * ls.sigma)) - o_.map_error);
+    const double upper = std::max(mu, MapSlope(ls.slope + kZ90 * ls.sigma)) + o_.map_error;
+    // Two windows in a row must agree: one that straddles a road change
+    // fits a slope between the roads' (a dry-to-wet window read as dry).
+    const bool agrees = !o_.confirm || (had_previous && lower <= previous_mu_ && previous_mu_ <= upper);
+    previous_ok_ = true;
+    previous_mu_ = mu;
+    if (!agrees) return as_bound();
     e.status = MuStatus::kConverged;
     e.mu = mu;
-    e.mu_lower = std::max(0.0, mu - o_.map_error);
-    e.mu_upper = mu + o_.map_error;
+    e.mu_lower = lower;
+    e.mu_upper = upper;
     return e;
   }
   return as_bound();
+}
+
+double SlipSlopeEstimator::MapSlope(double k) const {
+  if (k >= map_.back().first) return map_.back().second;
+  if (k <= map_.front().first) return map_.front().second;
+  for (std::size_t j = 1; j < map_.size(); ++j)
+    if (k <= map_[j].first) {
+      const double w = (k - map_[j - 1].first) / (map_[j].first - map_[j - 1].first);
+      return map_[j - 1].second + w * (map_[j].second - map_[j - 1].second);
+    }
+  return map_.back().second;
 }
 
 std::unique_ptr<MuEstimator> CreateSlipSlope(const OptionMap& options) {

@@ -34,6 +34,7 @@
 //      slip stiffness per newton that does not depend on the road (the
 //      Magic Formula's BCD = K_x), so on simulated data the slope separates
 //      no roads (docs/estimators.md gives the measurements).
+#include <cmath>
 #include <memory>
 #include <string>
 #include <utility>
@@ -62,7 +63,10 @@ struct SlipSlopeOptions {
   double max_relative_error = 0.05; ///< largest sigma_mu / mu for an answer (1)
   double model_error = 0.1;         ///< share of mu added to each side of the interval for the model's own error (1)
   std::string slope_map;            ///< "k1:mu1,k2:mu2,..." slopes (1 per unit slip) to mu; empty: no map
-  double map_error = 0.15;          ///< half-width of a mapped answer's interval (1)
+  double map_error = 0.1;           ///< added to each side of a mapped answer's interval, for the map's own error (1)
+  int smooth = 10;                  ///< the slope's regression averages each sample with this many neighbours on either side
+  double max_slope_error = 0.05;    ///< largest sigma_k / k of the linear slope for a mapped answer (1)
+  bool confirm = true;              ///< a mapped answer only when the window before mapped to a mu inside this one's interval
 
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
@@ -76,12 +80,25 @@ struct SlipSlopeTerm {
   double f_ratio = 0;         ///< |F| / Fz, combined (the model-free bound)
 };
 
+/// The slip slope of the linear range: rho = k (kappa - delta) fitted by
+/// least squares to the window's samples averaged over 2 smooth + 1
+/// neighbours, those with |rho| <= rho_linear and |kappa| <= kappa_linear.
+struct LinearSlope {
+  bool ok = false;
+  double slope = 0, offset = 0;  ///< k (1 per unit slip), delta
+  double sigma = INFINITY;       ///< standard error of k (neighbours' shared noise and the residuals' correlation included)
+  double spread = 0;             ///< standard deviation of the averaged kappa used
+  std::size_t samples = 0;       ///< averaged samples in the linear range
+};
+LinearSlope FitLinearSlope(const std::vector<SlipSlopeTerm>& terms, const SlipSlopeOptions& o);
+
 struct SlipSlopeFit {
   bool slope_ok = false;
   double slope = 0, offset = 0;  ///< k (1 per unit slip), delta
   std::size_t linear = 0;        ///< samples used for the slope
   bool mu_ok = false;
   double mu = 0, sigma_mu = 0, utilisation = 0, rms = 0;
+  LinearSlope linear_slope;      ///< set where a map is given
   double cost = 0;               ///< 1/2 sum of squared errors of rho (1)
 };
 
@@ -109,12 +126,16 @@ class SlipSlopeEstimator : public MuEstimator {
  private:
   MuEstimate FitWindow();
   bool RoadChanged();
+  /// The map's piecewise-linear mu at slope k, held at its ends.
+  double MapSlope(double k) const;
 
   SlipSlopeOptions o_;
   std::vector<std::pair<double, double>> map_;
   SampleWindow<SlipSlopeTerm> win_;
   MuEstimate last_;
   SlipSlopeFit last_fit_;
+  bool previous_ok_ = false;  ///< the window before gave a mapped mu (confirm)
+  double previous_mu_ = 0;
 };
 
 std::unique_ptr<MuEstimator> CreateSlipSlope(const OptionMap& options);

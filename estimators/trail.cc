@@ -14,7 +14,6 @@ namespace mubench {
 namespace {
 
 constexpr double kRefLoadN = 4000.0;  // the load tau refers to
-constexpr double kZ90 = 1.6448536269514722;
 
 // The brush tire at one sample: value and derivatives in (mu, k, tau).
 struct BrushEval {

@@ -111,17 +111,30 @@ TEST_P(AllTireChoices, InitialSlopesAreTheStiffnesses) {
   // term there is below 2e-4 of the linear one (the largest, TMeasy's
   // (dF0 s_M / F_M - 2) s / s_M, is about 1e-4), so 1e-3 is a safe bound that
   // still catches a wrong stiffness by far (load sensitivity moves it by 25 %).
-  const Built b = Build(GetParam());
+  // The slip stiffness is C_kappa mu^q: each choice as given, and with q = 0.5
+  // where it has none (every family scales it, the cornering stiffness not).
+  Built given = Build(GetParam());
+  std::vector<Built> variants;
+  const double q0 = given.params.longitudinal_stiffness_mu_exponent;
+  variants.push_back(std::move(given));
+  if (q0 == 0.0) {
+    Built b = Build(GetParam());
+    b.params.longitudinal_stiffness_mu_exponent = 0.5;
+    b.tire = CreateTireModel(b.model, b.params);
+    variants.push_back(std::move(b));
+  }
   const double h = 1e-5;
-  for (double fz : {b.params.nominal_load_n, 2.0 * b.params.nominal_load_n})
-    for (double mu : {0.2, 0.9}) {
-      const double cy = -(b.tire->Forces(fz, 0.0, h, mu).fy_n - b.tire->Forces(fz, 0.0, -h, mu).fy_n) / (2 * h);
-      const double c_alpha = b.params.CorneringStiffness(fz);
-      EXPECT_NEAR(cy, c_alpha, 1e-3 * c_alpha) << GetParam() << " fz " << fz << " mu " << mu;
-      const double cx = (b.tire->Forces(fz, h, 0.0, mu).fx_n - b.tire->Forces(fz, -h, 0.0, mu).fx_n) / (2 * h);
-      const double c_kappa = b.params.longitudinal_stiffness_per_n * fz;
-      EXPECT_NEAR(cx, c_kappa, 1e-3 * c_kappa) << GetParam() << " fz " << fz << " mu " << mu;
-    }
+  for (const Built& b : variants)
+    for (double fz : {b.params.nominal_load_n, 2.0 * b.params.nominal_load_n})
+      for (double mu : {0.2, 0.9}) {
+        const double q = b.params.longitudinal_stiffness_mu_exponent;
+        const double cy = -(b.tire->Forces(fz, 0.0, h, mu).fy_n - b.tire->Forces(fz, 0.0, -h, mu).fy_n) / (2 * h);
+        const double c_alpha = b.params.CorneringStiffness(fz);
+        EXPECT_NEAR(cy, c_alpha, 1e-3 * c_alpha) << GetParam() << " q " << q << " fz " << fz << " mu " << mu;
+        const double cx = (b.tire->Forces(fz, h, 0.0, mu).fx_n - b.tire->Forces(fz, -h, 0.0, mu).fx_n) / (2 * h);
+        const double c_kappa = b.params.longitudinal_stiffness_per_n * std::pow(mu, q) * fz;
+        EXPECT_NEAR(cx, c_kappa, 1e-3 * c_kappa) << GetParam() << " q " << q << " fz " << fz << " mu " << mu;
+      }
 }
 
 TEST_P(AllTireChoices, PeakFrictionMatchesABruteForceSearch) {
