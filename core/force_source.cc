@@ -34,6 +34,7 @@ std::vector<TireSample> TireSamplesFromColumns(const Dataset& ds, const std::str
   std::vector<TireSample> out(ds.rows());
   for (std::size_t i = 0; i < ds.rows(); ++i) {
     out[i] = {t[i], fy[i], fz[i], alpha[i], c, false, fx ? (*fx)[i] : 0.0};
+    out[i].nominal_load_n = ds.meta.vehicle.static_load_n(wheel);
     if (mz) out[i].mz_nm = (*mz)[i];
     if (kappa) out[i].kappa = (*kappa)[i];
     if (torque) {
@@ -88,6 +89,7 @@ std::vector<TireSample> TireSamplesFromStates(const Dataset& ds, const std::vect
     o.fz_n = s.fz_n;
     o.alpha_rad = s.alpha_rad;
     o.c_alpha_n_per_rad = c;
+    o.nominal_load_n = v.static_load_n(wheel);
     o.discontinuity = states[i].reinitialised;
     o.fx_n = std::isfinite(s.fx_n) ? s.fx_n : 0.0;
     o.mz_nm = s.mz_nm;

@@ -43,6 +43,9 @@ struct TireSample {
   /// column's slope over +-10 samples), which sets the sign of the column
   /// friction left in axle_mz_nm.
   double steer_rate_rad_s = NAN;
+  /// The wheel's static load (N), the load at which c_alpha_n_per_rad holds
+  /// (the vehicle description's), where the source knows it; NaN where not.
+  double nominal_load_n = NAN;
 };
 
 enum class MuStatus {

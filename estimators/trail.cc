@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/magic_formula.h"
 
 namespace mubench {
 
@@ -22,34 +23,33 @@ struct BrushEval {
   double util;  // 1 - (1 - min(theta, 1))^3
 };
 
-BrushEval EvalLateral(double fz, double x, double mu, double k, double tau);
+BrushEval EvalLateral(const TrailShape& shape, double fz, double x, double mu, double k, double tau);
 
 // rx = |Fx| / Fz: traction or braking takes that share of the grip first, so
-// the lateral brush works with mu_y = sqrt(mu^2 - rx^2) (the friction circle).
-BrushEval Eval(double fz, double x, double mu_total, double k, double tau, double rx) {
+// the lateral tire works with mu_y = sqrt(mu^2 - rx^2) (the friction circle).
+BrushEval Eval(const TrailShape& shape, double fz, double x, double mu_total, double k, double tau, double rx) {
   BrushEval e{};
   const double floor = 1e-3 * mu_total;
   const double mu = rx > 0 ? std::sqrt(std::max(mu_total * mu_total - rx * rx, floor * floor)) : mu_total;
   const double dmu = rx > 0 && mu > floor ? mu_total / mu : (rx > 0 ? 0.0 : 1.0);  // d mu_y / d mu
-  e = EvalLateral(fz, x, mu, k, tau);
+  e = EvalLateral(shape, fz, x, mu, k, tau);
   e.dy[0] *= dmu;
   e.dm[0] *= dmu;
   return e;
 }
 
-BrushEval EvalLateral(double fz, double x, double mu, double k, double tau) {
+BrushEval EvalLateral(const TrailShape& shape, double fz, double x, double mu, double k, double tau) {
   BrushEval e{};
   const double t0 = tau * std::sqrt(fz / kRefLoadN);
   const double th = k * x / (3.0 * mu);
-  if (th >= 1.0) {
+  if (!shape.magic_formula && th >= 1.0) {
     e.y = mu * fz;
     e.dy[0] = fz;
     e.util = 1.0;
     return e;  // full sliding: no moment, no dependence on k or tau
   }
-  const double s = 1.0 - th, s2 = s * s, s3 = s2 * s;
-  const double g = 1.0 - s3, gp = 3.0 * s2;
-  const double h = th * s3, hp = s2 * (1.0 - 4.0 * th);
+  double g, gp, h, hp;
+  shape.At(th, &g, &gp, &h, &hp);
   e.y = mu * fz * g;
   e.dy[0] = fz * (g - th * gp);
   e.dy[1] = mu * fz * gp * th / k;
@@ -57,7 +57,7 @@ BrushEval EvalLateral(double fz, double x, double mu, double k, double tau) {
   e.dm[0] = 3.0 * t0 * fz * (h - th * hp);
   e.dm[1] = 3.0 * t0 * mu * fz * hp * th / k;
   e.dm[2] = e.m / tau;
-  e.util = g;
+  e.util = shape.magic_formula && th >= shape.theta_peak ? 1.0 : g;
   return e;
 }
 
@@ -65,9 +65,9 @@ BrushEval EvalLateral(double fz, double x, double mu, double k, double tau) {
 // their Jacobian rows; calls f(residual, row) for each.
 // Parameters: 0 mu, 1 k, 2 tau, 3 the column friction at the axle (N m).
 template <class F>
-void Residuals(const TrailTerm& t, const double* p, double sf, double sm, F&& f) {
+void Residuals(const TrailShape& shape, const TrailTerm& t, const double* p, double sf, double sm, F&& f) {
   const double mu = p[0], k = p[1], tau = p[2];
-  const BrushEval a = Eval(t.fz, t.x, mu, k, tau, t.rx);
+  const BrushEval a = Eval(shape, t.fz, t.x, mu, k, tau, t.rx);
   double row[4];
   for (int j = 0; j < 4; ++j) row[j] = a.dy[j] / sf;
   f((a.y - t.y) / sf, row, 0);
@@ -76,7 +76,7 @@ void Residuals(const TrailTerm& t, const double* p, double sf, double sm, F&& f)
     f((a.m - t.m) / sm, row, 1);
     return;
   }
-  const BrushEval b = Eval(t.fz_p, t.x_p, mu, k, tau, 0.0);
+  const BrushEval b = Eval(shape, t.fz_p, t.x_p, mu, k, tau, 0.0);
   for (int j = 0; j < 4; ++j) row[j] = b.dy[j] / sf;
   f((b.y - t.y_p) / sf, row, 0);
   for (int j = 0; j < 3; ++j) row[j] = (t.sign * a.dm[j] + t.sign_p * b.dm[j]) / sm;
@@ -88,9 +88,63 @@ void Residuals(const TrailTerm& t, const double* p, double sf, double sm, F&& f)
 
 }  // namespace
 
+TrailShape TrailShape::Of(const TrailOptions& o) {
+  TrailShape s;
+  s.magic_formula = o.shape == "magic_formula";
+  s.c = o.mf_c;
+  s.e = o.mf_e;
+  s.ct = o.mf_trail_c;
+  s.et = o.mf_trail_e;
+  if (s.magic_formula) {
+    // The peak of sin(C atan(w(u))): u_peak, at theta = C u_peak / 3 (B a =
+    // 3 theta / C when B C D is the brush's stiffness k C_alpha); the trail's
+    // cos(C_t atan(w_t(B_t s))) is 0 at s = mf_trail_zero, s = theta / theta_peak.
+    s.theta_peak = s.c * MagicFormulaTire::PeakArgument(s.c, s.e) / 3.0;
+    s.bt = MagicFormulaTire::PeakArgument(s.ct, s.et) / o.mf_trail_zero;
+  }
+  return s;
+}
+
+void TrailShape::At(double th, double* g, double* gp, double* h, double* hp) const {
+  if (!magic_formula) {
+    if (th >= 1.0) {
+      *g = 1.0, *gp = 0.0, *h = 0.0, *hp = 0.0;
+      return;
+    }
+    const double q = 1.0 - th, q2 = q * q, q3 = q2 * q;
+    *g = 1.0 - q3;
+    *gp = 3.0 * q2;
+    *h = th * q3;
+    *hp = q2 * (1.0 - 4.0 * th);
+    return;
+  }
+  // Force: u = 3 theta / C, w = u - E (u - atan u), g = sin(C atan w).
+  const double u = 3.0 * th / c;
+  const double w = u - e * (u - std::atan(u));
+  const double dw = 1.0 - e * (1.0 - 1.0 / (1.0 + u * u));
+  *g = std::sin(c * std::atan(w));
+  *gp = std::cos(c * std::atan(w)) * c / (1.0 + w * w) * dw * 3.0 / c;
+  // Trail ratio: v = B_t theta / theta_peak, z = v - E_t (v - atan v), T = cos(C_t atan z).
+  const double v = bt * th / theta_peak;
+  const double z = v - et * (v - std::atan(v));
+  const double dz = 1.0 - et * (1.0 - 1.0 / (1.0 + v * v));
+  const double tr = std::cos(ct * std::atan(z));
+  const double dtr = -std::sin(ct * std::atan(z)) * ct / (1.0 + z * z) * dz * bt / theta_peak;
+  // m = t0 T y = 3 t0 mu Fz h: h = g T / 3.
+  *h = *g * tr / 3.0;
+  *hp = (*gp * tr + *g * dtr) / 3.0;
+}
+
 void TrailOptions::Bind(OptionBinder& b) {
   b.Add("moment", &moment, "moment source: tire (the tire's mz), steer_torque (the front axle's moment from the steering column), auto (tire where present)",
         {"auto", "tire", "steer_torque"});
+  b.Add("shape", &shape, "the fitted tire: brush (Fiala), or magic_formula with the shape factors mf_* (a tire calibrated beforehand)", {"brush", "magic_formula"});
+  b.Add("mf_c", &mf_c, "magic_formula: C of the lateral force, in (1, 2)");
+  b.Add("mf_e", &mf_e, "magic_formula: E of the lateral force, in (-10, 1)");
+  b.Add("mf_trail_c", &mf_trail_c, "magic_formula: C_t of the pneumatic trail, in (1, 2)");
+  b.Add("mf_trail_e", &mf_trail_e, "magic_formula: E_t of the pneumatic trail, in (-10, 1)");
+  b.Add("load_sensitivity_p", &load_sensitivity_p, "cornering stiffness at load Fz: C sin(2 atan(Fz / (p Fz0))) / sin(2 atan(1 / p)), Fz0 the wheel's static load; 0: C constant");
+  b.Add("mf_trail_zero", &mf_trail_zero, "magic_formula: normalised slip (1 at the force's peak) where the trail crosses zero, in (0, 100)");
   cadence.Bind(b);
   b.Add("alpha_min_rad", &alpha_min_rad, "|alpha| below this is skipped (rad)");
   b.Add("smooth", &smooth, "the fit averages each sample's measurements with this many neighbours on either side (0: none)");
@@ -128,6 +182,12 @@ bool TrailOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!cadence.IsValid(error)) return false;
+  if (!(mf_c > 1 && mf_c < 2)) return fail("mf_c must be in (1, 2)");
+  if (!(mf_trail_c > 1 && mf_trail_c < 2)) return fail("mf_trail_c must be in (1, 2)");
+  if (!(mf_e > -10 && mf_e < 1)) return fail("mf_e must be in (-10, 1)");
+  if (!(mf_trail_e > -10 && mf_trail_e < 1)) return fail("mf_trail_e must be in (-10, 1)");
+  if (!(mf_trail_zero > 0 && mf_trail_zero < 100)) return fail("mf_trail_zero must be in (0, 100)");
+  if (!(load_sensitivity_p >= 0 && load_sensitivity_p < 100)) return fail("load_sensitivity_p must be in [0, 100)");
   if (!(alpha_min_rad > 0 && alpha_min_rad < 0.5)) return fail("alpha_min_rad must be in (0, 0.5)");
   if (smooth < 0 || smooth > 1000) return fail("smooth must be in [0, 1000]");
   if (!(smooth_above_n >= 0 && std::isfinite(smooth_above_n))) return fail("smooth_above_n must be >= 0");
@@ -153,7 +213,7 @@ bool TrailOptions::IsValid(std::string* error) const {
 }
 
 void TrailSolver::Brush(double fz, double x, double mu, double k, double tau, double* y, double* m) {
-  const BrushEval e = EvalLateral(fz, x, mu, k, tau);
+  const BrushEval e = EvalLateral(TrailShape{}, fz, x, mu, k, tau);
   *y = e.y;
   *m = e.m;
 }
@@ -179,7 +239,7 @@ TrailFit TrailSolver::Fit(const std::vector<TrailTerm>& terms, double sf, double
   auto evaluate = [&](const double* q) {
     Normal n;
     for (const auto& t : terms)
-      Residuals(t, q, sf, sm, [&](double r, const double* row, int ch) {
+      Residuals(shape_, t, q, sf, sm, [&](double r, const double* row, int ch) {
         if (ch == 1 && !moments) return;
         double v[4];
         for (int j = 0; j < np; ++j) v[j] = row[col(j)];
@@ -236,7 +296,7 @@ TrailFit TrailSolver::Fit(const std::vector<TrailTerm>& terms, double sf, double
   std::size_t cnt[2] = {0, 0};
   double abs_force = 0, force_cost = 0;
   for (const auto& t : terms) {
-    Residuals(t, p, 1.0, 1.0, [&](double r, const double*, int ch) {
+    Residuals(shape_, t, p, 1.0, 1.0, [&](double r, const double*, int ch) {
       ss[ch] += r * r;
       ++cnt[ch];
       if (ch == 0) {
@@ -245,9 +305,9 @@ TrailFit TrailSolver::Fit(const std::vector<TrailTerm>& terms, double sf, double
       }
     });
     // Utilisation of the whole grip: the lateral brush's share of mu_y, combined with rx.
-    const BrushEval a = Eval(t.fz, t.x, fit.mu, fit.k, fit.tau, t.rx);
+    const BrushEval a = Eval(shape_, t.fz, t.x, fit.mu, fit.k, fit.tau, t.rx);
     fit.utilisation = std::max(fit.utilisation, std::hypot(a.y / t.fz, t.rx) / fit.mu);
-    if (t.axle) fit.utilisation = std::max(fit.utilisation, Eval(t.fz_p, t.x_p, fit.mu, fit.k, fit.tau, 0.0).util);
+    if (t.axle) fit.utilisation = std::max(fit.utilisation, Eval(shape_, t.fz_p, t.x_p, fit.mu, fit.k, fit.tau, 0.0).util);
   }
   fit.sf = cnt[0] ? std::sqrt(ss[0] / static_cast<double>(cnt[0])) : 0;
   fit.sm = cnt[1] ? std::sqrt(ss[1] / static_cast<double>(cnt[1])) : 0;
@@ -255,7 +315,7 @@ TrailFit TrailSolver::Fit(const std::vector<TrailTerm>& terms, double sf, double
   fit.mean_abs_force_error = cnt[0] ? abs_force / static_cast<double>(cnt[0]) : 0;
   // Standard error of mu: the inverse information, scaled by the residual
   // variance of the weighted cost (1 when the noise scales are right).
-  const std::size_t nres = cnt[0] + cnt[1];
+  const std::size_t nres = cnt[0] + (moments ? cnt[1] : 0);  // the residuals fitted
   const double dof = std::max<double>(1.0, static_cast<double>(nres) - np);
   const double scale = 2.0 * n.cost / dof;
   const Eigen::MatrixXd h = n.h.topLeftCorner(np, np);
@@ -270,7 +330,7 @@ TrailFit TrailSolver::Fit(const std::vector<TrailTerm>& terms, double sf, double
   return fit;
 }
 
-double TrailSolver::ResidualCorrelation(const std::vector<TrailTerm>& terms, const TrailFit& fit) {
+double TrailSolver::ResidualCorrelation(const std::vector<TrailTerm>& terms, const TrailFit& fit) const {
   // Each residual of a term (its force, the moment, and in axle mode the
   // other tire's force) is one series over the window, in time order.
   const double p[4] = {fit.mu, fit.k, fit.tau, fit.friction_nm};
@@ -279,7 +339,7 @@ double TrailSolver::ResidualCorrelation(const std::vector<TrailTerm>& terms, con
   bool have[kSeries] = {false, false, false};
   for (const auto& t : terms) {
     int j = 0;
-    Residuals(t, p, 1.0, 1.0, [&](double r, const double*, int) {
+    Residuals(shape_, t, p, 1.0, 1.0, [&](double r, const double*, int) {
       if (j >= kSeries) return;
       if (have[j]) lag[j] += r * prev[j];
       sq[j] += r * r;
@@ -333,7 +393,7 @@ std::vector<TrailTerm> Smoothed(const std::vector<TrailTerm>& terms, int half) {
     tp /= w, fyp /= w, fzp /= w;
     const double sp = tp >= 0 ? 1.0 : -1.0;
     o.tan_alpha_p = tp, o.fy_p = fyp, o.fz_p = fzp, o.sign_p = sp;
-    o.x_p = o.c * std::abs(tp) / fzp;
+    o.x_p = o.c_p * std::abs(tp) / fzp;
     o.y_p = -sp * fyp;
   }
   return out;
@@ -352,8 +412,16 @@ bool TrailEstimator::TermOf(const TireSample& s, TrailTerm* t) const {
   const bool axle = !tire && o_.moment != "tire" && std::isfinite(s.axle_mz_nm) && std::abs(s.axle_mz_nm) <= 2e5;
   if (!tire && !axle) return false;
   const double ta = std::tan(s.alpha_rad), sg = ta >= 0 ? 1.0 : -1.0;
+  // The cornering stiffness at this load (load_sensitivity_p; the dataset's
+  // value holds at the wheel's static load).
+  auto stiffness = [&](double fz) {
+    if (!(o_.load_sensitivity_p > 0) || !(s.nominal_load_n > 0)) return s.c_alpha_n_per_rad;
+    const double x = fz / (o_.load_sensitivity_p * s.nominal_load_n), x0 = 1.0 / o_.load_sensitivity_p;
+    return s.c_alpha_n_per_rad * (x / (1.0 + x * x)) * ((1.0 + x0 * x0) / x0);
+  };
+  t->c = stiffness(s.fz_n);
   t->fz = s.fz_n;
-  t->x = s.c_alpha_n_per_rad * std::abs(ta) / s.fz_n;
+  t->x = t->c * std::abs(ta) / s.fz_n;
   t->y = -sg * s.fy_n;
   t->sign = sg;
   t->f_ratio = std::hypot(s.fy_n, s.fx_n) / s.fz_n;
@@ -361,7 +429,6 @@ bool TrailEstimator::TermOf(const TireSample& s, TrailTerm* t) const {
   t->slip = std::abs(ta);
   t->tan_alpha = ta;
   t->fy = s.fy_n;
-  t->c = s.c_alpha_n_per_rad;
   if (tire) {
     t->axle = false;
     t->m = sg * s.mz_nm;
@@ -381,7 +448,8 @@ bool TrailEstimator::TermOf(const TireSample& s, TrailTerm* t) const {
   t->tan_alpha_p = tp;
   t->fy_p = p.fy_n;
   t->fz_p = p.fz_n;
-  t->x_p = p.c_alpha_n_per_rad * std::abs(tp) / p.fz_n;
+  t->c_p = stiffness(p.fz_n);
+  t->x_p = t->c_p * std::abs(tp) / p.fz_n;
   t->y_p = -sp * p.fy_n;
   t->sign_p = sp;
   t->fric = std::isfinite(s.steer_rate_rad_s) ? std::tanh(s.steer_rate_rad_s / o_.friction_rate_rad_s) : 0.0;
@@ -433,7 +501,7 @@ bool TrailEstimator::RoadChanged() {
   std::size_t cnt = 0;
   const double p[4] = {f.mu, f.k, f.tau, f.friction_nm};
   for (std::size_t i = first; i < ring.size(); ++i)
-    Residuals(ring[i], p, sf, sm, [&](double r, const double*, int) {
+    Residuals(solver_.shape(), ring[i], p, sf, sm, [&](double r, const double*, int) {
       ss += r * r;
       ++cnt;
     });
@@ -472,7 +540,7 @@ MuEstimate TrailEstimator::FitWindow() {
   // the window holds: the variance of a mean of an AR(1) series grows by
   // (1 + rho) / (1 - rho), rho the lag-one autocorrelation. The larger of the
   // two inflations is applied (averaging alone gives rho near 1 - 1 / (2 averaged + 1)).
-  const double rho = f.ok && o_.residual_correlation ? TrailSolver::ResidualCorrelation(fitted, f) : 0.0;
+  const double rho = f.ok && o_.residual_correlation ? solver_.ResidualCorrelation(fitted, f) : 0.0;
   f.sigma_mu *= std::max(std::sqrt(2.0 * averaged + 1.0), std::sqrt((1.0 + rho) / (1.0 - rho)));
   const bool had_previous = previous_ok_;
   previous_ok_ = false;  // set again below by a window that passes every other test

@@ -56,6 +56,15 @@ namespace mubench {
 
 struct TrailOptions {
   std::string moment = "auto";     ///< moment source: auto, tire or steer_torque
+  std::string shape = "brush";     ///< the fitted tire: brush (Fiala), or magic_formula with the shape below
+  double mf_c = 1.3;               ///< magic_formula: C of the force (the simulator's default tire's)
+  double mf_e = -0.5;              ///< magic_formula: E of the force
+  double mf_trail_c = 1.15;        ///< magic_formula: C_t of the pneumatic trail
+  double mf_trail_e = -0.5;        ///< magic_formula: E_t of the pneumatic trail
+  double mf_trail_zero = 1.0;      ///< magic_formula: normalised slip (1 at the force's peak) where the trail crosses zero
+  /// Cornering stiffness falling with load: C(Fz) = C sin(2 atan(Fz / (p Fz0))) / sin(2 atan(1 / p)),
+  /// Fz0 the wheel's static load (MF 5.2's K_ya form, the simulator's Magic Formula and TMeasy tires'); 0: C constant
+  double load_sensitivity_p = 0.0;
   WindowCadence cadence;           ///< window 1000 samples, a fit every 250, at least 100 usable (with a moment)
   double alpha_min_rad = 1e-3;     ///< |alpha| below this is skipped (no information, sign undefined)
   int smooth = 10;                 ///< noisy windows: the fit averages each sample with this many neighbours on either side (0: none)
@@ -76,7 +85,7 @@ struct TrailOptions {
   double k_min = 0.5;              ///< range of k (1)
   double k_max = 2.0;
   int max_iterations = 300;        ///< Levenberg-Marquardt iterations before giving up (diverged)
-  double min_utilisation = 0.6;    ///< the fitted tire must use this share of its grip on some sample (1)
+  double min_utilisation = 0.45;   ///< the fitted tire must use this share of its grip on some sample (1)
   double max_relative_error = 0.05;  ///< largest sigma_mu / mu for an answer (1)
   double model_error = 0.1;        ///< share of mu added to each side of the interval for the model's own error (1)
   double max_force_degradation = 1.3;  ///< largest ratio of the joint fit's RMS force error to the forces' own fit's (1; 0: no limit)
@@ -88,6 +97,27 @@ struct TrailOptions {
 
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
+};
+
+/// The fitted tire's shape as functions of theta = k C |t| / (3 mu Fz) (the
+/// brush's normalised slip: full sliding at 1): the force y = mu Fz g(theta)
+/// and the moment m = 3 t0 mu Fz h(theta), both with g'(0) = 3 and h'(0) = 1,
+/// so that k scales the cornering stiffness and t0 is the trail at zero
+/// slip on every shape.
+///   brush:          g = 1 - (1 - theta)^3, h = theta (1 - theta)^3 (0 and 1 from theta = 1);
+///   magic_formula:  g = sin(C atan(w(3 theta / C))), h = g T / 3 with the
+///                   trail ratio T = cos(C_t atan(w_t(B_t theta / theta_peak))),
+///                   w(u) = u - E (u - atan u), theta_peak where g peaks, B_t
+///                   such that T = 0 at theta / theta_peak = mf_trail_zero:
+///                   the Magic Formula's Mz = -t Fy (core/magic_formula.h)
+///                   with its shape factors given, a tire calibrated beforehand.
+struct TrailShape {
+  bool magic_formula = false;
+  double c = 1.3, e = -0.5, ct = 1.15, et = -0.5;
+  double theta_peak = 1.0, bt = 1.0;  ///< magic_formula: derived
+  static TrailShape Of(const TrailOptions& o);
+  /// g, g', h and h' at theta >= 0.
+  void At(double theta, double* g, double* gp, double* h, double* hp) const;
 };
 
 /// One usable sample, in the fit's variables.
@@ -104,6 +134,7 @@ struct TrailTerm {
   // The signed measurements the fields above derive from (Smoothed averages them).
   double tan_alpha = 0, fy = 0, mz = 0, c = 0;  ///< tan alpha, Fy (N), Mz or the axle's moment (N m), C_alpha (N/rad)
   double tan_alpha_p = 0, fy_p = 0;             ///< the other front tire's (axle mode)
+  double c_p = 0;                               ///< its C_alpha (N/rad) at its load
   double rx = 0;                    ///< |Fx| / Fz of this tire (the other front tire's Fx is not passed on: 0)
 };
 
@@ -123,12 +154,13 @@ struct TrailFit {
 /// the same kind (tire or axle) and the fit's fields derived again: noise on
 /// the slip angle and the load biases a fit towards a low mu (the samples of
 /// the largest measured slip are, on average, those the noise pushed out),
-/// and the average divides that noise by sqrt(2 half + 1).
+/// and the average divides that noise by sqrt(2 half + 1). C_alpha stays the
+/// centre sample's (it moves with the load, slowly).
 std::vector<TrailTerm> Smoothed(const std::vector<TrailTerm>& terms, int half);
 
 class TrailSolver {
  public:
-  explicit TrailSolver(const TrailOptions& o) : o_(o) {}
+  explicit TrailSolver(const TrailOptions& o) : o_(o), shape_(TrailShape::Of(o)) {}
   /// Fits mu, k and tau to the terms (weights 1/sf^2 and 1/sm^2); without
   /// `moments`, to the forces alone (tau is then not determined).
   TrailFit Fit(const std::vector<TrailTerm>& terms, double sf, double sm, bool moments = true) const;
@@ -138,13 +170,15 @@ class TrailSolver {
 
   /// The largest lag-one autocorrelation, over the window's residual series
   /// (force, moment, the other tire's force), of the fit's residuals, in [0, 0.999].
-  static double ResidualCorrelation(const std::vector<TrailTerm>& terms, const TrailFit& fit);
+  double ResidualCorrelation(const std::vector<TrailTerm>& terms, const TrailFit& fit) const;
+  const TrailShape& shape() const { return shape_; }
   /// The brush tire's force y and moment m (tire frame magnitudes) at one
   /// load and slip demand x = C|t| / Fz.
   static void Brush(double fz, double x, double mu, double k, double tau, double* y, double* m);
 
  private:
   TrailOptions o_;
+  TrailShape shape_;
 };
 
 class TrailEstimator : public MuEstimator {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/brush.h"
+#include "core/magic_formula.h"
 #include "core/error.h"
 #include "core/force_source.h"
 #include "datasets/simulator.h"
@@ -246,10 +247,88 @@ TEST(Trail, ResidualCorrelationTellsNoiseFromAMissedShape) {
   TrailFit right;
   right.mu = mu;
   right.tau = tau;
-  EXPECT_LT(TrailSolver::ResidualCorrelation(terms, right), 0.1);
+  EXPECT_LT(TrailSolver(TrailOptions{}).ResidualCorrelation(terms, right), 0.1);
   TrailFit wrong = right;
   wrong.mu = 0.8 * mu;
-  EXPECT_GT(TrailSolver::ResidualCorrelation(terms, wrong), 0.9);
+  EXPECT_GT(TrailSolver(TrailOptions{}).ResidualCorrelation(terms, wrong), 0.9);
+}
+
+TEST(Trail, MagicFormulaShapeMatchesTheMagicFormulaTruth) {
+  // core/magic_formula.cc's force and moment (pure lateral slip, constant
+  // stiffness) against TrailShape's g and h with the same shape factors:
+  // y = mu Fz g(theta), m = 3 t0 mu Fz h(theta) cos(alpha) (the truth's
+  // moment has the cos(alpha) of MF's Mz = -t cos(alpha) Fy).
+  TireParams p;
+  p.cornering_stiffness_n_per_rad = testing::kNominalC;
+  p.load_sensitivity_p = 0.0;
+  const MagicFormulaTire tire(p);
+  TrailOptions o;
+  o.shape = "magic_formula";
+  const TrailShape shape = TrailShape::Of(o);
+  for (double mu : {0.1, 0.5, 1.0})
+    for (double fz : {2500.0, 4000.0, 6000.0})
+      for (double alpha : {0.002, 0.01, 0.03, 0.08, 0.2}) {
+        const TireForces f = tire.ForcesMoment(fz, 0.0, alpha, mu);
+        const double th = testing::kNominalC * std::tan(alpha) / (3.0 * mu * fz);
+        double g, gp, h, hp;
+        shape.At(th, &g, &gp, &h, &hp);
+        const double t0 = p.ContactHalfLength(fz) / 3.0;
+        EXPECT_NEAR(mu * fz * g, -f.fy_n, 1e-6 * fz) << mu << " " << fz << " " << alpha;
+        EXPECT_NEAR(3.0 * t0 * mu * fz * h * std::cos(alpha), f.mz_nm, 1e-6 * fz) << mu << " " << fz << " " << alpha;
+      }
+  // The normalisation every shape shares, and the derivatives, by central differences.
+  for (const TrailShape& sh : {TrailShape{}, shape}) {
+    double g, gp, h, hp;
+    sh.At(1e-7, &g, &gp, &h, &hp);
+    EXPECT_NEAR(g / 1e-7, 3.0, 1e-5);
+    EXPECT_NEAR(h / 1e-7, 1.0, 1e-5);
+    for (double th : {0.05, 0.2, 0.5, 0.9, 1.5}) {
+      double g1, g2, h1, h2, d;
+      sh.At(th, &g, &gp, &h, &hp);
+      sh.At(th - 1e-6, &g1, &d, &h1, &d);
+      sh.At(th + 1e-6, &g2, &d, &h2, &d);
+      if (!sh.magic_formula && std::abs(th - 1.0) < 1e-3) continue;
+      EXPECT_NEAR(gp, (g2 - g1) / 2e-6, 1e-5) << th;
+      EXPECT_NEAR(hp, (h2 - h1) / 2e-6, 1e-5) << th;
+    }
+  }
+}
+
+TEST(Trail, ACalibratedTireIsReadFromHalfItsGrip) {
+  // The simulator's Magic Formula car on the chicane: on the dry road (up
+  // to about 52 % of the grip) and the wet one, the Magic Formula shape with
+  // the tire's load sensitivity (p = 2) reads mu within 0.03; the brush
+  // shape, which is not this tire, gives bounds. The calibrated shape on the
+  // brush car (not its tire) gives bounds too: no interval misses.
+  SimulationConfig cfg;
+  cfg.scenario = "chicane";
+  cfg.roads = {ParseRoadState("dry", "test"), ParseRoadState("wet", "test")};
+  cfg.mode = RoadMode::kConcat;
+  TrailOptions mf;
+  mf.shape = "magic_formula";
+  mf.load_sensitivity_p = 2.0;
+  for (const char* family : {"magic_formula", "brush"}) {
+    cfg.tire_model = family;
+    const Dataset ds = Simulate(cfg);
+    const auto samples = TireSamplesFromColumns(ds, "true_", kFL);
+    const auto mu = TrueMu(ds, kFL);
+    TrailEstimator calibrated(mf);
+    int on_dry = 0, missed = 0, far = 0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const MuEstimate e = calibrated.Update(samples[i]);
+      if (!e.fresh || e.status != MuStatus::kConverged) continue;
+      on_dry += mu[i] == 0.9;
+      far += std::abs(*e.mu - mu[i]) > 0.03;
+      missed += !(*e.mu_lower <= mu[i] && mu[i] <= *e.mu_upper);
+    }
+    EXPECT_EQ(missed, 0) << family;
+    if (std::string(family) == "magic_formula") {
+      EXPECT_GT(on_dry, 0);
+      EXPECT_EQ(far, 0);
+      TrailEstimator brush(TrailOptions{});
+      EXPECT_EQ(Count(brush, samples, mu).converged, 0);
+    }
+  }
 }
 
 TEST(Trail, WithoutAMomentThereIsNoData) {
