@@ -494,6 +494,17 @@ MuEstimate SlipSlopeEstimator::FitWindow() {
     const bool had_previous = previous_ok_;
     previous_ok_ = false;
     if (!ls.ok || !(ls.sigma <= o_.max_slope_error * ls.slope)) return as_bound();
+    // The newest step against the rest of the window: a road change in the
+    // linear range (dry to wet moves the slope by a fifth at a slip of 0.003,
+    // under the force noise's floor of the change test) shows as two slopes
+    // that differ beyond their standard errors; such a window is neither road's.
+    if (newest > 0 && newest < ring.size()) {
+      const std::vector<SlipSlopeTerm> older(ring.begin(), ring.begin() + static_cast<std::ptrdiff_t>(newest));
+      const std::vector<SlipSlopeTerm> newer(ring.begin() + static_cast<std::ptrdiff_t>(newest), ring.end());
+      const LinearSlope a = FitLinearSlope(older, o_), b = FitLinearSlope(newer, o_);
+      if (a.ok && b.ok && std::abs(a.slope - b.slope) > kZ90 * std::hypot(a.sigma, b.sigma) + o_.max_slope_error * ls.slope)
+        return as_bound();
+    }
     const double mu = std::max(MapSlope(ls.slope), bound);  // never below what the tire showed
     const double lower = std::max(0.0, std::min(mu, MapSlope(ls.slope - kZ90 * ls.sigma)) - o_.map_error);
     const double upper = std::max(mu, MapSlope(ls.slope + kZ90 * ls.sigma)) + o_.map_error;

@@ -48,7 +48,7 @@ estimators:
 )";
 
 const char* kFamilies = R"(name: families
-description: estimator families beyond Dugoff - the seed's chicane (about 4 m/s^2) on dry, wet, snow and ice and mild traction ramps (0.1, 0.2, 0.3 g), braking at 0.2 g, an ABS stop and brake-in-turn, on the Magic Formula, TMeasy, brush and Dugoff tires, truth, measured (hub forces, moments, slip) and ekf forces, front-left; lm, lm_joint and brush_lm against trail (from mz, and from the steering column) and slip_slope (docs/estimators.md)
+description: estimator families beyond Dugoff - the seed's chicane (about 4 m/s^2) on dry, wet, snow and ice and mild traction ramps (0.1, 0.2, 0.3 g), braking at 0.2 g, an ABS stop and brake-in-turn, on the Magic Formula, TMeasy, brush and Dugoff tires, and the ramps on tires whose slip stiffness falls on slippery roads (mf_slip_slope, tmeasy_slip_slope, 16 mu^0.5 per unit slip), truth, measured (hub forces, moments, slip) and ekf forces, front-left; lm, lm_joint and brush_lm against trail (from mz, from the steering column, and trail-mf with the Magic Formula shape and load sensitivity of the default tire, calibrated beforehand) and slip_slope (the peak rule, and slip_slope-map with the 16 mu^0.5 tires' slope-to-mu map) (docs/estimators.md)
 datasets:
   - {label: chicane-mf, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: mf_default}
   - {label: chicane-tmeasy, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: tmeasy_car}
@@ -62,6 +62,11 @@ datasets:
   - {label: braking-0.2g-mf, scenario: braking_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 23, tire: mf_default, params: {level_g: 0.2}}
   - {label: abs-stop-mf, scenario: abs_stop, roads: [dry, wet, snow, ice], mode: concat, seed: 24, tire: mf_default}
   - {label: brake-in-turn-mf, scenario: brake_in_turn, roads: [dry, wet, snow, ice], mode: concat, seed: 25, tire: mf_default}
+  - {label: traction-0.1g-mf_slip_slope, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 26, tire: mf_slip_slope, params: {level_g: 0.1}}
+  - {label: traction-0.2g-mf_slip_slope, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 26, tire: mf_slip_slope, params: {level_g: 0.2}}
+  - {label: traction-0.3g-mf_slip_slope, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 26, tire: mf_slip_slope, params: {level_g: 0.3}}
+  - {label: braking-0.2g-mf_slip_slope, scenario: braking_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 27, tire: mf_slip_slope, params: {level_g: 0.2}}
+  - {label: traction-0.2g-tmeasy_slip_slope, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 26, tire: tmeasy_slip_slope, params: {level_g: 0.2}}
 forces: [truth, measured, ekf]
 wheels: [fl]
 estimators:
@@ -70,7 +75,9 @@ estimators:
   - {name: brush_lm}
   - {name: trail}
   - {name: trail, label: trail-column, options: {moment: steer_torque}}
+  - {name: trail, label: trail-mf, options: {shape: magic_formula, load_sensitivity_p: 2}}
   - {name: slip_slope}
+  - {name: slip_slope, label: slip_slope-map, options: {slope_map: "3.58:0.05,5.06:0.1,7.16:0.2,10.12:0.4,12.39:0.6,15.18:0.9,17.53:1.2"}}
 )";
 
 const char* kQuick = R"(name: quick
