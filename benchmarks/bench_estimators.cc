@@ -160,6 +160,8 @@ BENCHMARK_CAPTURE(BM_WindowStream, brush_lm, "brush_lm", {})->Unit(benchmark::kN
 // trail on the hub's moments, and on the steering column (its front-axle model, the friction fitted).
 BENCHMARK_CAPTURE(BM_WindowStream, trail, "trail", {})->Unit(benchmark::kNanosecond);
 BENCHMARK_CAPTURE(BM_WindowStream, trail_column, "trail", {{"moment", "steer_torque"}})->Unit(benchmark::kNanosecond);
+// The Magic Formula shape with load sensitivity (trail-mf of the families suite).
+BENCHMARK_CAPTURE(BM_WindowStream, trail_mf, "trail", {{"shape", "magic_formula"}, {"load_sensitivity_p", "2"}})->Unit(benchmark::kNanosecond);
 
 // slip_slope over mild traction ramps on the four roads (measured Fx, kappa):
 // items = samples.
@@ -173,8 +175,8 @@ const std::vector<TireSample>& RampSamples() {
   }();
   return s;
 }
-void BM_SlipSlopeStream(benchmark::State& state) {
-  auto est = CreateEstimator("slip_slope");
+void BM_SlipSlopeStream(benchmark::State& state, OptionMap options) {
+  auto est = CreateEstimator("slip_slope", options);
   const auto& s = RampSamples();
   std::size_t i = 0;
   for (auto _ : state) {
@@ -183,7 +185,11 @@ void BM_SlipSlopeStream(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_SlipSlopeStream)->Name("BM_WindowStream/slip_slope")->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(BM_SlipSlopeStream, slip_slope, {})->Name("BM_WindowStream/slip_slope")->Unit(benchmark::kNanosecond);
+// With a slope-to-mu map (the linear slope, its halves' check): slip_slope-map of the families suite.
+BENCHMARK_CAPTURE(BM_SlipSlopeStream, slip_slope_map, {{"slope_map", "3.58:0.05,5.06:0.1,7.16:0.2,10.12:0.4,12.39:0.6,15.18:0.9,17.53:1.2"}})
+    ->Name("BM_WindowStream/slip_slope_map")
+    ->Unit(benchmark::kNanosecond);
 
 // The whole window update: the one Update that completes a window (builds it
 // from the ring, fits, bounds, runs the excitation test), timed alone while
@@ -219,6 +225,7 @@ BENCHMARK_CAPTURE(BM_WindowUpdate, lm_warm_step50, "lm", {{"step", "50"}, {"warm
 BENCHMARK_CAPTURE(BM_WindowUpdate, exact, "exact", {})->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowUpdate, brush_lm, "brush_lm", {})->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowUpdate, trail, "trail", {})->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_WindowUpdate, trail_mf, "trail", {{"shape", "magic_formula"}, {"load_sensitivity_p", "2"}})->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_WindowUpdate, lm_no_detection, "lm", {{"change_detection", "false"}})->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 // The excitation test alone on one window (the bound given), and the bound.

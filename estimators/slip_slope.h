@@ -29,11 +29,16 @@
 //      increasing). Gustafsson found the slope itself to differ between
 //      surfaces on real tires (higher on dry asphalt than on snow). Where a
 //      map is given and step 2 gives only a bound, mu is the map's
-//      piecewise-linear value at k, with the interval +- map_error. No map by
-//      default: the map is tire-dependent, and the simulator's tires have a
-//      slip stiffness per newton that does not depend on the road (the
-//      Magic Formula's BCD = K_x), so on simulated data the slope separates
-//      no roads (docs/estimators.md gives the measurements).
+//      piecewise-linear value at the linear range's slope (FitLinearSlope:
+//      averaged samples, the slip noise's attenuation corrected), the
+//      interval the map at k -+ 1.645 sigma_k widened by map_error; an answer
+//      needs sigma_k / k <= max_slope_error, the newest step's slope to agree
+//      with the rest of the window's, and (confirm) the window before to map
+//      inside this one's interval. No map by default: the map is the tire's,
+//      and the simulator's default tires have a slip stiffness per newton
+//      that does not depend on the road (the Magic Formula's BCD = K_x), so on
+//      their data the slope separates no roads; the presets mf_slip_slope and
+//      tmeasy_slip_slope have one that does (docs/estimators.md, docs/tires.md).
 #include <cmath>
 #include <memory>
 #include <string>

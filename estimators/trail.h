@@ -9,7 +9,7 @@
 // So a joint fit of force and moment sees mu at utilisations where a fit of
 // the force alone (lm, brush_lm) can only give a bound.
 //
-// Model: the brush (Fiala) tire, parabolic pressure, one friction
+// Model (shape brush; shape magic_formula: TrailShape): the brush (Fiala) tire, parabolic pressure, one friction
 // coefficient, per sample with t = tan(alpha), s = sign(t), y = -s Fy (the
 // force in the direction the tire pushes), m = s Mz (the moment that turns the
 // wheel back, ISO signs) and theta = k C |t| / (3 mu Fz):
@@ -37,11 +37,15 @@
 //   auto:          tire where the sample has mz, else steer_torque.
 //
 // Honesty. The 90 % interval is mu +- 1.645 sigma_mu (the mu entry of the
-// inverse Fisher information of the reweighted cost), widened by
-// model_error (share of mu) for the brush model's own error on other tire
-// families. An answer needs: the fit converged inside (mu_min, mu_max), the
-// fitted tire used at least min_utilisation of its grip on some sample, and
-// sigma_mu / mu <= max_relative_error. Otherwise the window gives the
+// inverse Fisher information of the reweighted cost, times the AR(1) variance
+// factor of the residuals' lag-one autocorrelation: residuals that follow
+// each other, a missed curve shape or an observer's drifting slip, carry
+// fewer independent samples), widened by model_error (share of mu) for the
+// model's own error on other tire families. An answer needs: the fit
+// converged inside (mu_min, mu_max), the fitted tire used at least
+// min_utilisation of its grip on some sample, sigma_mu / mu <=
+// max_relative_error, and the forces' own fit agreeing on mu (channels_agree;
+// other checks in FitWindow). Otherwise the window gives the
 // model-free bound max |F| / Fz (status lower_bound); no usable sample with a
 // moment yet: no_data; a failed fit or one at a range end: diverged.
 #include <memory>

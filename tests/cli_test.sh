@@ -155,9 +155,12 @@ expect 0 "t,wheel,mu" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator rls 
 expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator rls --out /dev/null
 if [ -c /dev/null ]; then passes=$((passes + 1)); else echo "FAIL: /dev/null replaced"; fails=$((fails + 1)); fi
 if [ -e /dev/full ]; then expect 2 "No space left on device" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator rls --out /dev/full; fi
-mkfifo "$TMP/fifo" && (cat "$TMP/fifo" >"$TMP/fifo.out" &) && \
-  expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator rls --out "$TMP/fifo"
-sleep 0.2
+# The reader's end is waited for, not slept on (a fixed sleep flakes on a busy machine).
+mkfifo "$TMP/fifo"
+cat "$TMP/fifo" >"$TMP/fifo.out" &
+reader=$!
+expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator rls --out "$TMP/fifo"
+wait $reader
 if [ -p "$TMP/fifo" ] && grep -q "t,wheel,mu" "$TMP/fifo.out"; then passes=$((passes + 1)); else echo "FAIL: FIFO not written through"; fails=$((fails + 1)); fi
 mkdir -p "$TMP/real" && ln -s real/est.csv "$TMP/link.csv" && echo old >"$TMP/real/est.csv"
 expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/s" --estimator rls --out "$TMP/link.csv"
