@@ -60,8 +60,8 @@ std::vector<EstimatorInfo>& Registry() {
        Describe<LmJointOptions>(), CreateLmJoint, nullptr},
       {"brush_lm", "the seed's window fit with the brush (Fiala) tire instead of Dugoff: Levenberg-Marquardt on mu (option fit_stiffness: and a stiffness scale)",
        "window", Describe<BrushLmOptions>(), CreateBrushLm, nullptr},
-      {"trail", "joint window fit of lateral force and aligning moment with the brush tire: mu from the fall of the pneumatic trail, from mz or the steering-column torque (Hsu, Laws, Gerdes 2010)",
-       "window", Describe<TrailOptions>(), CreateTrail, nullptr, "", {"mz|steer_torque"}},
+      {"trail", "joint window fit of lateral force and aligning moment with the brush tire (or a given Magic Formula shape): mu from the fall of the pneumatic trail, from mz or the steering-column torque (Hsu, Laws, Gerdes 2010)",
+       "window", Describe<TrailOptions>(), CreateTrail, nullptr, "", {"mz|steer_torque"}, TrailInputs},
       {"slip_slope", "longitudinal slip slope and curvature under traction or braking: mu from the brush curve of Fx / Fz against kappa over a window, optionally a slope-to-mu map (Gustafsson 1997)",
        "window", Describe<SlipSlopeOptions>(), CreateSlipSlope, nullptr, "", {"kappa", "fx"}},
       {"gradient_descent", "online normalised gradient descent on the Dugoff force error (Haffner, Kozek, Shi 2008)", "online",
@@ -124,7 +124,7 @@ void RegisterEstimator(EstimatorInfo info) {
   Registry().push_back(std::move(info));
 }
 
-std::string MissingInputs(const EstimatorInfo& e, const std::vector<TireSample>& samples, bool has_fx) {
+std::string MissingInputs(const EstimatorInfo& e, const std::vector<TireSample>& samples, bool has_fx, const OptionMap& options) {
   auto has = [&](const std::string& input) {
     if (input == "fx") return has_fx;
     for (const auto& s : samples) {
@@ -134,7 +134,7 @@ std::string MissingInputs(const EstimatorInfo& e, const std::vector<TireSample>&
     }
     return false;
   };
-  for (const auto& input : e.inputs) {
+  for (const auto& input : e.inputs_for ? e.inputs_for(options) : e.inputs) {
     const auto alts = Alternatives(input);
     if (std::none_of(alts.begin(), alts.end(), has)) {
       std::string words;

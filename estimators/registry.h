@@ -33,12 +33,15 @@ struct EstimatorInfo {
   /// several of them joined by '|' when any one will do. The harness runs a
   /// job only where its samples have each, and says why where not.
   std::vector<std::string> inputs = {};
+  /// The inputs for a given set of options where they depend on them (trail's
+  /// `moment`: the tire's moment, or the column's); empty: `inputs` always.
+  std::function<std::vector<std::string>(const OptionMap&)> inputs_for = {};
 };
 
-/// Why `samples` (one tire of one force source) cannot feed estimator `e`:
-/// its first input that no sample has, in words; empty when every input is
-/// there. `has_fx`: the source has a longitudinal force.
-std::string MissingInputs(const EstimatorInfo& e, const std::vector<TireSample>& samples, bool has_fx);
+/// Why `samples` (one tire of one force source) cannot feed estimator `e`
+/// with `options`: its first input that no sample has, in words; empty when
+/// every input is there. `has_fx`: the source has a longitudinal force.
+std::string MissingInputs(const EstimatorInfo& e, const std::vector<TireSample>& samples, bool has_fx, const OptionMap& options = {});
 
 /// Every estimator: the built-in ones, then those plugins registered, in order.
 const std::vector<EstimatorInfo>& Estimators();

@@ -614,6 +614,13 @@ MuEstimate TrailEstimator::FitWindow() {
   return e;
 }
 
+std::vector<std::string> TrailInputs(const OptionMap& options) {
+  const auto it = options.find("moment");
+  if (it != options.end() && it->second == "tire") return {"mz"};
+  if (it != options.end() && it->second == "steer_torque") return {"steer_torque"};
+  return {"mz|steer_torque"};
+}
+
 std::unique_ptr<MuEstimator> CreateTrail(const OptionMap& options) {
   return std::make_unique<TrailEstimator>(ParseOptions<TrailOptions>(options, "trail"));
 }

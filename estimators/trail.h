@@ -210,5 +210,8 @@ class TrailEstimator : public MuEstimator {
 };
 
 std::unique_ptr<MuEstimator> CreateTrail(const OptionMap& options);
+/// The inputs for these options: the tire's moment (moment tire), the
+/// column's (steer_torque), or either (auto).
+std::vector<std::string> TrailInputs(const OptionMap& options);
 
 }  // namespace mubench

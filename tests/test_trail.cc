@@ -350,5 +350,20 @@ TEST(Trail, OptionsAreChecked) {
   EXPECT_EQ(FindEstimator("trail")->inputs, std::vector<std::string>{"mz|steer_torque"});
 }
 
+TEST(Trail, TheInputsFollowTheMomentOption) {
+  // A rear tire with a hub moment and no column, a front tire of a source
+  // that has only the column: each moment option runs where its moment is.
+  const EstimatorInfo& info = *FindEstimator("trail");
+  std::vector<TireSample> rear(10), front(10);
+  for (auto& s : rear) s.mz_nm = 5.0;
+  for (auto& s : front) s.axle_mz_nm = 10.0;
+  EXPECT_EQ(MissingInputs(info, rear, false), "");
+  EXPECT_EQ(MissingInputs(info, front, false), "");
+  EXPECT_EQ(MissingInputs(info, rear, false, {{"moment", "tire"}}), "");
+  EXPECT_NE(MissingInputs(info, front, false, {{"moment", "tire"}}).find("aligning moment"), std::string::npos);
+  EXPECT_NE(MissingInputs(info, rear, false, {{"moment", "steer_torque"}}).find("steering-column torque"), std::string::npos);
+  EXPECT_EQ(MissingInputs(info, front, false, {{"moment", "steer_torque"}}), "");
+}
+
 }  // namespace
 }  // namespace mubench

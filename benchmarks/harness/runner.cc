@@ -257,7 +257,7 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
         const auto samples = TireSamplesFromStates(p->ds, states, job.wheel);
         bool has_fx = false;
         for (const auto& st : states) has_fx = has_fx || std::isfinite(st.tires[static_cast<std::size_t>(job.wheel)].fx_n);
-        if (const EstimatorInfo* info = FindEstimator(job.est->name)) r.not_run = MissingInputs(*info, samples, has_fx);
+        if (const EstimatorInfo* info = FindEstimator(job.est->name)) r.not_run = MissingInputs(*info, samples, has_fx, job.est->options);
         if (!r.not_run.empty()) r.samples.clear();  // nothing to score
         if (r.not_run.empty()) {
           std::vector<double> source_fx(states.size());
