@@ -145,7 +145,8 @@ MagicFormulaTire::MagicFormulaTire(const TireParams& p)
       shape_y_(p.mf_shape_lateral, p.mf_curvature_lateral),
       shape_x_(p.mf_shape_longitudinal, p.mf_curvature_longitudinal) {
   // Per-tire constants of ForcesTan: B_x x / u_peak_x = kappa/(1+kappa) C_kappa/(C_x D u_peak_x)
-  // with C_kappa / D = longitudinal_stiffness_per_n / mu_peak, and B_y / u_peak_y
+  // with C_kappa / D = longitudinal_stiffness_per_n / mu_peak (times mu^q where the
+  // stiffness falls on slippery roads, applied per call), and B_y / u_peak_y
   // with C_alpha(Fz) / Fz = c0 (1 + x0^2) / (x0 p Fz0) / (1 + x^2), x = Fz / (p Fz0)
   // (TireParams::CorneringStiffness over Fz, the load cancelled).
   kx_ = p.longitudinal_stiffness_per_n / (p.mf_shape_longitudinal * u_peak_x_);

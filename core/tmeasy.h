@@ -9,7 +9,7 @@
 // the cubic leaves F_M and meets F_S with zero slope, so F <= F_M everywhere.
 // Here F_M = mu_peak Fz in both directions (mu_peak: the road's mu times the
 // load factor of TireParams::PeakFrictionFactor), dF0 = C_alpha(Fz) laterally
-// and C_kappa = longitudinal_stiffness_per_n Fz longitudinally, s_M and s_S the
+// and C_kappa = longitudinal_stiffness_per_n Fz mu^q longitudinally (q the exponent, TireParams), s_M and s_S the
 // parameters times mu_peak (Rill's scaling for other road frictions: the peak
 // slip shrinks with the friction at unchanged stiffness).
 // Slips: sx = kappa/(1+kappa), sy = tan(alpha)/(1+kappa). Combined slip by

@@ -438,6 +438,10 @@ MuEstimate SlipSlopeEstimator::FitWindow() {
   e.samples_used = ring.size();
   const SlipSlopeFit f = FitSlipSlope(ring, o_);
   last_fit_ = f;
+  // confirm: whether the window before gave a mapped mu; set again only by
+  // one that does (any other outcome of this window clears it).
+  const bool had_previous = previous_ok_;
+  previous_ok_ = false;
   e.final_cost = f.cost;
   // The model-free bound from the newest step only: the window may still
   // hold the grip of a road the car has left.
@@ -491,8 +495,6 @@ MuEstimate SlipSlopeEstimator::FitWindow() {
     // range's slope (Gustafsson's slip slope) and at its 90 % interval's ends.
     const LinearSlope ls = FitLinearSlope(ring, o_);
     last_fit_.linear_slope = ls;
-    const bool had_previous = previous_ok_;
-    previous_ok_ = false;
     if (!ls.ok || !(ls.sigma <= o_.max_slope_error * ls.slope)) return as_bound();
     // The newest step against the rest of the window: a road change in the
     // linear range (dry to wet moves the slope by a fifth at a slip of 0.003,

@@ -15,6 +15,7 @@ namespace mubench {
 namespace {
 
 constexpr double kRefLoadN = 4000.0;  // the load tau refers to
+constexpr double kMaxNoise = 4.0;     // noise sigmas off the largest |F| of a window for its bound
 
 // The brush tire at one sample: value and derivatives in (mu, k, tau).
 struct BrushEval {
@@ -170,7 +171,7 @@ void TrailOptions::Bind(OptionBinder& b) {
   b.Add("change_ratio", &change_ratio, "the newest step's RMS error over the last fit's residuals that means another road (the window restarts); 0: never");
   b.Add("max_force_degradation", &max_force_degradation, "largest ratio of the joint fit's RMS force error to the forces' own brush fit's for an answer; 0: no limit");
   b.Add("residual_correlation", &residual_correlation, "widen the standard error of mu by (1 + rho) / (1 - rho), rho the residuals' lag-one autocorrelation (a missed curve shape or a drifting slip leaves fewer independent samples than the window holds)");
-  b.Add("channels_agree", &channels_agree, "answer only when the forces' own brush fit, where it has an answer, agrees on mu with the joint fit (within both 90 % intervals and model_error)");
+  b.Add("channels_agree", &channels_agree, "answer only when the forces' own fit (the same shape), where it has an answer, agrees on mu with the joint fit (within 1.645 times both standard errors, the joint one inflated as its interval, and model_error)");
   b.Add("max_misfit", &max_misfit, "largest RMS moment residual, in units of the nominal moment noise, for an answer, else a bound; 0: no limit");
   b.Add("confirm", &confirm, "answer only when the window before passed every test with a mu inside this window's interval (a window across a road change fits neither road)");
   b.Add("model_error", &model_error, "share of mu added to each side of the interval for the brush model's own error");
@@ -331,21 +332,20 @@ TrailFit TrailSolver::Fit(const std::vector<TrailTerm>& terms, double sf, double
 }
 
 double TrailSolver::ResidualCorrelation(const std::vector<TrailTerm>& terms, const TrailFit& fit) const {
-  // Each residual of a term (its force, the moment, and in axle mode the
-  // other tire's force) is one series over the window, in time order.
+  // Each kind of residual (this tire's force, the other front tire's force
+  // in axle mode, the moment) is one series over the window, in time order.
   const double p[4] = {fit.mu, fit.k, fit.tau, fit.friction_nm};
   constexpr int kSeries = 3;
   double prev[kSeries] = {0, 0, 0}, lag[kSeries] = {0, 0, 0}, sq[kSeries] = {0, 0, 0};
   bool have[kSeries] = {false, false, false};
   for (const auto& t : terms) {
-    int j = 0;
-    Residuals(shape_, t, p, 1.0, 1.0, [&](double r, const double*, int) {
-      if (j >= kSeries) return;
+    int forces = 0;
+    Residuals(shape_, t, p, 1.0, 1.0, [&](double r, const double*, int ch) {
+      const int j = ch == 1 ? 2 : std::min(forces++, 1);
       if (have[j]) lag[j] += r * prev[j];
       sq[j] += r * r;
       prev[j] = r;
       have[j] = true;
-      ++j;
     });
   }
   double rho = 0;
@@ -471,7 +471,7 @@ MuEstimate TrailEstimator::Update(const TireSample& sample) {
   if (last_.status == MuStatus::kNoData && !win_.empty() && win_.count() % o_.cadence.step == 0) {
     // Before the first fit, once a step: the model-free bound of what the tire showed.
     double bound = 0;
-    for (const auto& k : win_.terms()) bound = std::max(bound, k.f_ratio - 2.0 * o_.force_sigma_n / k.fz);
+    for (const auto& k : win_.terms()) bound = std::max(bound, k.f_ratio - kMaxNoise * o_.force_sigma_n / k.fz);
     if (bound > 0) {
       MuEstimate e;
       e.status = MuStatus::kLowerBound;
@@ -548,10 +548,16 @@ MuEstimate TrailEstimator::FitWindow() {
   e.iterations = f.iterations;
   e.final_cost = f.cost;
   e.mean_force_error_n = f.mean_abs_force_error;
-  // The model-free bound, discounting the force noise the fit saw.
-  const double noise = f.ok ? std::max(f.sf, 0.1 * o_.force_sigma_n) : o_.force_sigma_n;
+  // The model-free bound, the largest |F| / Fz of the raw samples less the
+  // force noise they carry: the second differences' estimate where the fit
+  // saw averages (its residual is the averages'), else the fit's residual.
+  // The largest of a window's 1000 noisy samples sits up to 3.9 sigma above
+  // its noise-free value (95 %), so kMaxNoise = 4 sigma come off: 2 did not
+  // do, and the bound read 0.063-0.085 on an ice road of 0.05 with the hub's 50 N.
+  const double noise = averaged > 0 ? std::max(step_noise, f.ok ? f.sf : 0.0)
+                                    : (f.ok ? std::max(f.sf, 0.1 * o_.force_sigma_n) : o_.force_sigma_n);
   double bound = 0;
-  for (const auto& t : ring) bound = std::max(bound, t.f_ratio - 2.0 * noise / t.fz);
+  for (const auto& t : ring) bound = std::max(bound, t.f_ratio - kMaxNoise * noise / t.fz);
   auto as_bound = [&]() {
     if (bound > 0) {
       e.status = MuStatus::kLowerBound;

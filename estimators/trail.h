@@ -173,7 +173,8 @@ class TrailSolver {
   TrailFit FitReweighted(const std::vector<TrailTerm>& terms, bool axle) const;
 
   /// The largest lag-one autocorrelation, over the window's residual series
-  /// (force, moment, the other tire's force), of the fit's residuals, in [0, 0.999].
+  /// (this tire's force, the other front tire's force, the moment), of the
+  /// fit's residuals, in [0, 0.999].
   double ResidualCorrelation(const std::vector<TrailTerm>& terms, const TrailFit& fit) const;
   const TrailShape& shape() const { return shape_; }
   /// The brush tire's force y and moment m (tire frame magnitudes) at one

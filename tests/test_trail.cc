@@ -160,11 +160,13 @@ TEST(Trail, FrontAxleModelFromTheSteeringColumn) {
 // many whose 90 % interval misses the truth.
 struct Answers {
   int converged = 0, missed = 0;
+  int bounds = 0;  ///< fresh lower bounds
 };
 Answers Count(TrailEstimator& est, const std::vector<TireSample>& samples, const std::vector<double>& mu) {
   Answers a;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const MuEstimate e = est.Update(samples[i]);
+    a.bounds += e.fresh && e.status == MuStatus::kLowerBound;
     if (!e.fresh || e.status != MuStatus::kConverged) continue;
     ++a.converged;
     a.missed += !(*e.mu_lower <= mu[i] && mu[i] <= *e.mu_upper);
@@ -177,8 +179,8 @@ TEST(Trail, AnotherTiresBendGivesABoundNotAWrongAnswer) {
   // same utilisation: on the dry chicane (about 45 % of the grip) a brush fit
   // of the forces alone says mu 0.45-0.55 while the joint fit of force and
   // column moment said 0.6-0.9, and it answered 0.68 with a +-0.08 interval.
-  // The channels' disagreement makes it a bound, and nowhere on the four
-  // roads does an interval miss the truth by more than a road change's lag.
+  // The checks make it a bound, and on neither road (dry, wet) does an
+  // interval miss the truth; the windows give bounds instead.
   SimulationConfig cfg;
   cfg.scenario = "chicane";
   cfg.roads = {ParseRoadState("dry", "test"), ParseRoadState("wet", "test")};
@@ -190,6 +192,8 @@ TEST(Trail, AnotherTiresBendGivesABoundNotAWrongAnswer) {
     TrailEstimator est(o);
     const Answers a = Count(est, TireSamplesFromColumns(ds, "true_", kFL), TrueMu(ds, kFL));
     EXPECT_EQ(a.missed, 0) << moment << ": " << a.converged << " answers";
+    EXPECT_GT(a.bounds, 10) << moment;
+    if (std::string(moment) != "steer_torque") continue;
     // Without the two checks the column route answers wrongly on the dry
     // road; either check alone is enough here.
     for (int checks = 0; checks < 3; ++checks) {
@@ -197,12 +201,10 @@ TEST(Trail, AnotherTiresBendGivesABoundNotAWrongAnswer) {
       o.residual_correlation = checks == 2;
       TrailEstimator other(o);
       const Answers b = Count(other, TireSamplesFromColumns(ds, "true_", kFL), TrueMu(ds, kFL));
-      if (std::string(moment) == "steer_torque") {
-        if (checks == 0) {
-          EXPECT_GT(b.missed, 0);
-        } else {
-          EXPECT_EQ(b.missed, 0) << checks;
-        }
+      if (checks == 0) {
+        EXPECT_GT(b.missed, 0);
+      } else {
+        EXPECT_EQ(b.missed, 0) << checks;
       }
     }
   }
@@ -226,6 +228,7 @@ TEST(Trail, AnObserversSlipIsABoundNotAWrongAnswer) {
   TrailEstimator est(TrailOptions{});
   const Answers a = Count(est, samples, TrueMu(ds, kFL));
   EXPECT_EQ(a.missed, 0) << a.converged << " answers";
+  EXPECT_GT(a.bounds, 10);
 }
 
 TEST(Trail, ResidualCorrelationTellsNoiseFromAMissedShape) {
@@ -313,17 +316,21 @@ TEST(Trail, ACalibratedTireIsReadFromHalfItsGrip) {
     const auto samples = TireSamplesFromColumns(ds, "true_", kFL);
     const auto mu = TrueMu(ds, kFL);
     TrailEstimator calibrated(mf);
-    int on_dry = 0, missed = 0, far = 0;
+    int on_dry = 0, on_wet = 0, missed = 0, far = 0, bounds = 0;
     for (std::size_t i = 0; i < samples.size(); ++i) {
       const MuEstimate e = calibrated.Update(samples[i]);
+      bounds += e.fresh && e.status == MuStatus::kLowerBound;
       if (!e.fresh || e.status != MuStatus::kConverged) continue;
       on_dry += mu[i] == 0.9;
+      on_wet += mu[i] == 0.6;
       far += std::abs(*e.mu - mu[i]) > 0.03;
       missed += !(*e.mu_lower <= mu[i] && mu[i] <= *e.mu_upper);
     }
     EXPECT_EQ(missed, 0) << family;
+    EXPECT_GT(bounds, 0) << family;
     if (std::string(family) == "magic_formula") {
       EXPECT_GT(on_dry, 0);
+      EXPECT_GT(on_wet, 0);
       EXPECT_EQ(far, 0);
       TrailEstimator brush(TrailOptions{});
       EXPECT_EQ(Count(brush, samples, mu).converged, 0);
