@@ -167,7 +167,7 @@ double MagicFormulaTire::NormalisedSlip(double fz_n, double kappa, double tan_al
   const double mu_peak = p_.mu_load_sensitivity == 0.0 ? mu : mu * p_.PeakFrictionFactor(fz_n);
   const double stiffness_per_load = load_sensitive_ ? kc_ / (1.0 + (fz_n * inv_p_fz0_) * (fz_n * inv_p_fz0_)) : c0_ / fz_n;
   const double inv = 1.0 / (mu_peak * (1.0 + std::max(kappa, -0.99)));
-  const double nx = kappa * (p_.longitudinal_stiffness_mu_exponent == 0.0 ? kx_ : kx_ * p_.LongitudinalStiffnessPerN(mu) / p_.longitudinal_stiffness_per_n) * inv;
+  const double nx = kappa * KappaScale(mu) * inv;
   const double ny = tan_alpha * (stiffness_per_load * ky_) * inv;
   return std::sqrt(nx * nx + ny * ny);
 }
@@ -199,7 +199,7 @@ TireForces MagicFormulaTire::ForcesTan(double fz_n, double kappa, double tan_alp
   }
   // Slips normalised by their peak slips (x B / u_peak, B = stiffness / (C D)).
   const double inv = 1.0 / (mu_peak * (1.0 + std::max(kappa, -0.99)));
-  const double nx = kappa * (p_.longitudinal_stiffness_mu_exponent == 0.0 ? kx_ : kx_ * p_.LongitudinalStiffnessPerN(mu) / p_.longitudinal_stiffness_per_n) * inv;
+  const double nx = kappa * KappaScale(mu) * inv;
   const double ny = tan_alpha * (stiffness_per_load * ky_) * inv;
   const double s = std::sqrt(nx * nx + ny * ny);
   if (s == 0.0) return {};

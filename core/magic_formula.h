@@ -79,6 +79,11 @@ class MagicFormulaTire : public TireModel {
   double kx_ = 0.0, ky_ = 0.0, c0_ = 0.0, kc_ = 0.0, inv_p_fz0_ = 0.0;
   bool load_sensitive_ = false;
   double trail_b_ = 0.0;  // B_t per unit of normalised slip
+  /// B_x / u_peak_x per unit of kappa/(1+kappa) times mu_peak: kx_, times mu^q
+  /// where the slip stiffness falls on slippery roads.
+  double KappaScale(double mu) const {
+    return p_.longitudinal_stiffness_mu_exponent == 0.0 ? kx_ : kx_ * p_.LongitudinalStiffnessPerN(mu) / p_.longitudinal_stiffness_per_n;
+  }
   // The normalised combined slip of ForcesTan (0 where there is no force).
   double NormalisedSlip(double fz_n, double kappa, double tan_alpha, double mu) const;
 };

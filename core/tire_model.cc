@@ -13,13 +13,16 @@
 
 namespace mubench {
 
-double TireParams::CorneringStiffness(double fz_n) const {
-  const double c0 = cornering_stiffness_n_per_rad * stiffness_scale;
-  if (load_sensitivity_p <= 0.0) return c0;
+double LoadSensitiveStiffness(double c0, double fz_n, double p, double fz0_n) {
+  if (p <= 0.0) return c0;
   // sin(2 atan(x)) = 2x / (1 + x^2): the MF 5.2 form without trigonometry.
-  const double x = std::max(fz_n, 0.0) / (load_sensitivity_p * nominal_load_n);
-  const double x0 = 1.0 / load_sensitivity_p;
+  const double x = std::max(fz_n, 0.0) / (p * fz0_n);
+  const double x0 = 1.0 / p;
   return c0 * (x / (1.0 + x * x)) * ((1.0 + x0 * x0) / x0);
+}
+
+double TireParams::CorneringStiffness(double fz_n) const {
+  return LoadSensitiveStiffness(cornering_stiffness_n_per_rad * stiffness_scale, fz_n, load_sensitivity_p, nominal_load_n);
 }
 
 double TireParams::PeakFrictionFactor(double fz_n) const {

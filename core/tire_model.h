@@ -111,6 +111,12 @@ struct TireParams {
   void Set(const std::string& key, double value, const std::string& where);
 };
 
+/// C(Fz) = c0 sin(2 atan(Fz / (p Fz0))) / sin(2 atan(1 / p)): the cornering
+/// stiffness c0 at load Fz0, falling with load (MF 5.2's K_ya form); p <= 0:
+/// c0 at every load. TireParams::CorneringStiffness and estimators that know
+/// a tire's load sensitivity (trail) use it.
+double LoadSensitiveStiffness(double c0, double fz_n, double p, double fz0_n);
+
 class TireModel {
  public:
   virtual ~TireModel() = default;

@@ -130,7 +130,7 @@ bool SlipSlopeOptions::IsValid(std::string* error) const {
   return true;
 }
 
-LinearSlope FitLinearSlope(const std::vector<SlipSlopeTerm>& terms, const SlipSlopeOptions& o) {
+LinearSlope FitLinearSlope(std::span<const SlipSlopeTerm> terms, const SlipSlopeOptions& o) {
   // Averages over 2 smooth + 1 neighbours: the slip's noise (0.002 from the
   // wheel speeds, against a spread of about 0.003 in the linear range) would
   // flatten a regression on the raw samples by a third (errors in variables:
@@ -501,9 +501,8 @@ MuEstimate SlipSlopeEstimator::FitWindow() {
     // under the force noise's floor of the change test) shows as two slopes
     // that differ beyond their standard errors; such a window is neither road's.
     if (newest > 0 && newest < ring.size()) {
-      const std::vector<SlipSlopeTerm> older(ring.begin(), ring.begin() + static_cast<std::ptrdiff_t>(newest));
-      const std::vector<SlipSlopeTerm> newer(ring.begin() + static_cast<std::ptrdiff_t>(newest), ring.end());
-      const LinearSlope a = FitLinearSlope(older, o_), b = FitLinearSlope(newer, o_);
+      const std::span<const SlipSlopeTerm> all(ring);
+      const LinearSlope a = FitLinearSlope(all.first(newest), o_), b = FitLinearSlope(all.subspan(newest), o_);
       if (a.ok && b.ok && std::abs(a.slope - b.slope) > kZ90 * std::hypot(a.sigma, b.sigma) + o_.max_slope_error * ls.slope)
         return as_bound();
     }

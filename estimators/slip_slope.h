@@ -41,6 +41,7 @@
 //      tmeasy_slip_slope have one that does (docs/estimators.md, docs/tires.md).
 #include <cmath>
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -95,7 +96,7 @@ struct LinearSlope {
   double spread = 0;             ///< standard deviation of the averaged kappa used
   std::size_t samples = 0;       ///< averaged samples in the linear range
 };
-LinearSlope FitLinearSlope(const std::vector<SlipSlopeTerm>& terms, const SlipSlopeOptions& o);
+LinearSlope FitLinearSlope(std::span<const SlipSlopeTerm> terms, const SlipSlopeOptions& o);
 
 struct SlipSlopeFit {
   bool slope_ok = false;

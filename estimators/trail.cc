@@ -415,9 +415,8 @@ bool TrailEstimator::TermOf(const TireSample& s, TrailTerm* t) const {
   // The cornering stiffness at this load (load_sensitivity_p; the dataset's
   // value holds at the wheel's static load).
   auto stiffness = [&](double fz) {
-    if (!(o_.load_sensitivity_p > 0) || !(s.nominal_load_n > 0)) return s.c_alpha_n_per_rad;
-    const double x = fz / (o_.load_sensitivity_p * s.nominal_load_n), x0 = 1.0 / o_.load_sensitivity_p;
-    return s.c_alpha_n_per_rad * (x / (1.0 + x * x)) * ((1.0 + x0 * x0) / x0);
+    if (!(s.nominal_load_n > 0)) return s.c_alpha_n_per_rad;
+    return LoadSensitiveStiffness(s.c_alpha_n_per_rad, fz, o_.load_sensitivity_p, s.nominal_load_n);
   };
   t->c = stiffness(s.fz_n);
   t->fz = s.fz_n;

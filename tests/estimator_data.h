@@ -24,45 +24,48 @@ struct SweepSpec {
 
 inline constexpr double kNominalC = 60000.0;
 
-inline std::vector<TireSample> DugoffSweep(const SweepSpec& s) {
+/// The sweep's samples: slip angle and load on their sines, `make(alpha, fz,
+/// rng)` the tire sample's force (and moment) at them, noise drawn from rng.
+template <class Make>
+std::vector<TireSample> Sweep(const SweepSpec& s, Make&& make) {
   std::vector<TireSample> out;
   Rng rng(s.seed);
   for (int i = 0; i < s.samples; ++i) {
     const double ph = 2.0 * M_PI * i / 400.0;
     const double alpha = s.alpha_amp_rad * std::sin(ph);
     const double fz = 4000.0 + 800.0 * std::sin(ph + 0.5);
-    double fy = DugoffLateralForce(s.stiffness_scale * kNominalC, std::tan(alpha), fz, s.mu);
-    if (s.fy_noise_n > 0) fy += s.fy_noise_n * rng.Gaussian();
-    out.push_back({s.t0_s + i / 426.0, fy, fz, alpha, kNominalC});
+    TireSample t{s.t0_s + i / 426.0, 0.0, fz, alpha, kNominalC};
+    make(alpha, fz, rng, &t);
+    out.push_back(t);
   }
   return out;
 }
 
+inline std::vector<TireSample> DugoffSweep(const SweepSpec& s) {
+  return Sweep(s, [&](double alpha, double fz, Rng& rng, TireSample* t) {
+    t->fy_n = DugoffLateralForce(s.stiffness_scale * kNominalC, std::tan(alpha), fz, s.mu);
+    if (s.fy_noise_n > 0) t->fy_n += s.fy_noise_n * rng.Gaussian();
+  });
+}
+
 /// The same sweep with forces from the brush truth (core/brush.h: one
-/// friction coefficient, no load factor, stiffness independent of the load).
+/// friction coefficient, no load factor, stiffness independent of the load)
+/// and its analytic aligning moment.
 inline std::vector<TireSample> BrushSweep(const SweepSpec& s) {
   TireParams p;
   p.cornering_stiffness_n_per_rad = kNominalC;
   p.stiffness_scale = s.stiffness_scale;
   p.load_sensitivity_p = 0.0;
   const BrushTire tire(p);
-  std::vector<TireSample> out;
-  Rng rng(s.seed);
-  for (int i = 0; i < s.samples; ++i) {
-    const double ph = 2.0 * M_PI * i / 400.0;
-    const double alpha = s.alpha_amp_rad * std::sin(ph);
-    const double fz = 4000.0 + 800.0 * std::sin(ph + 0.5);
+  return Sweep(s, [&](double alpha, double fz, Rng& rng, TireSample* t) {
     const TireForces f = tire.ForcesMoment(fz, 0.0, alpha, s.mu);
-    double fy = f.fy_n, mz = f.mz_nm;
+    t->fy_n = f.fy_n;
+    t->mz_nm = f.mz_nm;
     if (s.fy_noise_n > 0) {
-      fy += s.fy_noise_n * rng.Gaussian();
-      mz += s.fy_noise_n / 25.0 * rng.Gaussian();  // the hub's moment noise (2 N m) beside its force noise (50 N)
+      t->fy_n += s.fy_noise_n * rng.Gaussian();
+      t->mz_nm += s.fy_noise_n / 25.0 * rng.Gaussian();  // the hub's moment noise (2 N m) beside its force noise (50 N)
     }
-    TireSample t{s.t0_s + i / 426.0, fy, fz, alpha, kNominalC};
-    t.mz_nm = mz;  // the brush's analytic aligning moment
-    out.push_back(t);
-  }
-  return out;
+  });
 }
 
 /// Slip amplitude keeping every sample below half the grip (lambda >= 1;
