@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(mubench VERSION 0.1.0 LANGUAGES CXX)
+project(mubench VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -60,6 +60,30 @@ else()
 endif()
 configure_file(${CMAKE_SOURCE_DIR}/core/build_config.h.in ${MUBENCH_GENERATED}/core/build_config.h @ONLY)
 
+# Provenance (core/provenance.h): the commit, the tree's state, the build type,
+# flavour, compiler and flags, re-read at every build by cmake/provenance.cmake
+# (which rewrites the header only when they change), so a rebuild after a
+# commit never records the old one.
+if(MUBENCH_SANITIZE)
+  set(MUBENCH_PROVENANCE_FLAVOUR "asan+ubsan")
+elseif(MUBENCH_NATIVE)
+  set(MUBENCH_PROVENANCE_FLAVOUR "native")
+else()
+  set(MUBENCH_PROVENANCE_FLAVOUR "portable")
+endif()
+get_property(MUBENCH_DIR_OPTIONS DIRECTORY PROPERTY COMPILE_OPTIONS)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" MUBENCH_BUILD_TYPE_UPPER)
+string(REPLACE ";" " " MUBENCH_DIR_OPTIONS "${MUBENCH_DIR_OPTIONS}")
+set(MUBENCH_PROVENANCE_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${MUBENCH_BUILD_TYPE_UPPER}} ${MUBENCH_DIR_OPTIONS}")
+add_custom_target(mubench_provenance
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${MUBENCH_GENERATED}/core/provenance_generated.h
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DFLAVOUR=${MUBENCH_PROVENANCE_FLAVOUR}
+    "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}" "-DFLAGS=${MUBENCH_PROVENANCE_FLAGS}"
+    -P ${CMAKE_SOURCE_DIR}/cmake/provenance.cmake
+  BYPRODUCTS ${MUBENCH_GENERATED}/core/provenance_generated.h
+  COMMENT "Reading the build's provenance (commit, tree state)"
+  VERBATIM)
+
 set(MUBENCH_PCH <algorithm> <cmath> <map> <memory> <optional> <string> <vector> <fmt/format.h> <nlohmann/json.hpp>)
 function(mubench_layer name)
   cmake_parse_arguments(L "" "" "DIRS;PUBLIC;PRIVATE" ${ARGN})
@@ -87,6 +111,7 @@ function(mubench_layer name)
 endfunction()
 
 mubench_layer(core DIRS core PUBLIC nlohmann_json::nlohmann_json PRIVATE fmt::fmt Eigen3::Eigen)
+add_dependencies(mubench_core mubench_provenance)
 mubench_layer(datasets DIRS datasets PUBLIC mubench_core PRIVATE fmt::fmt Eigen3::Eigen yaml-cpp)
 add_subdirectory(maps)  # the shipped import maps, embedded into mubench_datasets (datasets/shipped_maps.h)
 mubench_layer(observers DIRS estimators/observers PUBLIC mubench_core PRIVATE fmt::fmt Eigen3::Eigen)
@@ -113,13 +138,6 @@ add_library(mubench_lib INTERFACE)
 target_link_libraries(mubench_lib INTERFACE mubench_harness
   Eigen3::Eigen Ceres::ceres NLopt::nlopt yaml-cpp fmt::fmt SQLite::SQLite3)
 
-# Run history and dashboard (docs/history.md; SQLite, linked by the harness): the
-# commit's date goes into results.json's provenance beside its hash.
-execute_process(COMMAND git log -1 --format=%cI WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE MUBENCH_GIT_COMMIT_DATE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-set_property(SOURCE ${CMAKE_SOURCE_DIR}/benchmarks/harness/report.cc APPEND PROPERTY COMPILE_DEFINITIONS
-  "MUBENCH_GIT_COMMIT_DATE=\"${MUBENCH_GIT_COMMIT_DATE}\"")
-
 add_executable(mubench cli/main.cc)
 file(GLOB MUBENCH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/cmd_*.cc)
 target_sources(mubench PRIVATE ${MUBENCH_CLI_SOURCES})
@@ -130,7 +148,7 @@ target_link_libraries(mubench PRIVATE mubench_lib CLI11::CLI11)
 # registries, dataset types; the list is checked by scripts/check-layering.sh)
 # and a CMake package: find_package(mubench CONFIG) gives mubench::mubench.
 set(MUBENCH_PUBLIC_HEADERS
-  core/dataset.h core/error.h core/mu_estimator.h core/observer.h core/options.h core/quantile.h
+  core/dataset.h core/error.h core/mu_estimator.h core/observer.h core/options.h core/provenance.h core/quantile.h core/stopwatch.h
   core/sensor_sample.h core/vehicle_params.h core/wheels.h
   estimators/dugoff_window.h estimators/excitation.h estimators/plugin.h estimators/registry.h
   estimators/sliding_window.h estimators/window_solver.h estimators/observers/observer_registry.h)

@@ -42,8 +42,12 @@ Action AddEstimate(CLI::App& app) {
   auto a = std::make_shared<EstimateArgs>();
   app.add_option("--dataset", a->dataset, "Dataset stem DIR/NAME")->required();
   app.add_option("--estimator", a->estimator, "Estimator name (mubench list)")->capture_default_str();
+  std::string observers;
+  for (const auto& o : Observers()) observers += (observers.empty() ? "" : ", ") + o.name;
   app.add_option("--forces", a->forces,
-                 "Tire forces from an observer: truth (true_* columns), measured (fy_*, fz_*, alpha_*), ekf or ukf (sensors only)")
+                 fmt::format("Tire forces from an observer (default truth): {}. truth reads the true_* columns, measured the "
+                             "fy_*, fz_*, alpha_* columns, the filters the sensors only (mubench list: every observer)",
+                             observers))
       ->capture_default_str();
   app.add_option("--wheel", a->wheel, "fl, fr, rl, rr or all")->capture_default_str()->check(CLI::IsMember({"fl", "fr", "rl", "rr", "all"}));
   app.add_option("--out", a->out, "Output CSV (one row per sample and wheel)")->required();

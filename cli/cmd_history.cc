@@ -12,6 +12,7 @@
 #include "core/dataset_io.h"
 #include "core/error.h"
 #include "core/output.h"
+#include "core/provenance.h"
 
 namespace mubench::cli {
 
@@ -34,7 +35,7 @@ nlohmann::ordered_json ReadResults(const std::string& path_or_dir, bool shard_ok
 
 Action AddHistory(CLI::App& app) {
   struct Args {
-    std::string db = kDefaultHistoryDb, results, estimator, suite, metric = "score";
+    std::string db = kDefaultHistoryDb, results, estimator, suite, metric = "score", commit;
   };
   auto a = std::make_shared<Args>();
   app.require_subcommand(1);
@@ -42,6 +43,8 @@ Action AddHistory(CLI::App& app) {
   CLI::App* add = app.add_subcommand("add", "Store a run's results.json in the history (a run already there is not added again)");
   add->add_option("results", a->results, "results.json of a run (or its results folder)")->required();
   add->add_option("--db", a->db, db_help);
+  add->add_option("--commit", a->commit,
+                  "The commit the run was built from, where its results.json says 'unknown' (a build outside a git checkout)");
   CLI::App* show = app.add_subcommand("show", "Print estimators' metrics over commits (oldest first)");
   show->add_option("--db", a->db, db_help);
   show->add_option("--estimator", a->estimator, "Only this estimator (label as in the leaderboard)");
@@ -53,8 +56,17 @@ Action AddHistory(CLI::App& app) {
     if (add->parsed()) {
       std::string path;
       const auto results = ReadResults(a->results, false, &path);
+      // A run without its commit cannot be placed among the others: history
+      // check would compare nothing with it.
+      const std::string commit = results["provenance"].value("git_commit", "");
+      if (a->commit.empty() && !KnownCommit(commit))
+        throw InputError(fmt::format("{}: provenance.git_commit is '{}': the build did not know its commit; give it with --commit HASH",
+                                     path, commit.empty() ? "missing" : commit));
+      if (!a->commit.empty() && (a->commit.size() < 4 || a->commit.find_first_not_of("0123456789abcdef") != std::string::npos))
+        throw InputError(fmt::format("--commit: expected a commit hash (at least 4 hexadecimal digits), found '{}'", a->commit));
+      CreateParentFolders(a->db);  // the default results/ may not exist yet
       HistoryDb db(a->db, HistoryDb::Mode::kCreate);
-      const auto r = db.Add(results, path);
+      const auto r = db.Add(results, path, a->commit);
       if (r.added)
         std::cout << fmt::format("history: added run {} ({} jobs, {} values; content {}) from {} to {}\n", r.run_id, r.jobs, r.values,
                                  r.hash.substr(0, 16), path, a->db);

@@ -39,6 +39,7 @@ Action AddRun(CLI::App& app) {
     int repetitions = 5;
     bool force = false;
     long long progress_every = 100;
+    int repeat_updates = 1;
   };
   auto a = std::make_shared<Args>();
   app.add_option("--suite", a->suite, "paper, quick, tires, tires-quick, roads, families, full or a suite FILE.yaml")->required();
@@ -52,6 +53,9 @@ Action AddRun(CLI::App& app) {
                  "Where stderr is not a terminal: a progress line every N jobs (0: none; on a terminal a bar is drawn)")
       ->capture_default_str();
   app.add_option("--shard", a->shard, "I/N: run every N-th job starting at I (merge the shards with mubench merge)");
+  // A test of the timing gate (scripts/gate-under-load.sh), not for results:
+  // hidden from --help, recorded in results.json (docs/metrics.md, "Timing").
+  app.add_option("--test-repeat-updates", a->repeat_updates)->group("");
   return [a] {
     const Suite suite = LoadSuite(a->suite);
     RunOptions ro;
@@ -60,6 +64,9 @@ Action AddRun(CLI::App& app) {
     if (a->repetitions < 1 || a->repetitions > 100)
       throw InputError(fmt::format("--repetitions: expected 1 to 100, found {}", a->repetitions));
     ro.repetitions = a->repetitions;
+    if (a->repeat_updates < 1 || a->repeat_updates > 4)
+      throw InputError(fmt::format("--test-repeat-updates: expected 1 to 4, found {}", a->repeat_updates));
+    ro.repeat_updates = a->repeat_updates;
     ro.progress = isatty(2);
     if (a->progress_every < 0) throw InputError(fmt::format("--progress-every: expected 0 or more jobs, found {}", a->progress_every));
     ro.progress_every = static_cast<std::size_t>(a->progress_every);
@@ -80,7 +87,7 @@ Action AddRun(CLI::App& app) {
     OutputFolder folder(out, a->force);  // checked before the run, not after it
     // Each job is reduced as it finishes and written in job order (RunWriter):
     // memory holds the jobs in flight and the metrics, not the suite's samples.
-    RunWriter writer(suite, folder, ro.shard_index, ro.shard_count);
+    RunWriter writer(suite, folder, ro.shard_index, ro.shard_count, ro.repeat_updates);
     const std::size_t count = RunSuite(suite, ro, [&](std::size_t i, JobResult&& job) {
       writer.Add(i, job);
       job = JobResult{};

@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "core/output.h"
 #include "core/error.h"
+#include "core/provenance.h"
 #include "estimators/plugin_loader.h"
 
 namespace mubench::cli {
@@ -52,6 +53,7 @@ int main(int argc, char** argv) {
   CLI::App app{"mubench: a benchmark for tire/road friction (mu_max) estimators"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
+  app.set_version_flag("--version", VersionLine(), "Print the version, the commit it was built from, the build type, flavour, compiler and flags");
   std::vector<std::string> plugins;
   app.add_option("--plugin", plugins,
                  "Load an out-of-tree estimator or observer (a shared library, docs/plugins.md); repeatable. "
@@ -88,6 +90,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "mubench: error: " << e.what() << " (see mubench --help)\n";

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/sensor_sample.h"
+#include "core/stopwatch.h"
 #include "core/wheels.h"
 
 namespace mubench {
@@ -67,11 +68,32 @@ double AxleAligningMoment(const VehicleParams& v, double steer_torque_nm, double
 }
 
 std::vector<TireStates> RunObserver(Observer& observer, const Dataset& ds, bool production_only) {
-  observer.Reset(ds.meta.vehicle);
-  const auto samples = SensorSamples(ds, production_only);
-  std::vector<TireStates> out;
-  out.reserve(samples.size());
-  for (const auto& s : samples) out.push_back(observer.Update(s));
+  return RunObserver(observer, ds.meta.vehicle, SensorSamples(ds, production_only));
+}
+
+std::vector<TireStates> RunObserver(Observer& observer, const VehicleParams& vehicle, const std::vector<SensorSample>& samples,
+                                    ObserverTime* time) {
+  observer.Reset(vehicle);
+  std::vector<TireStates> out(samples.size());
+  if (!time) {
+    for (std::size_t i = 0; i < samples.size(); ++i) out[i] = observer.Update(samples[i]);
+    return out;
+  }
+  // Timed in blocks whose outputs stay in cache (1024 states, about 0.5 MB):
+  // storing them for the estimators is the harness's work, not observing,
+  // and moving ~0.5 kB per sample to memory costs about what a column copy
+  // does. Two reads of each clock per block.
+  constexpr std::size_t kBlock = 1024;
+  std::vector<TireStates> block(std::min(kBlock, samples.size()));
+  *time = {};
+  for (std::size_t i0 = 0; i0 < samples.size(); i0 += kBlock) {
+    const std::size_t m = std::min(kBlock, samples.size() - i0);
+    const Stopwatch sw;
+    for (std::size_t k = 0; k < m; ++k) block[k] = observer.Update(samples[i0 + k]);
+    time->wall_ns += sw.WallNs();
+    time->cpu_ns += sw.CpuNs();
+    std::move(block.begin(), block.begin() + static_cast<std::ptrdiff_t>(m), out.begin() + static_cast<std::ptrdiff_t>(i0));
+  }
   return out;
 }
 

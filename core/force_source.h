@@ -18,6 +18,16 @@ std::vector<TireSample> TireSamplesFromColumns(const Dataset& ds, const std::str
 /// Runs an observer over every row of a dataset (reset with its vehicle first).
 std::vector<TireStates> RunObserver(Observer& observer, const Dataset& ds, bool production_only = false);
 
+/// What an observer's Update calls cost over a run (ns), wall and thread CPU
+/// clock (core/stopwatch.h); building the samples is not part of it.
+struct ObserverTime {
+  double wall_ns = 0, cpu_ns = 0;
+};
+/// Runs an observer over samples built beforehand (SensorSamples), reset with
+/// `vehicle` first; with `time`, times the Update calls alone.
+std::vector<TireStates> RunObserver(Observer& observer, const VehicleParams& vehicle, const std::vector<SensorSample>& samples,
+                                    ObserverTime* time = nullptr);
+
 /// The front tires' summed aligning moment (N m) that a steering-column
 /// torque implies: -i (1 + A) T + n_mech (Fy_fl + Fy_fr), the vehicle's
 /// steering_ratio, steering_assist_gain and mechanical_trail_m (the column

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <memory>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -88,6 +89,9 @@ struct MuEstimate {
   /// Wall time of that solve, and of the solver's fit alone within it (ns; 0
   /// when none). Timings, not results: `estimate` does not write them.
   double solve_ns = 0.0, fit_ns = 0.0;
+  /// The solve's time on the thread's CPU clock (ns), where SolveTimer
+  /// sampled it (core/stopwatch.h); NaN when not sampled or no solve.
+  double solve_cpu_ns = std::numeric_limits<double>::quiet_NaN();
   /// Road-state probabilities in the order of kRoadClassNames (dry, wet,
   /// snow, ice), summing to 1, for estimators that have them (multi-model).
   std::optional<std::array<double, kRoadClasses>> road_p;

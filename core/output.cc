@@ -204,6 +204,14 @@ void WriteOutputFile(const std::string& path, std::string_view bytes) {
   f.Commit();
 }
 
+void CreateParentFolders(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  if (parent.empty()) return;
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) Throw(parent.string(), "cannot create folder", ec.value());
+}
+
 // ---- OutputFolder ----
 
 OutputFolder::OutputFolder(const std::string& path, bool force) {

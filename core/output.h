@@ -73,6 +73,10 @@ class OutputFolder {
   bool committed_ = false;
 };
 
+/// Creates the folders above `path` that are missing, for a file that another
+/// library writes in place (the SQLite history); InputError naming the folder.
+void CreateParentFolders(const std::string& path);
+
 inline constexpr const char* kResultsMarker = ".mubench-results";
 
 /// A label as one safe file-name component: letters, digits, '.', '-', '_'

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "core/stopwatch.h"
 #include "estimators/sliding_window.h"
 
 namespace mubench {
@@ -378,7 +379,9 @@ MuEstimate ExactIncrementalEstimator::Update(const TireSample& s) {
     last_ = MuEstimate{};
     has_verdict_ = false;
     }
-  const auto t0 = std::chrono::steady_clock::now();
+  // This update solves when the window fills (from then on at every
+  // sample) or a warm-up bound is due.
+  SolveTimer timer(count_ + 1 >= o_.window || (count_ + 1) % kWarmUpBoundEvery == 0);
   const std::size_t slot = static_cast<std::size_t>(count_ % o_.window);
   if (usable_[slot]) cost_.Erase(static_cast<std::uint32_t>(slot));  // the sample leaving the window
   const bool ok = IsUsable(s, o_.alpha_min_rad);
@@ -392,10 +395,11 @@ MuEstimate ExactIncrementalEstimator::Update(const TireSample& s) {
   ++count_;
   if (count_ >= o_.window) {
     MuEstimate e = Estimate();
-    e.solve_ns = Elapsed(t0);
+    timer.Stop(&e.solve_ns, &e.solve_cpu_ns);
     last_ = e;
     last_.solved = false;
     last_.solve_ns = last_.fit_ns = 0;
+    last_.solve_cpu_ns = NAN;
     return e;
   }
   if (count_ % kWarmUpBoundEvery == 0) {
@@ -409,7 +413,7 @@ MuEstimate ExactIncrementalEstimator::Update(const TireSample& s) {
       last_.samples_used = w.size();
       last_.samples_skipped = skipped_;
       MuEstimate e = last_;
-      e.solve_ns = Elapsed(t0);
+      timer.Stop(&e.solve_ns, &e.solve_cpu_ns);
       return e;
     }
   }

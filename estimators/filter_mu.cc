@@ -1,8 +1,8 @@
 #include "estimators/filter_mu.h"
 
-#include <chrono>
 #include <cmath>
 
+#include "core/stopwatch.h"
 #include "estimators/observers/ekf.h"
 #include "estimators/observers/filter_model.h"
 #include "estimators/observers/ukf.h"
@@ -60,10 +60,10 @@ std::array<MuEstimate, kNumWheels> FilterMuEstimator::Update(const SensorSample&
     }
     e.samples_skipped = skipped_;
     if (ex.Due() || !ex.has_verdict()) {
-      const auto t0 = std::chrono::steady_clock::now();
+      SolveTimer timer;
       ex.Assess(mu);
       e.solved = true;
-      e.solve_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+      timer.Stop(&e.solve_ns, &e.solve_cpu_ns);
     }
     e.mu_lower = ex.verdict().mu_lower;
     if (!forces.ok) {

@@ -1,12 +1,12 @@
 #include "estimators/imm.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/stopwatch.h"
 
 namespace mubench {
 
@@ -352,12 +352,12 @@ MuEstimate ImmEstimator::Update(const TireSample& s) {
   resid_ms_ += g * (best_r2 - resid_ms_);
 
   if (since_bound_ >= o_.assess_every || usable_ == 1) {
-    const auto t0 = std::chrono::steady_clock::now();
+    SolveTimer timer;
     const DugoffTerm* first = ring_.data() + (ring_size_ < static_cast<std::size_t>(o_.bound_memory) ? 0 : ring_next_);
     bound_ = LowerBoundOf(first, ring_size_, o_.bound_quantile, std::sqrt(step_ms_ / 2.0), ws_);
     since_bound_ = 0;
     e.solved = true;
-    e.solve_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    timer.Stop(&e.solve_ns, &e.solve_cpu_ns);
   }
   return Finish(e, i);
 }

@@ -1,9 +1,10 @@
 #include "estimators/online_estimator.h"
 
-#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
+
+#include "core/stopwatch.h"
 
 namespace mubench {
 
@@ -66,10 +67,10 @@ MuEstimate OnlineMuEstimator::Update(const TireSample& s) {
   }
   const double m = mu();
   if (excitation_.Due() || !excitation_.has_verdict()) {
-    const auto t0 = std::chrono::steady_clock::now();
+    SolveTimer timer;
     excitation_.Assess(m, stiffness_scale());
     e.solved = true;
-    e.solve_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    timer.Stop(&e.solve_ns, &e.solve_cpu_ns);
   }
   const ExcitationVerdict& v = excitation_.verdict();
   e.mu_lower = v.mu_lower;

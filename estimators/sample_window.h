@@ -3,13 +3,13 @@
 // slip_slope): the usable terms of the last `window` samples in time order,
 // a fit due every `step` samples once `min_samples` usable ones are in, and
 // a restart at a source's discontinuity or a detected road change.
-#include <chrono>
 #include <cstddef>
 #include <string>
 #include <vector>
 
 #include "core/mu_estimator.h"
 #include "core/options.h"
+#include "core/stopwatch.h"
 
 namespace mubench {
 
@@ -32,10 +32,12 @@ template <class Solve>
 void NextEstimate(MuEstimate* last, bool due, std::size_t skipped, const Solve& solve) {
   last->fresh = last->solved = false;
   last->solve_ns = last->fit_ns = 0;
+  last->solve_cpu_ns = NAN;
   if (due) {
-    const auto t0 = std::chrono::steady_clock::now();
+    SolveTimer timer;
     *last = solve();
-    last->solve_ns = last->fit_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    timer.Stop(&last->solve_ns, &last->solve_cpu_ns);
+    last->fit_ns = last->solve_ns;
   }
   last->samples_skipped = skipped;
 }

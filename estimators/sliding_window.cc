@@ -1,12 +1,12 @@
 #include "estimators/sliding_window.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/stopwatch.h"
 
 namespace mubench {
 
@@ -229,14 +229,15 @@ MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
     ++count_;
   }
   auto timed_fit = [&] {
-    const auto t0 = std::chrono::steady_clock::now();
+    SolveTimer timer;
     last_ = FitWindow();
     SetReference();
     last_.solved = true;
-    last_.solve_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    timer.Stop(&last_.solve_ns, &last_.solve_cpu_ns);
     MuEstimate e = last_;
     last_.solved = false;  // the repeats between fits did not solve
     last_.solve_ns = last_.fit_ns = 0;
+    last_.solve_cpu_ns = NAN;
     return e;
   };
   if (change) {
@@ -334,9 +335,9 @@ MuEstimate SlidingWindowEstimator::FitWindow() {
     e.status = MuStatus::kNoData;
     return e;
   }
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = WallNs();
   last_fit_ = solver_->Fit(window_);
-  e.fit_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+  e.fit_ns = WallNs() - t0;
   // The bound, with the fit's RMS force error taken as the noise to discount
   // (computed once: the excitation test below takes it as it is).
   e.mu_lower = LowerBoundOf(terms, n, eo_.bound_quantile, FitNoise(last_fit_.cost, n), ws_);

@@ -5,7 +5,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake --preset release >/dev/null
-cmake --build --preset release
+# Only what the main job needs: the mubench command and its libraries (the
+# tests and benchmarks are built by scripts/test.sh).
+cmake --build --preset release --target mubench
 # The default folder is mubench's own (--force also replaces one written before
 # results folders carried their marker); a folder of your choosing is protected.
 if [ -z "${MUBENCH_OUT:-}" ]; then

@@ -38,13 +38,12 @@ smoke_install() {
 }
 
 # smoke_accuracy RESULTS.json: the results without what is timing (per-job timing
-# fields, the pooled timing, the reference workload) or provenance (host, date, shard),
-# jobs in a fixed order; jq -S sorts the keys. The fields dropped are those the
-# harness test drops (tests/test_harness.cc, Accuracy).
+# fields: every key ending in _ns or _ns_per_sample, and the raw timings) or
+# provenance (host, date, shard), jobs in a fixed order; jq -S sorts the keys. The
+# fields dropped are those the harness test drops (tests/test_harness.cc, Accuracy).
 smoke_accuracy() {
   jq -S '
-    def strip: del(.per_sample_ns, .observer_ns_per_sample, .end_to_end_ns_per_sample,
-                   .solve_p50_ns, .solve_p99_ns, .solve_max_ns, .fit_p50_ns, .fit_p99_ns, .fit_max_ns, .timing);
+    def strip: with_entries(select(.key | test("_ns$|_ns_per_sample$") | not)) | del(.timing);
     {schema, score_version, suite, suite_description, datasets,
      jobs: (.jobs | map(strip) | sort_by(.dataset, .force, .estimator, .wheel))}' "$1"
 }

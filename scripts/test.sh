@@ -26,6 +26,10 @@ build/release/mubench run --suite quick --jobs "$(nproc)" --out build/release/qu
 build/release/mubench run --suite quick --jobs "$(nproc)" --out build/release/quick-rerun --force >/dev/null
 build/release/mubench gate --baseline results/baseline.json --current build/release/quick/results.json \
   --rerun build/release/quick-rerun/results.json
+phase "gate under load"
+# The timing gate on a busy machine, once, as a smoke test of the script (its
+# verdicts are printed, not enforced: docs/metrics.md, "Timing").
+scripts/gate-under-load.sh --tries 1 --out build/release/gate-under-load
 phase "roads suite"
 # The road-change suite end to end (one repetition: its timings are not gated).
 build/release/mubench run --suite roads --jobs "$(nproc)" --repetitions 1 --out build/release/roads --force >/dev/null

@@ -14,6 +14,12 @@ add_test(NAME cli.contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mubench> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(cli.contract PROPERTIES TIMEOUT 300)
 
+# Provenance from the build: the header's generator on a throwaway repository,
+# --version and results.json against HEAD, history add's refusal of an unknown commit.
+add_test(NAME provenance.build
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/provenance_test.sh $<TARGET_FILE:mubench> ${CMAKE_SOURCE_DIR})
+set_tests_properties(provenance.build PROPERTIES TIMEOUT 300)
+
 # Out-of-tree plugins: install, build examples/plugin against the prefix, run it.
 add_test(NAME plugin.out_of_tree
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CXX_COMPILER})

@@ -324,8 +324,9 @@ expect 2 "--shard" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 3/2 --out
 expect 0 "suite      paper" -- "$MUBENCH" list
 
 # mubench history and report --html (docs/history.md)
-expect 0 "history: added run 1" -- "$MUBENCH" history add "$TMP/run/results.json" --db "$TMP/h.sqlite"
-expect 0 "nothing added" -- "$MUBENCH" history add "$TMP/run" --db "$TMP/h.sqlite"
+# (--commit: the run's own is unknown where the tests run outside a git checkout.)
+expect 0 "history: added run 1" -- "$MUBENCH" history add "$TMP/run/results.json" --db "$TMP/h.sqlite" --commit 000000000000
+expect 0 "nothing added" -- "$MUBENCH" history add "$TMP/run" --db "$TMP/h.sqlite" --commit 000000000000
 expect 0 "| commit | commit date | run date | host | truth |" -- "$MUBENCH" history show --db "$TMP/h.sqlite" --estimator lm
 expect 0 "0 step regressions" -- "$MUBENCH" history check --db "$TMP/h.sqlite"
 # Three more commits; every score of the newest drops to 1: a step regression.
@@ -343,7 +344,7 @@ expect 1 "REGRESSION" -- "$MUBENCH" history check --db "$TMP/h.sqlite"
 expect 0 "000000000003" -- "$MUBENCH" history show --db "$TMP/h.sqlite" --suite cli --metric mae
 echo "not a database" >"$TMP/bad.sqlite"
 expect 2 "not a history database" -- "$MUBENCH" history check --db "$TMP/bad.sqlite"
-expect 2 "not a history database" -- "$MUBENCH" history add "$TMP/run/results.json" --db "$TMP/bad.sqlite"
+expect 2 "not a history database" -- "$MUBENCH" history add "$TMP/run/results.json" --db "$TMP/bad.sqlite" --commit 000000000000
 expect 2 "no history database here" -- "$MUBENCH" history show --db "$TMP/none.sqlite"
 expect 2 "no values of 'score' for estimator 'magic'" -- "$MUBENCH" history show --db "$TMP/h.sqlite" --estimator magic
 expect 2 "expected a results object" -- "$MUBENCH" history add "$TMP/list.json" --db "$TMP/h.sqlite"

@@ -44,7 +44,7 @@ sed -e 's#"estimator": "rls"#"estimator": "<script>alert(1)</script>"#' \
     "$SRC/results/paper/results.json" >"$TMP/run/results.json"
 sed 's#"git_commit": "[^"]*"#"git_commit": "000000000001"#' "$TMP/run/results.json" >"$TMP/run2/results.json"
 "$MUBENCH" history add "$TMP/run2/results.json" --db "$TMP/h.sqlite" >/dev/null || { echo "FAIL: history add"; exit 1; }
-"$MUBENCH" history add "$TMP/run/results.json" --db "$TMP/h.sqlite" >/dev/null || { echo "FAIL: history add"; exit 1; }
+"$MUBENCH" history add "$TMP/run/results.json" --db "$TMP/h.sqlite" --commit 000000000000 >/dev/null || { echo "FAIL: history add"; exit 1; }
 "$MUBENCH" report --html "$TMP/dash" --results "$TMP/run" --db "$TMP/h.sqlite" || { echo "FAIL: report --html"; exit 1; }
 echo "index.html: $(wc -c <"$TMP/dash/index.html") bytes"
 jobs=$(grep -c '"wheel": ' "$TMP/run/results.json")

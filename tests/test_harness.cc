@@ -38,15 +38,25 @@ Suite Tiny() {
   return LoadSuite(dir / "tiny.yaml");
 }
 
+// A timing key: every time is in ns (..._ns, ..._ns_per_sample), the raw
+// timings are under "timing", the reference workload's pass count beside it.
+bool IsTiming(const std::string& k) {
+  return k == "timing" || k == "reference_workload_passes" || k.ends_with("_ns") || k.ends_with("_ns_per_sample");
+}
+
 // Everything but timings and provenance.
 J Accuracy(J r) {
   r.erase("provenance");
-  r.erase("reference_workload_ns");
-  r.erase("timing");
-  for (auto& j : r["jobs"])
-    for (const char* k : {"per_sample_ns", "observer_ns_per_sample", "end_to_end_ns_per_sample", "solve_p50_ns", "solve_p99_ns", "solve_max_ns",
-                          "fit_p50_ns", "fit_p99_ns", "fit_max_ns", "timing"})
-      j.erase(k);
+  std::vector<std::string> top;
+  for (auto it = r.begin(); it != r.end(); ++it)
+    if (IsTiming(it.key())) top.push_back(it.key());
+  for (const auto& k : top) r.erase(k);
+  for (auto& j : r["jobs"]) {
+    std::vector<std::string> drop;
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (IsTiming(it.key())) drop.push_back(it.key());
+    for (const auto& k : drop) j.erase(k);
+  }
   return r;
 }
 

@@ -18,12 +18,26 @@ namespace {
 using J = nlohmann::ordered_json;
 
 // A job of estimator `est` whose repetitions cost `compute_ns` each over
-// 1000 samples, with the solves of each repetition.
-J Job(const std::string& est, const std::vector<double>& compute_ns, const std::vector<std::vector<double>>& solves) {
+// 1000 samples, with the solves of each repetition, on the CPU clock; the
+// wall clock shows `wall_factor` times as much (a busy machine's
+// preemptions), and the reference pass after each repetition took
+// `reference_cpu_ns` of CPU time.
+J Job(const std::string& est, const std::vector<double>& compute_ns, const std::vector<std::vector<double>>& solves,
+      double reference_cpu_ns = 1000, double wall_factor = 1) {
   JobTiming t;
   t.samples = 1000;
-  t.observer_ns = 5000;
-  for (std::size_t r = 0; r < compute_ns.size(); ++r) t.runs.push_back({compute_ns[r], solves[r], solves[r]});
+  t.observer_ns = t.observer_cpu_ns = 5000;
+  for (std::size_t r = 0; r < compute_ns.size(); ++r) {
+    TimingRun run;
+    run.compute_cpu_ns = compute_ns[r];
+    run.compute_ns = compute_ns[r] * wall_factor;
+    run.solve_cpu_ns = solves[r];
+    for (double x : solves[r]) run.solve_ns.push_back(x * wall_factor);
+    run.fit_ns = run.solve_ns;
+    run.reference_cpu_ns = reference_cpu_ns;
+    run.reference_ns = reference_cpu_ns * wall_factor;
+    t.runs.push_back(run);
+  }
   J j = {{"dataset", "d"}, {"force", "truth"}, {"estimator", est}, {"wheel", "fl"}, {"mae", 0.1}, {"overconfident", 0.0}, {"availability", 1.0},
          {"correct_abstention", 1.0}, {"score", 50.0}};
   AddJobTiming(t, j);
@@ -35,9 +49,17 @@ J Results(const J& jobs, double reference_ns = 1000) {
           {"timing", PooledTiming(jobs)}, {"jobs", jobs}};
 }
 
+// The same jobs as results of schema 3.3 and older: wall clock only.
+J WallOnly(J jobs) {
+  for (auto& j : jobs)
+    for (const char* k : {"compute_cpu_ns", "solve_cpu_ns", "reference_ns", "reference_cpu_ns", "observer_cpu_ns"}) j["timing"].erase(k);
+  return jobs;
+}
+
 // Five repetitions of a job whose per-sample cost is `ns` and whose 20
 // solves cost about `solve_ns`, each value with multiplicative noise.
-J NoisyJob(const std::string& est, double ns, double solve_ns, double noise, std::mt19937& rng) {
+J NoisyJob(const std::string& est, double ns, double solve_ns, double noise, std::mt19937& rng, double reference_cpu_ns = 1000,
+           double wall_factor = 1) {
   std::lognormal_distribution<double> f(0.0, noise);
   std::vector<double> compute;
   std::vector<std::vector<double>> solves(5);
@@ -45,7 +67,7 @@ J NoisyJob(const std::string& est, double ns, double solve_ns, double noise, std
     compute.push_back(ns * 1000 * f(rng));
     for (int k = 0; k < 20; ++k) solves[r].push_back(solve_ns * f(rng));
   }
-  return Job(est, compute, solves);
+  return Job(est, compute, solves, reference_cpu_ns, wall_factor);
 }
 
 TEST(Timing, PoolsPerEstimatorAcrossJobs) {
@@ -114,7 +136,7 @@ TEST(TimingGate, AThreeTimesSlowerSolveFails) {
   cur.push_back(NoisyJob("lm", 50, 60000, 0.1, rng));
   const GateResult g = Gate(Results(base), Results(cur));
   EXPECT_EQ(g.exit_code, 1) << g.table;
-  EXPECT_NE(g.table.find("solve_p99_ns / reference"), std::string::npos);
+  EXPECT_NE(g.table.find("solve_p99 / reference (CPU clock)"), std::string::npos) << g.table;
   EXPECT_NE(g.table.find("REGRESSION"), std::string::npos);
 }
 
@@ -125,7 +147,7 @@ TEST(TimingGate, AThreeTimesSlowerPerSampleCostFails) {
   cur.push_back(NoisyJob("rls", 120, 5000, 0.1, rng));
   const GateResult g = Gate(Results(base), Results(cur));
   EXPECT_EQ(g.exit_code, 1) << g.table;
-  EXPECT_NE(g.table.find("per_sample_ns / reference"), std::string::npos);
+  EXPECT_NE(g.table.find("per_sample / reference (CPU clock)"), std::string::npos) << g.table;
 }
 
 TEST(TimingGate, NoisyButUnchangedTimingsPass) {
@@ -166,8 +188,53 @@ TEST(TimingGate, ASlowerMachineIsNotARegression) {
   std::mt19937 rng(5);
   J base = J::array(), cur = J::array();
   base.push_back(NoisyJob("lm", 50, 20000, 0.05, rng));
-  cur.push_back(NoisyJob("lm", 150, 60000, 0.05, rng));
+  cur.push_back(NoisyJob("lm", 150, 60000, 0.05, rng, 3000));
   EXPECT_EQ(Gate(Results(base, 1000), Results(cur, 3000)).exit_code, 0);
+  // The same on the wall clock alone (results of schema 3.3 and older).
+  EXPECT_EQ(Gate(Results(WallOnly(base), 1000), Results(WallOnly(cur), 3000)).exit_code, 0);
+}
+
+TEST(TimingGate, PreemptionOnTheWallClockIsNotARegression) {
+  // A busy machine: every wall time 3x (the job waited for a core), the
+  // CPU times as before. The gate reads the CPU clock and passes; on the
+  // wall clock alone the same run would fail.
+  std::mt19937 rng(10);
+  J base = J::array(), busy = J::array();
+  base.push_back(NoisyJob("lm", 50, 20000, 0.05, rng));
+  busy.push_back(NoisyJob("lm", 50, 20000, 0.05, rng, 1000, 3.0));
+  const GateResult g = Gate(Results(base), Results(busy));
+  EXPECT_EQ(g.exit_code, 0) << g.table;
+  EXPECT_EQ(Gate(Results(WallOnly(base)), Results(WallOnly(busy))).exit_code, 1);
+}
+
+TEST(TimingGate, EachRepetitionIsDividedByItsOwnReferencePass) {
+  // The machine slowed down for the current run (the reference pass took
+  // 1.4x the CPU time, a sibling hyperthread busy): so did the code; no
+  // regression. Twice as slow against an unchanged reference: a regression.
+  std::mt19937 rng(11);
+  J base = J::array(), slowed_machine = J::array(), slowed_code = J::array();
+  base.push_back(NoisyJob("lm", 50, 20000, 0.05, rng));
+  slowed_machine.push_back(NoisyJob("lm", 70, 28000, 0.05, rng, 1400));
+  slowed_code.push_back(NoisyJob("lm", 100, 40000, 0.05, rng));
+  EXPECT_EQ(Gate(Results(base), Results(slowed_machine)).exit_code, 0);
+  const GateResult g = Gate(Results(base), Results(slowed_code));
+  EXPECT_EQ(g.exit_code, 1) << g.table;
+  EXPECT_NE(g.table.find("lm | truth | per_sample / reference (CPU clock)"), std::string::npos) << g.table;
+}
+
+TEST(TimingGate, ARepetitionWithoutASampledSolveIsLeftOut) {
+  // The CPU clock samples solves (core/stopwatch.h): a repetition may have
+  // none; the solve comparison uses the others and says so when too few.
+  std::vector<std::vector<double>> solves(5, std::vector<double>(20, 20000));
+  J base = J::array(), cur = J::array();
+  base.push_back(Job("lm", {50000, 50000, 50000, 50000, 50000}, solves));
+  solves[3].clear();
+  cur.push_back(Job("lm", {50000, 50000, 50000, 50000, 50000}, solves));
+  const J rows = PooledTiming(cur);
+  EXPECT_TRUE(rows[0]["by_repetition"]["solve_p99_cpu_ns"][3].is_null());
+  const GateResult g = Gate(Results(base), Results(cur));
+  EXPECT_EQ(g.exit_code, 0) << g.table;
+  EXPECT_NE(g.table.find("solve_p99 / reference (CPU clock) | 5 repetitions | 4 repetitions"), std::string::npos) << g.table;
 }
 
 TEST(TimingGate, TooFewRepetitionsAreNotComparedAndSaySo) {

@@ -19,8 +19,25 @@ std::string Key(const J& j) {
 }
 }  // namespace
 
+// Whether a pooled timing row has the thread CPU clock's figures, each
+// repetition with its reference pass (schema 3.4).
+bool HasCpuTiming(const J& row) {
+  if (!row.contains("by_repetition") || !row["by_repetition"].is_object()) return false;
+  const J& r = row["by_repetition"];
+  for (const char* k : {"per_sample_cpu_ns", "solve_p99_cpu_ns", "reference_cpu_ns"})
+    if (!r.contains(k) || !r[k].is_array()) return false;
+  const std::size_t n = r["reference_cpu_ns"].size();
+  if (r["per_sample_cpu_ns"].size() != n || r["solve_p99_cpu_ns"].size() != n) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!r["reference_cpu_ns"][i].is_number() || !r["per_sample_cpu_ns"][i].is_number() ||
+        !(r["solve_p99_cpu_ns"][i].is_number() || r["solve_p99_cpu_ns"][i].is_null()))
+      return false;
+  return true;
+}
+
 // Timing, per estimator and force source: repetitions as ratios to the
-// reference workload of their own run.
+// reference workload (CPU clock: the pass of the same repetition; wall clock:
+// the run's).
 struct TimingVerdicts {
   std::string error;                              ///< pools differ (a mismatch)
   int compared = 0, skipped = 0;
@@ -52,25 +69,35 @@ TimingVerdicts CompareTiming(const J& base, const J& cur, const GateTolerances& 
       v.skipped_rows += fmt::format("| {} | timing | | | | not compared (merged from shards timed on different hosts or repetitions) |\n", k);
       continue;
     }
-    auto ratios = [](const J& t, const char* metric, double ref) {
+    // The thread CPU clock where both runs have it (schema 3.4): each
+    // repetition over the reference pass its jobs timed right after it; else
+    // the wall clock over the run's reference workload.
+    const bool cpu = HasCpuTiming(*x) && HasCpuTiming(y);
+    auto ratios = [cpu](const J& t, const char* metric, double ref) {
       std::vector<double> r;
-      for (const auto& e : t["by_repetition"][metric]) r.push_back(e.get<double>() / ref);
+      const J& reps = t["by_repetition"];
+      const J& values = reps[cpu ? fmt::format("{}_cpu_ns", metric) : fmt::format("{}_ns", metric)];
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        if (!values[i].is_number()) continue;  // a repetition without a sampled solve
+        const double divisor = cpu ? reps["reference_cpu_ns"][i].get<double>() : ref;
+        if (divisor > 0) r.push_back(values[i].get<double>() / divisor);
+      }
       return r;
     };
-    for (const auto& [metric, threshold] : {std::pair<const char*, double>{"per_sample_ns", tol.per_sample_ratio}, {"solve_p99_ns", tol.solve_ratio}}) {
+    for (const auto& [metric, threshold] : {std::pair<const char*, double>{"per_sample", tol.per_sample_ratio}, {"solve_p99", tol.solve_ratio}}) {
       const auto rb = ratios(*x, metric, ref_b), rc = ratios(y, metric, ref_c);
       if (rb.empty() && rc.empty()) continue;  // no solves on either side
       if (static_cast<int>(rb.size()) < tol.min_repetitions || static_cast<int>(rc.size()) < tol.min_repetitions) {
         ++v.skipped;
-        v.skipped_rows += fmt::format("| {} | {} / reference | {} repetitions | {} repetitions | | not compared (fewer than {}) |\n", k, metric,
-                                      rb.size(), rc.size(), tol.min_repetitions);
+        v.skipped_rows += fmt::format("| {} | {} / reference ({}) | {} repetitions | {} repetitions | | not compared (fewer than {}) |\n", k,
+                                      metric, cpu ? "CPU clock" : "wall clock", rb.size(), rc.size(), tol.min_repetitions);
         continue;
       }
       ++v.compared;
       const double mb = Quantile(rb, 0.5), mc = Quantile(rc, 0.5);
       const double effect = mb > 0 ? mc / mb : (mc > 0 ? INFINITY : 1.0);
       const double p = MannWhitneyGreaterP(rb, rc);
-      const std::string key = fmt::format("{} | {} / reference", k, metric);
+      const std::string key = fmt::format("{} | {} / reference ({})", k, metric, cpu ? "CPU clock" : "wall clock");
       v.effect[key] = effect;
       if (!(effect > threshold && p < tol.timing_alpha)) continue;  // timings vary: only regressions are shown
       v.regressions[key] = fmt::format("{:.4g} | {:.4g} | x{:.2f} > x{:.2f}, p = {:.3g}", mb, mc, effect, threshold, p);
@@ -165,13 +192,15 @@ GateResult Gate(const J& base, const J& cur, const GateTolerances& tol, const st
   const int timing_compared = tv.compared, timing_skipped = tv.skipped;
   regressions += timing_regressions;
   g.table = fmt::format("| job (estimator, forces, dataset, wheel) | metric | baseline | current | verdict |\n|---|---|---|---|---|\n{}", rows);
-  g.table += fmt::format("\n{} jobs compared, {} values changed, {} regressions (reference workload: baseline {:.0f} ns, current {:.0f} ns)\n",
-                         b.size(), changes, regressions - timing_regressions, ref_b, ref_c);
+  g.table += fmt::format("\n{} jobs compared, {} values changed, {} regressions (reference workload, wall clock: baseline {:.0f} ns, current {:.0f} ns; "
+                         "CPU clock: baseline {:.0f} ns, current {:.0f} ns)\n",
+                         b.size(), changes, regressions - timing_regressions, ref_b, ref_c, base.value("reference_workload_cpu_ns", 0.0),
+                         cur.value("reference_workload_cpu_ns", 0.0));
   if (!timing_rows.empty())
     g.table += fmt::format("\n| pool (estimator, forces) | timing | baseline (median) | current (median) | effect | verdict |\n|---|---|---|---|---|---|\n{}",
                            timing_rows);
   g.table += fmt::format("\ntiming: {} comparisons, {} regressions, {} not reproduced in {} rerun(s), {} not compared (slowdown counts above x{} "
-                         "per sample or x{} solve p99 with one-sided Mann-Whitney p < {}, in the run and every rerun)\n",
+                         "per sample or x{} solve p99 with one-sided Mann-Whitney p < {}, in the run and every rerun; thread CPU clock where both runs have it)\n",
                          timing_compared, timing_regressions, not_reproduced, reruns.size(), timing_skipped, tol.per_sample_ratio,
                          tol.solve_ratio, tol.timing_alpha);
   g.exit_code = regressions ? 1 : 0;

@@ -234,7 +234,7 @@ std::string ResultsContentHash(const J& results) {
   return Sha256Hex(canonical.dump());
 }
 
-HistoryDb::Added HistoryDb::Add(const J& r, const std::string& source) {
+HistoryDb::Added HistoryDb::Add(const J& r, const std::string& source, const std::string& commit_override) {
   sqlite3* db = impl_->db;
   Added out;
   out.hash = ResultsContentHash(r);
@@ -264,7 +264,7 @@ HistoryDb::Added HistoryDb::Add(const J& r, const std::string& source) {
       };
       s.Bind(1, out.hash).Bind(2, r["suite"].get<std::string>()).Bind(3, schema).Bind(4, std::int64_t{MajorOf(schema)});
       s.Bind(5, score).Bind(6, std::int64_t{MajorOf(score)});
-      const std::string commit = StrOr(prov, "git_commit");
+      const std::string commit = commit_override.empty() ? StrOr(prov, "git_commit") : commit_override;
       s.Bind(7, commit.empty() ? std::string("unknown") : commit);
       text_or_null(8, StrOr(prov, "git_commit_date"));
       text_or_null(9, StrOr(prov, "date"));
@@ -407,9 +407,11 @@ std::vector<HistoryRun> OrderRuns(std::vector<HistoryRun> runs, const std::vecto
   for (const auto& r : runs) {
     if (pos.count(r.commit)) continue;
     bool found = false;
-    if (r.commit.size() >= 4)
+    // A build of a changed tree ("HASH-dirty") sits at its commit.
+    const std::string hash = r.commit.ends_with("-dirty") ? r.commit.substr(0, r.commit.size() - 6) : r.commit;
+    if (hash.size() >= 4)
       for (std::size_t i = 0; i < topo.size(); ++i)
-        if (topo[i].compare(0, r.commit.size(), r.commit) == 0) {
+        if (topo[i].compare(0, hash.size(), hash) == 0) {
           pos[r.commit] = topo.size() - 1 - i;
           found = true;
           break;
@@ -518,6 +520,7 @@ HistoryCheckResult CheckHistory(const HistoryDb& db, const std::vector<std::stri
     series[{r.suite, r.schema_major, r.score_major, v.estimator, v.force, v.dataset, v.wheel, v.metric}].push_back({order.at(v.run_id), value});
   }
   HistoryCheckResult out;
+  std::set<std::pair<std::string, std::string>> pairs;  // consecutive commits some series compared
   std::string regressions, improvements;
   int n_reg = 0, n_imp = 0;
   for (auto& [key, points] : series) {
@@ -537,6 +540,7 @@ HistoryCheckResult CheckHistory(const HistoryDb& db, const std::vector<std::stri
       }
     }
     ++out.series;
+    for (std::size_t i = 1; i < commits.size(); ++i) pairs.insert({commits[i - 1], commits[i]});
     StepRule rule;
     for (const auto& c : checked)
       if (metric == c.metric) rule = c.rule;
@@ -555,7 +559,14 @@ HistoryCheckResult CheckHistory(const HistoryDb& db, const std::vector<std::stri
                 "|---|---|---|---|---|---|---|---|---|---|---|\n" +
                 regressions + improvements;
   }
-  out.table += fmt::format("history check: {} runs, {} series, {} step regressions, {} improvements\n", runs.size(), out.series, n_reg, n_imp);
+  std::set<std::string> commits;
+  for (const auto& r : runs) commits.insert(r.commit);
+  out.commit_pairs = pairs.size();
+  out.table += fmt::format("history check: {} runs of {} commits, {} series, {} commit pairs compared, {} step regressions, {} improvements\n",
+                           runs.size(), commits.size(), out.series, out.commit_pairs, n_reg, n_imp);
+  if (out.commit_pairs == 0)
+    out.table += runs.empty() ? "history check: nothing compared: the history has no runs\n"
+                              : "history check: nothing compared: no series has runs of two commits (add a run of another commit)\n";
   out.exit_code = n_reg > 0 ? 1 : 0;
   return out;
 }

@@ -69,8 +69,10 @@ class HistoryDb {
     std::size_t jobs = 0, values = 0;
   };
   /// Stores a run (a results object ValidateResults accepted) in one
-  /// transaction; `source` is where it came from (a path, for the record).
-  Added Add(const nlohmann::ordered_json& results, const std::string& source);
+  /// transaction; `source` is where it came from (a path, for the record);
+  /// `commit`, when not empty, replaces provenance.git_commit (a run of a
+  /// build that could not read its commit).
+  Added Add(const nlohmann::ordered_json& results, const std::string& source, const std::string& commit = "");
 
   /// Every run, optionally of one suite only, by id (order with OrderRuns).
   std::vector<HistoryRun> Runs(const std::string& suite = "") const;
@@ -136,6 +138,7 @@ struct HistoryCheckResult {
   int exit_code = 0;   ///< 0 no step regression, 1 at least one
   std::string table;   ///< markdown: every step found, regressions first
   std::size_t series = 0;
+  std::size_t commit_pairs = 0;  ///< distinct pairs of consecutive commits that some series compared (0: nothing compared)
 };
 /// Steps of every job's score (tolerance 2 points), mae (0.02),
 /// overconfident (0.01) and per-sample time relative to the reference

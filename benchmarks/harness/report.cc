@@ -18,18 +18,11 @@
 
 #include "benchmarks/harness/timing.h"
 #include "core/error.h"
+#include "core/provenance.h"
+#include "core/quantile.h"
 #include "core/text_escape.h"
 #include "estimators/dugoff_window.h"
 
-#ifndef MUBENCH_GIT_COMMIT
-#define MUBENCH_GIT_COMMIT "unknown"
-#endif
-#ifndef MUBENCH_GIT_COMMIT_DATE
-#define MUBENCH_GIT_COMMIT_DATE ""
-#endif
-#ifndef MUBENCH_BUILD_TYPE
-#define MUBENCH_BUILD_TYPE "unknown"
-#endif
 
 namespace mubench {
 
@@ -237,25 +230,6 @@ std::string VersionMajor(const std::string& version) {
   return major;
 }
 
-double ReferenceWorkloadNs() {
-  // A fixed piece of the estimators' own work: 200 cost evaluations of a
-  // 2000-sample Dugoff window. The median of 5 repetitions.
-  DugoffWindow w;
-  for (int i = 0; i < 2000; ++i) {
-    const double a = 0.001 + 0.1 * (i % 100) / 100.0;
-    w.Add({0, -1000.0 - i, 4000.0, a, 60000.0});
-  }
-  std::vector<double> times;
-  volatile double sink = 0;
-  for (int rep = 0; rep < 5; ++rep) {
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < 200; ++k) sink = sink + w.Cost(0.3 + 1e-4 * k);
-    times.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(times.begin(), times.end());
-  return times[2];
-}
-
 JobSeries SeriesOf(const JobResult& r) {
   JobSeries s;
   const std::size_t stride = std::max<std::size_t>(1, r.samples.size() / 600);
@@ -311,15 +285,39 @@ J BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard
   return r;
 }
 
+namespace {
+
+// The reference workload of a run (schema 3.4: after the jobs, from the
+// passes they timed; a run whose jobs timed none measures five passes now).
+void AddReference(const J& jobs, J& r) {
+  ReferenceSummary ref = SummariseReference(jobs);
+  if (ref.passes == 0) {
+    std::vector<double> wall, cpu;
+    for (int i = 0; i < 5; ++i) {
+      const ReferencePass p = TimeReferencePass();
+      wall.push_back(p.wall_ns);
+      cpu.push_back(p.cpu_ns);
+    }
+    ref.wall_ns = Quantile(wall, 0.5);
+    ref.cpu_ns = Quantile(cpu, 0.5);
+  }
+  r["reference_workload_ns"] = std::round(ref.wall_ns);
+  r["reference_workload_cpu_ns"] = std::round(ref.cpu_ns);
+  r["reference_workload_passes"] = ref.passes;
+}
+
+}  // namespace
+
 J BuildResults(const Suite& suite, J jobs, int shard_index, int shard_count) {
   J r = ResultsHeader(suite, shard_index, shard_count);
   const J timing = PooledTiming(jobs);
+  AddReference(jobs, r);
   r["jobs"] = std::move(jobs);
   r["timing"] = timing;
   return r;
 }
 
-J ResultsHeader(const Suite& suite, int shard_index, int shard_count) {
+J ResultsHeader(const Suite& suite, int shard_index, int shard_count, int repeat_updates) {
   J r;
   r["schema"] = kResultsSchema;
   r["score_version"] = kScoreVersion;
@@ -332,13 +330,16 @@ J ResultsHeader(const Suite& suite, int shard_index, int shard_count) {
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   J seeds = J::array();
   for (const auto& d : suite.datasets) seeds.push_back({{"dataset", d.label}, {"seed", d.seed}});
-  // git_commit_date (schema 3.2): the commit's date, so a history orders runs by commit.
-  const std::string commit_date = MUBENCH_GIT_COMMIT_DATE;
-  r["provenance"] = {{"git_commit", MUBENCH_GIT_COMMIT}, {"git_commit_date", commit_date.empty() ? J(nullptr) : J(commit_date)},
-                     {"build_type", MUBENCH_BUILD_TYPE}, {"compiler", __VERSION__},
+  // From the build (core/provenance.h). git_commit_date (schema 3.2): the
+  // commit's date, so a history orders runs by commit; build_flavour and
+  // compiler_flags (3.4).
+  const BuildProvenance& b = Provenance();
+  r["provenance"] = {{"git_commit", b.commit}, {"git_commit_date", b.commit_date.empty() ? J(nullptr) : J(b.commit_date)},
+                     {"build_type", b.build_type}, {"build_flavour", b.flavour}, {"compiler", b.compiler}, {"compiler_flags", b.flags},
                      {"date", date},  {"host", host}, {"suite_hash", fmt::format("{:016x}", Fnv1a(suite.source_text))},
                      {"seeds", seeds}, {"shard", fmt::format("{}/{}", shard_index, shard_count)}};
-  r["reference_workload_ns"] = ReferenceWorkloadNs();
+  // A run slowed on purpose to test the gate is marked as such (schema 3.4).
+  if (repeat_updates > 1) r["provenance"]["test_repeat_updates"] = repeat_updates;
   // What each dataset is (for tables by tire family and vehicle).
   J datasets = J::array();
   for (const auto& d : suite.datasets) {
@@ -383,6 +384,14 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
       if (!t.contains(k) || !t[k].is_number_unsigned()) fail(fmt::format("timing[{}].{}: expected a whole number", i, k));
     if (!t.contains("by_repetition") || !t["by_repetition"].is_object()) fail(fmt::format("timing[{}].by_repetition: expected an object", i));
     if (t.contains("comparable") && !t["comparable"].is_boolean()) fail(fmt::format("timing[{}].comparable: expected true or false", i));
+    for (const char* k : {"per_sample_cpu_ns", "solve_p99_cpu_ns", "reference_cpu_ns"}) {  // schema 3.4, optional
+      if (!t["by_repetition"].contains(k)) continue;
+      const J& a = t["by_repetition"][k];
+      if (!a.is_array() || a.size() > 100) fail(fmt::format("timing[{}].by_repetition.{}: expected a list of at most 100 numbers", i, k));
+      for (const auto& x : a)
+        if (!(x.is_null() || (x.is_number() && x.get<double>() >= 0)))
+          fail(fmt::format("timing[{}].by_repetition.{}: expected non-negative numbers or null", i, k));
+    }
     for (const char* k : {"per_sample_ns", "solve_p99_ns"}) {
       const J& a = t["by_repetition"].contains(k) ? t["by_repetition"][k] : J();
       if (!a.is_array()) fail(fmt::format("timing[{}].by_repetition.{}: expected a list of numbers", i, k));
@@ -481,7 +490,8 @@ J MergeResults(const std::vector<J>& shards) {
     if (n != count) throw InputError(fmt::format("merge: shards of different splits ({} and /{})", sh, count));
     if (!seen.insert(i).second) throw InputError(fmt::format("merge: shard {} given twice", sh));
     if (s["provenance"].value("git_commit", "") != shards.front()["provenance"].value("git_commit", ""))
-      throw InputError("merge: shards of different commits");
+      throw InputError(fmt::format("merge: shards of different commits ({} and {}): a merged run must come from one build",
+                                   s["provenance"].value("git_commit", "none"), shards.front()["provenance"].value("git_commit", "none")));
   }
   for (int i = 0; i < count; ++i)
     if (!seen.count(i)) throw InputError(fmt::format("merge: shard {}/{} is missing", i, count));
@@ -529,7 +539,15 @@ J MergeResults(const std::vector<J>& shards) {
     if (s->contains("not_run") && (*s)["not_run"].is_array())
       for (const auto& j : (*s)["not_run"]) not_run.push_back(j);
   out["not_run"] = not_run;
-  out["reference_workload_ns"] = ref;
+  // The reference passes the jobs timed, pooled as the jobs are (shards of
+  // schema 3.3 and older have none: the slowest shard's reference).
+  if (SummariseReference(jobs).passes > 0) {
+    AddReference(jobs, out);
+  } else {
+    out["reference_workload_ns"] = ref;
+    out.erase("reference_workload_cpu_ns");
+    out["reference_workload_passes"] = 0;
+  }
   out["provenance"]["shard"] = "merged";
   return out;
 }
@@ -759,18 +777,32 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
   }
   if (!timing.empty()) {
     md += "\n## Timing (pooled per estimator and force source; medians over the repetitions)\n\n";
-    md += "Estimator: the estimator's own updates per sample; observer: the force source's share per sample (0 where the estimator "
-          "runs its own filters); solve and fit (the solver alone) percentiles in microseconds over n solves per repetition.\n\n";
-    md += "| estimator | forces | estimator (ns/sample) | observer (ns/sample) | end to end (ns/sample) | solve p50 | solve p99 | solve max | fit p50 | fit p99 | fit max | n | repetitions |\n";
-    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md += "Estimator: the estimator's own updates per sample; observer: the force source's Update calls per sample, on samples built "
+          "beforehand (0 where the estimator runs its own filters); solve and fit (the solver alone) percentiles in microseconds over n "
+          "solves per repetition; wall clock. CPU: the same on the thread's CPU clock, which a busy machine's preemptions do not advance "
+          "(the gate compares these); its solve percentiles are over the n sampled solves (core/stopwatch.h, docs/metrics.md \"Timing\").";
+    if (results.contains("reference_workload_cpu_ns") && results["reference_workload_cpu_ns"].is_number())
+      md += fmt::format(" Reference workload: {:.0f} us wall, {:.0f} us CPU (median of {} passes, one after each repetition of each job).",
+                        results.value("reference_workload_ns", 0.0) / 1000, results["reference_workload_cpu_ns"].get<double>() / 1000,
+                        results.value("reference_workload_passes", 0));
+    md += "\n\n| estimator | forces | estimator (ns/sample) | observer (ns/sample) | end to end (ns/sample) | solve p50 | solve p99 | solve max | fit p50 | "
+          "fit p99 | fit max | n | CPU: estimator / observer (ns/sample) | CPU: solve p50 / p99 (n sampled) | repetitions |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : v) {
       if (!timing.count({r.est, r.force})) continue;
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", MdCell(r.est), MdCell(r.force),
+      const std::string cpu = tcell(r, "per_sample_cpu_ns", 1.0, "{:.0f}");
+      const std::string cpu_solve = tcell(r, "solve_p99_cpu_ns", 1000.0, "{:.1f}");
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", MdCell(r.est), MdCell(r.force),
                         tcell(r, "per_sample_ns", 1.0, "{:.0f}"), tcell(r, "observer_ns_per_sample", 1.0, "{:.0f}"),
                         tcell(r, "end_to_end_ns_per_sample", 1.0, "{:.0f}"), tcell(r, "solve_p50_ns", 1000.0, "{:.1f}"),
                         tcell(r, "solve_p99_ns", 1000.0, "{:.1f}"), tcell(r, "solve_max_ns", 1000.0, "{:.1f}"),
                         tcell(r, "fit_p50_ns", 1000.0, "{:.1f}"), tcell(r, "fit_p99_ns", 1000.0, "{:.1f}"),
-                        tcell(r, "fit_max_ns", 1000.0, "{:.1f}"), tcell(r, "solves", 1.0, "{:.0f}"), tcell(r, "repetitions", 1.0, "{:.0f}"));
+                        tcell(r, "fit_max_ns", 1000.0, "{:.1f}"), tcell(r, "solves", 1.0, "{:.0f}"),
+                        cpu == "-" ? "-" : cpu + " / " + tcell(r, "observer_cpu_ns_per_sample", 1.0, "{:.0f}"),
+                        cpu_solve == "-" ? "-"
+                                         : fmt::format("{} / {} ({})", tcell(r, "solve_p50_cpu_ns", 1000.0, "{:.1f}"), cpu_solve,
+                                                       tcell(r, "cpu_solves", 1.0, "{:.0f}")),
+                        tcell(r, "repetitions", 1.0, "{:.0f}"));
     }
   }
   // Per road state: mean estimate over the segment's second half and its error.
@@ -884,6 +916,8 @@ struct RunWriter::State {
   J not_run = J::array();  // jobs whose estimator's inputs this tire and source lack
   std::vector<JobSeries> kept;  // series the leaderboard reads (paper table), by job index
   TimingPools timing;
+  ReferenceSummary reference;                     // passes counted; medians at Finish
+  std::vector<double> reference_wall, reference_cpu;  // every job's reference passes
   std::string group_dataset;
   std::vector<std::size_t> group;  // this dataset's jobs, for its plots
   std::map<std::size_t, JobSeries> group_series;
@@ -898,8 +932,9 @@ struct RunWriter::State {
   }
 };
 
-RunWriter::RunWriter(const Suite& suite, OutputFolder& out, int shard_index, int shard_count) : s_(std::make_unique<State>(out)) {
-  s_->head = ResultsHeader(suite, shard_index, shard_count);
+RunWriter::RunWriter(const Suite& suite, OutputFolder& out, int shard_index, int shard_count, int repeat_updates)
+    : s_(std::make_unique<State>(out)) {
+  s_->head = ResultsHeader(suite, shard_index, shard_count, repeat_updates);
   s_->paper = suite.name == "paper";
 }
 
@@ -926,6 +961,11 @@ void RunWriter::Add(std::size_t index, const JobResult& job) {
     full["series"] = SeriesJson(ser);
     st.out.Append("results.json", ResultsJsonJob(full));  // the list closes in Finish: more jobs may follow
     st.timing.Add(jj);
+    for (const TimingRun& run : job.timing.runs) {
+      st.reference_wall.push_back(run.reference_ns);
+      st.reference_cpu.push_back(run.reference_cpu_ns);
+      ++st.reference.passes;
+    }
     jj.erase("timing");  // the raw timings are pooled; the leaderboard needs the summary only
     const std::string dataset = jj["dataset"].get<std::string>();
     if (dataset != st.group_dataset) {
@@ -952,12 +992,16 @@ J RunWriter::Finish() {
   J after;
   after["timing"] = st.timing.Rows();
   after["not_run"] = st.not_run;
+  after["reference_workload_ns"] = st.reference.passes ? std::round(Quantile(st.reference_wall, 0.5)) : 0.0;
+  after["reference_workload_cpu_ns"] = st.reference.passes ? std::round(Quantile(st.reference_cpu, 0.5)) : 0.0;
+  after["reference_workload_passes"] = st.reference.passes;
+  if (st.reference.passes == 0) AddReference(J::array(), after);
   st.out.Append("results.json", ResultsJsonTail(after));
   st.FlushGroup();
   J results = st.head;
   results["jobs"] = std::move(st.jobs);
-  results["timing"] = after["timing"];
-  results["not_run"] = after["not_run"];
+  for (const char* k : {"timing", "not_run", "reference_workload_ns", "reference_workload_cpu_ns", "reference_workload_passes"})
+    results[k] = after[k];
   st.kept.resize(results["jobs"].size());
   const SeriesSource series(results, &st.kept);
   st.leaderboard = LeaderboardMarkdown(results, series);

@@ -20,7 +20,7 @@ namespace mubench {
 
 /// Schema of results.json (MAJOR.MINOR): the major changes when a reader of
 /// the old one would misread the new one; files of other majors are refused.
-inline constexpr const char* kResultsSchema = "mubench.results/3.3";
+inline constexpr const char* kResultsSchema = "mubench.results/3.4";
 /// The major part of a "NAME/MAJOR.MINOR" or "MAJOR.MINOR" version ("" if none).
 std::string VersionMajor(const std::string& version);
 
@@ -54,9 +54,10 @@ nlohmann::ordered_json JobJson(const JobResult& job, bool with_series = true);
 /// results.json content for a run (or one shard of it) from its reduced jobs,
 /// in the shard's job order.
 nlohmann::ordered_json BuildResults(const Suite& suite, nlohmann::ordered_json jobs, int shard_index, int shard_count);
-/// results.json's keys before the jobs: schema, versions, suite, provenance,
-/// the reference workload (timed now) and the datasets.
-nlohmann::ordered_json ResultsHeader(const Suite& suite, int shard_index, int shard_count);
+/// results.json's keys before the jobs: schema, versions, suite, provenance
+/// (with test_repeat_updates when above 1) and the datasets. The reference
+/// workload follows the jobs (from the passes they timed).
+nlohmann::ordered_json ResultsHeader(const Suite& suite, int shard_index, int shard_count, int repeat_updates = 1);
 /// The same from whole jobs.
 nlohmann::ordered_json BuildResults(const Suite& suite, const std::vector<JobResult>& jobs, int shard_index, int shard_count);
 /// Checks that `r` is a complete results file a gate or a merge can trust:
@@ -84,7 +85,7 @@ void WriteRunFolder(const nlohmann::ordered_json& results, const std::string& di
 /// is the metrics of the jobs, not their series or samples.
 class RunWriter {
  public:
-  RunWriter(const Suite& suite, OutputFolder& out, int shard_index, int shard_count);
+  RunWriter(const Suite& suite, OutputFolder& out, int shard_index, int shard_count, int repeat_updates = 1);
   ~RunWriter();
   /// Thread-safe; each index of 0 .. N-1 once.
   void Add(std::size_t index, const JobResult& job);
@@ -99,8 +100,5 @@ class RunWriter {
   std::unique_ptr<State> s_;
 };
 
-/// Time of the reference workload (ns), measured in the same run as the
-/// estimators so the gate can compare latencies as ratios across machines.
-double ReferenceWorkloadNs();
 
 }  // namespace mubench

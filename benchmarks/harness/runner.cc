@@ -18,6 +18,7 @@
 #include "core/force_source.h"
 #include "core/grip_margin.h"
 #include "core/sensor_sample.h"
+#include "core/stopwatch.h"
 #include "datasets/simulator.h"
 #include "estimators/observers/observer_registry.h"
 #include "estimators/filter_mu.h"
@@ -104,7 +105,7 @@ namespace {
 struct Prepared {
   Dataset ds;
   std::map<std::string, std::vector<TireStates>> forces;
-  std::map<std::string, double> observer_ns;  ///< per force source, over the whole dataset
+  std::map<std::string, double> observer_ns, observer_cpu_ns;  ///< per force source, over the whole dataset
   std::vector<SensorSample> sensors;
 };
 
@@ -121,12 +122,15 @@ std::shared_ptr<const Prepared> Acquire(DatasetSlot& slot, const SuiteDataset& d
   if (!slot.data) {
     auto p = std::make_shared<Prepared>();
     p->ds = Build(d);
+    // The samples are built once (data loading, not observing) and every
+    // observer runs over them; its share times its Update calls alone.
     p->sensors = SensorSamples(p->ds);
     for (const auto& f : forces) {
       auto obs = CreateObserver(f);
-      const auto t0 = std::chrono::steady_clock::now();
-      p->forces[f] = RunObserver(*obs, p->ds);
-      p->observer_ns[f] = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+      ObserverTime time;
+      p->forces[f] = RunObserver(*obs, p->ds.meta.vehicle, p->sensors, &time);
+      p->observer_ns[f] = time.wall_ns;
+      p->observer_cpu_ns[f] = time.cpu_ns;
     }
     slot.data = std::move(p);
   }
@@ -138,35 +142,71 @@ void Release(DatasetSlot& slot) {
   if (--slot.remaining == 0) slot.data.reset();
 }
 
-// Updates are timed in blocks of this many (two clock reads per block, not per
-// update), their estimates kept in a buffer that stays in cache.
-constexpr std::size_t kBlock = 256;
+// Updates are timed in blocks (two reads of each clock per block, not per
+// update; the thread CPU clock costs about 1.5 us a read on a KVM guest), their
+// estimates kept in a buffer of at most 256 kB that stays in cache.
+template <class Out>
+constexpr std::size_t BlockOf() {
+  return std::clamp<std::size_t>((256u << 10) / sizeof(Out), 64, 1024);
+}
+
+// The solve times of one update's estimate, and of its twin's where the
+// updates are repeated (RunOptions::repeat_updates).
+void AddSolve(const MuEstimate& e, const MuEstimate* twin, TimingRun& run) {
+  if (!e.solved) return;
+  double wall = e.solve_ns, fit = e.fit_ns, cpu = e.solve_cpu_ns;
+  if (twin && twin->solved) {
+    wall += twin->solve_ns;
+    fit += twin->fit_ns;
+    // The twin repeats the same computation on the same inputs; where only
+    // one of the two was CPU-sampled, the pair took twice its time.
+    cpu = std::isfinite(cpu) && std::isfinite(twin->solve_cpu_ns) ? cpu + twin->solve_cpu_ns
+          : std::isfinite(cpu)                                     ? 2 * cpu
+                                                                   : 2 * twin->solve_cpu_ns;
+  }
+  run.solve_ns.push_back(wall);
+  if (fit > 0) run.fit_ns.push_back(fit);
+  if (std::isfinite(cpu)) run.solve_cpu_ns.push_back(cpu);
+}
 
 // Runs one estimator over a job's inputs `repetitions` times; `record` sees
-// every estimate of the first run, in order.
+// every estimate of the first run, in order. With `repeat` > 1 (a test of the
+// gate), every update is done that many times, by twins fed the same inputs,
+// inside the timed block.
 template <class Estimator, class Input, class Pick>
 void TimeRuns(const std::function<std::unique_ptr<Estimator>()>& make, const std::vector<Input>& inputs, Pick pick, int repetitions,
-              JobTiming& timing, const std::function<void(std::size_t, const MuEstimate&)>& record) {
-  using Clock = std::chrono::steady_clock;
+              int repeat, JobTiming& timing, const std::function<void(std::size_t, const MuEstimate&)>& record) {
   using Out = decltype(std::declval<Estimator&>().Update(inputs.front()));
-  std::vector<Out> buffer(kBlock);
+  constexpr std::size_t kBlock = BlockOf<Out>();
+  std::vector<Out> buffer(kBlock), twin_buffer(repeat > 1 ? kBlock : 0);
   for (int rep = 0; rep < repetitions; ++rep) {
     auto est = make();
+    std::vector<std::unique_ptr<Estimator>> twins;
+    for (int k = 1; k < repeat; ++k) twins.push_back(make());
     TimingRun run;
     for (std::size_t i0 = 0; i0 < inputs.size(); i0 += kBlock) {
       const std::size_t m = std::min(kBlock, inputs.size() - i0);
-      const auto t0 = Clock::now();
-      for (std::size_t k = 0; k < m; ++k) buffer[k] = est->Update(inputs[i0 + k]);
-      run.compute_ns += std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
+      const Stopwatch sw;
+      if (twins.empty()) {
+        for (std::size_t k = 0; k < m; ++k) buffer[k] = est->Update(inputs[i0 + k]);
+      } else {
+        for (std::size_t k = 0; k < m; ++k) {
+          for (auto& t : twins) twin_buffer[k] = t->Update(inputs[i0 + k]);
+          buffer[k] = est->Update(inputs[i0 + k]);
+        }
+      }
+      run.compute_ns += sw.WallNs();
+      run.compute_cpu_ns += sw.CpuNs();
       for (std::size_t k = 0; k < m; ++k) {
         const MuEstimate& e = pick(buffer[k]);
-        if (e.solved) {
-          run.solve_ns.push_back(e.solve_ns);
-          if (e.fit_ns > 0) run.fit_ns.push_back(e.fit_ns);
-        }
+        AddSolve(e, twins.empty() ? nullptr : &pick(twin_buffer[k]), run);
         if (rep == 0) record(i0 + k, e);
       }
     }
+    // The machine as this repetition saw it (the gate's divisor).
+    const ReferencePass ref = TimeReferencePass();
+    run.reference_ns = ref.wall_ns;
+    run.reference_cpu_ns = ref.cpu_ns;
     timing.runs.push_back(std::move(run));
   }
 }
@@ -176,6 +216,7 @@ void TimeRuns(const std::function<std::unique_ptr<Estimator>()>& make, const std
 std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::function<void(std::size_t, JobResult&&)>& sink) {
   if (ro.jobs < 1) throw InputError("--jobs: expected at least 1");
   if (ro.repetitions < 1) throw InputError("--repetitions: expected at least 1");
+  if (ro.repeat_updates < 1 || ro.repeat_updates > 4) throw InputError("--test-repeat-updates: expected 1 to 4");
   if (ro.shard_count < 1 || ro.shard_index < 0 || ro.shard_index >= ro.shard_count)
     throw InputError(fmt::format("--shard: expected I/N with 0 <= I < N, found {}/{}", ro.shard_index, ro.shard_count));
   struct Job {
@@ -251,7 +292,8 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
           est->Reset(p->ds.meta.vehicle);
           return est;
         };
-        TimeRuns(make, p->sensors, [wheel](const auto& all4) -> const MuEstimate& { return all4[wheel]; }, ro.repetitions, r.timing, record);
+        TimeRuns(make, p->sensors, [wheel](const auto& all4) -> const MuEstimate& { return all4[wheel]; }, ro.repetitions,
+                 ro.repeat_updates, r.timing, record);
       } else {
         const auto& states = p->forces.at(job.force);
         const auto samples = TireSamplesFromStates(p->ds, states, job.wheel);
@@ -269,8 +311,10 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
         }
         if (r.not_run.empty()) {
           r.timing.observer_ns = p->observer_ns.at(job.force);
+          r.timing.observer_cpu_ns = p->observer_cpu_ns.at(job.force);
           const std::function<std::unique_ptr<MuEstimator>()> make = [&] { return CreateEstimator(job.est->name, job.est->options); };
-          TimeRuns(make, samples, [](const MuEstimate& e) -> const MuEstimate& { return e; }, ro.repetitions, r.timing, record);
+          TimeRuns(make, samples, [](const MuEstimate& e) -> const MuEstimate& { return e; }, ro.repetitions, ro.repeat_updates, r.timing,
+                   record);
         }
       }
       sink(j, std::move(r));

@@ -57,6 +57,11 @@ struct RunOptions {
   bool progress = false;                 ///< progress bar on stderr (a terminal)
   std::size_t progress_every = 0;        ///< without the bar: a line on stderr every this many jobs (0: none)
   int repetitions = 1;                   ///< times each job's estimator is timed (the first run gives the results)
+  /// A test of the gate only (mubench run --test-repeat-updates): every
+  /// update is done this many times, by twin estimators fed the same inputs
+  /// inside the timed blocks, so the code is that many times slower; results
+  /// are unchanged and results.json says so (provenance.test_repeat_updates).
+  int repeat_updates = 1;
 };
 
 /// Runs the suite's jobs (of this shard) and hands each finished one to

@@ -6,6 +6,8 @@
 #include <string>
 
 #include "core/quantile.h"
+#include "core/stopwatch.h"
+#include "estimators/dugoff_window.h"
 
 namespace mubench {
 
@@ -92,30 +94,81 @@ double TimeSet::Quantile(double q) const {
   return max_;
 }
 
+ReferencePass TimeReferencePass() {
+  // Built once per thread: the pass times the cost evaluations only.
+  thread_local const DugoffWindow w = [] {
+    DugoffWindow x;
+    for (int i = 0; i < 2000; ++i) {
+      const double a = 0.001 + 0.1 * (i % 100) / 100.0;
+      x.Add({0, -1000.0 - i, 4000.0, a, 60000.0});
+    }
+    return x;
+  }();
+  volatile double sink = 0;
+  const Stopwatch sw;
+  for (int k = 0; k < 200; ++k) sink = sink + w.Cost(0.3 + 1e-4 * k);
+  return {sw.WallNs(), sw.CpuNs()};
+}
+
+ReferenceSummary SummariseReference(const J& jobs) {
+  std::vector<double> wall, cpu;
+  for (const auto& j : jobs) {
+    if (!j.is_object() || !j.contains("timing") || !j["timing"].is_object()) continue;
+    const J& t = j["timing"];
+    if (!t.contains("reference_ns") || !t.contains("reference_cpu_ns")) continue;
+    const auto w = Numbers(t["reference_ns"]), c = Numbers(t["reference_cpu_ns"]);
+    for (double x : w)
+      if (x > 0) wall.push_back(x);
+    for (double x : c)
+      if (x > 0) cpu.push_back(x);
+  }
+  ReferenceSummary r;
+  r.passes = wall.size();
+  if (!wall.empty()) r.wall_ns = QuantileInPlace(wall, 0.5);
+  if (!cpu.empty()) r.cpu_ns = QuantileInPlace(cpu, 0.5);
+  return r;
+}
+
 void AddJobTiming(const JobTiming& t, J& job) {
   const double n = static_cast<double>(std::max<std::size_t>(t.samples, 1));
-  std::vector<double> per_sample, solves, fits;
-  J compute = J::array(), solve = J::array(), fit = J::array();
+  std::vector<double> per_sample, per_sample_cpu, solves, fits, solves_cpu;
+  J compute = J::array(), compute_cpu = J::array(), solve = J::array(), fit = J::array(), solve_cpu = J::array();
+  J reference = J::array(), reference_cpu = J::array();
   for (const auto& r : t.runs) {
     per_sample.push_back(r.compute_ns / n);
+    per_sample_cpu.push_back(r.compute_cpu_ns / n);
     solves.insert(solves.end(), r.solve_ns.begin(), r.solve_ns.end());
     fits.insert(fits.end(), r.fit_ns.begin(), r.fit_ns.end());
+    solves_cpu.insert(solves_cpu.end(), r.solve_cpu_ns.begin(), r.solve_cpu_ns.end());
     compute.push_back(Ns(r.compute_ns));
+    compute_cpu.push_back(Ns(r.compute_cpu_ns));
     solve.push_back(TimesJson(r.solve_ns));
     fit.push_back(TimesJson(r.fit_ns));
+    solve_cpu.push_back(TimesJson(r.solve_cpu_ns));
+    reference.push_back(Ns(r.reference_ns));
+    reference_cpu.push_back(Ns(r.reference_cpu_ns));
   }
   const double ps = per_sample.empty() ? 0.0 : Quantile(per_sample, 0.5);
+  const double ps_cpu = per_sample_cpu.empty() ? 0.0 : Quantile(per_sample_cpu, 0.5);
   job["per_sample_ns"] = std::round(ps * 10) / 10;
+  job["per_sample_cpu_ns"] = std::round(ps_cpu * 10) / 10;
   job["observer_ns_per_sample"] = std::round(t.observer_ns / n * 10) / 10;
+  job["observer_cpu_ns_per_sample"] = std::round(t.observer_cpu_ns / n * 10) / 10;
   job["end_to_end_ns_per_sample"] = std::round((ps + t.observer_ns / n) * 10) / 10;
+  job["end_to_end_cpu_ns_per_sample"] = std::round((ps_cpu + t.observer_cpu_ns / n) * 10) / 10;
   job["solves"] = t.runs.empty() ? 0 : t.runs.front().solve_ns.size();
   job["solve_p50_ns"] = NsOrNull(solves, 0.5);
   job["solve_p99_ns"] = NsOrNull(solves, 0.99);
   job["solve_max_ns"] = solves.empty() ? J(nullptr) : Ns(Max(solves));
+  job["solve_p50_cpu_ns"] = NsOrNull(solves_cpu, 0.5);
+  job["solve_p99_cpu_ns"] = NsOrNull(solves_cpu, 0.99);
   job["fit_p50_ns"] = NsOrNull(fits, 0.5);
   job["fit_p99_ns"] = NsOrNull(fits, 0.99);
   job["fit_max_ns"] = fits.empty() ? J(nullptr) : Ns(Max(fits));
-  job["timing"] = {{"samples", t.samples}, {"observer_ns", Ns(t.observer_ns)}, {"compute_ns", compute}, {"solve_ns", solve}, {"fit_ns", fit}};
+  job["timing"] = {{"samples", t.samples},         {"observer_ns", Ns(t.observer_ns)}, {"observer_cpu_ns", Ns(t.observer_cpu_ns)},
+                   {"compute_ns", compute},        {"compute_cpu_ns", compute_cpu},    {"solve_ns", solve},
+                   {"solve_cpu_ns", solve_cpu},    {"fit_ns", fit},                    {"reference_ns", reference},
+                   {"reference_cpu_ns", reference_cpu}};
 }
 
 void TimingPools::Add(const J& j) {
@@ -128,23 +181,37 @@ void TimingPools::Add(const J& j) {
   if (!pools_.count(key)) order_.push_back(key);
   Pool& p = pools_[key];
   const auto compute = Numbers(field("compute_ns"));
-  const J solve = field("solve_ns"), fit = field("fit_ns");
+  const auto compute_cpu = Numbers(field("compute_cpu_ns"));
+  const auto reference_cpu = Numbers(field("reference_cpu_ns"));
+  const J solve = field("solve_ns"), fit = field("fit_ns"), solve_cpu = field("solve_cpu_ns");
+  // CPU timings (schema 3.4) pool only while every job of the pool has them.
+  p.cpu = p.cpu && compute_cpu.size() == compute.size() && reference_cpu.size() == compute.size() && solve_cpu.is_array() &&
+          solve_cpu.size() == compute.size();
   // Repetitions pool index by index; a job with fewer limits the pool to them.
   const std::size_t reps = p.jobs == 0 ? compute.size() : std::min(p.compute.size(), compute.size());
   p.compute.resize(reps, 0.0);
+  p.compute_cpu.resize(reps, 0.0);
   p.solve.resize(reps);
   p.fit.resize(reps);
+  p.solve_cpu.resize(reps);
+  p.reference_cpu.resize(reps);
   for (std::size_t r = 0; r < reps; ++r) {
     p.compute[r] += compute[r];
     const std::size_t before = p.solve[r].count();
     p.solve[r].Add(solve.is_array() && r < solve.size() ? solve[r] : J());
     p.fit[r].Add(fit.is_array() && r < fit.size() ? fit[r] : J());
     if (r == 0) p.solves += p.solve[r].count() - before;
+    if (p.cpu) {
+      p.compute_cpu[r] += compute_cpu[r];
+      p.solve_cpu[r].Add(solve_cpu[r]);
+      p.reference_cpu[r].push_back(reference_cpu[r]);
+    }
   }
   ++p.jobs;
-  const J samples = field("samples"), observer = field("observer_ns");
+  const J samples = field("samples"), observer = field("observer_ns"), observer_cpu = field("observer_cpu_ns");
   if (samples.is_number_unsigned()) p.samples += samples.get<std::size_t>();
   if (observer.is_number() && observer.get<double>() >= 0) p.observer_ns += observer.get<double>();
+  if (observer_cpu.is_number() && observer_cpu.get<double>() >= 0) p.observer_cpu_ns += observer_cpu.get<double>();
 }
 
 J TimingPools::Rows() const {
@@ -186,6 +253,38 @@ J TimingPools::Rows() const {
     J reps = {{"per_sample_ns", J::array()}, {"solve_p99_ns", J::array()}};
     for (double v : per_sample) reps["per_sample_ns"].push_back(std::round(v * 10) / 10);
     for (double v : s99) reps["solve_p99_ns"].push_back(Ns(v));
+    // The thread CPU clock (schema 3.4): per repetition, the pool's per-sample
+    // cost and sampled solve p99 with the median of the reference passes its
+    // jobs timed right after that repetition (the gate's ratios).
+    if (p.cpu && p.jobs > 0) {
+      std::vector<double> ps_cpu, s50_cpu, s99_cpu, refs;
+      J by_ps = J::array(), by_s99 = J::array(), by_ref = J::array();
+      for (std::size_t r = 0; r < p.compute_cpu.size(); ++r) {
+        ps_cpu.push_back(p.compute_cpu[r] / n);
+        by_ps.push_back(std::round(ps_cpu.back() * 10) / 10);
+        const double ref = p.reference_cpu[r].empty() ? 0.0 : Quantile(p.reference_cpu[r], 0.5);
+        by_ref.push_back(Ns(ref));
+        refs.insert(refs.end(), p.reference_cpu[r].begin(), p.reference_cpu[r].end());
+        if (!p.solve_cpu[r].empty()) {
+          s50_cpu.push_back(p.solve_cpu[r].Quantile(0.5));
+          s99_cpu.push_back(p.solve_cpu[r].Quantile(0.99));
+          by_s99.push_back(Ns(s99_cpu.back()));
+        } else {
+          by_s99.push_back(nullptr);  // no solve of this repetition was sampled
+        }
+      }
+      const double pc = ps_cpu.empty() ? 0.0 : Quantile(ps_cpu, 0.5);
+      row["per_sample_cpu_ns"] = std::round(pc * 10) / 10;
+      row["observer_cpu_ns_per_sample"] = std::round(p.observer_cpu_ns / n * 10) / 10;
+      row["end_to_end_cpu_ns_per_sample"] = std::round((pc + p.observer_cpu_ns / n) * 10) / 10;
+      row["cpu_solves"] = p.solve_cpu.empty() ? 0 : p.solve_cpu.front().count();
+      row["solve_p50_cpu_ns"] = Median(s50_cpu);
+      row["solve_p99_cpu_ns"] = Median(s99_cpu);
+      row["reference_cpu_ns"] = Median(refs);
+      reps["per_sample_cpu_ns"] = by_ps;
+      reps["solve_p99_cpu_ns"] = by_s99;
+      reps["reference_cpu_ns"] = by_ref;
+    }
     row["by_repetition"] = reps;
     out.push_back(row);
   }

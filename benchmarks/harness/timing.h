@@ -18,17 +18,42 @@
 namespace mubench {
 
 struct TimingRun {
-  double compute_ns = 0;  ///< every Update of the job
-  std::vector<double> solve_ns, fit_ns;  ///< per solve (fit_ns: solves that fit)
+  double compute_ns = 0;      ///< every Update of the job, wall clock
+  double compute_cpu_ns = 0;  ///< the same on the thread's CPU clock
+  std::vector<double> solve_ns, fit_ns;  ///< per solve, wall clock (fit_ns: solves that fit)
+  std::vector<double> solve_cpu_ns;      ///< the solves SolveTimer sampled, thread CPU clock (core/stopwatch.h)
+  /// One pass of the reference workload right after this repetition, on the
+  /// same thread (wall and CPU clock): the machine as this repetition saw it.
+  double reference_ns = 0, reference_cpu_ns = 0;
 };
 
 struct JobTiming {
   std::size_t samples = 0;
-  /// The observer's time over the whole dataset for this job's force source
-  /// (ns); 0 for vehicle-level estimators, whose filters are in compute_ns.
-  double observer_ns = 0;
+  /// The observer's Update calls over the whole dataset for this job's force
+  /// source, on samples built beforehand (ns, wall and thread CPU clock); 0
+  /// for vehicle-level estimators, whose filters are in compute_ns.
+  double observer_ns = 0, observer_cpu_ns = 0;
   std::vector<TimingRun> runs;  ///< one per repetition
 };
+
+/// One pass of the reference workload: a fixed piece of the estimators' own
+/// work (200 cost evaluations of a 2000-sample Dugoff window), timed on both
+/// clocks. The runner times one after every repetition of every job, so the
+/// gate divides each repetition's times by the reference the same thread
+/// measured at the same moment.
+struct ReferencePass {
+  double wall_ns = 0, cpu_ns = 0;
+};
+ReferencePass TimeReferencePass();
+
+/// The reference workload of a run: the medians of the passes its jobs
+/// timed (jobs' timing.reference_ns and reference_cpu_ns); passes = 0 when
+/// the jobs have none (results before schema 3.4).
+struct ReferenceSummary {
+  double wall_ns = 0, cpu_ns = 0;
+  std::size_t passes = 0;
+};
+ReferenceSummary SummariseReference(const nlohmann::ordered_json& jobs);
 
 /// The raw timings of a job as stored in results.json (`timing`), and the
 /// job's summary fields (per_sample_ns, observer_ns_per_sample,
@@ -67,9 +92,11 @@ class TimingPools {
  private:
   struct Pool {
     std::size_t jobs = 0, samples = 0, solves = 0;
-    double observer_ns = 0;
-    std::vector<double> compute;                   // per repetition
-    std::vector<TimeSet> solve, fit;  // per repetition
+    double observer_ns = 0, observer_cpu_ns = 0;
+    bool cpu = true;                              // every job had CPU timings
+    std::vector<double> compute, compute_cpu;     // per repetition
+    std::vector<TimeSet> solve, fit, solve_cpu;   // per repetition
+    std::vector<std::vector<double>> reference_cpu;  // per repetition, the jobs' passes
   };
   std::map<std::pair<std::string, std::string>, Pool> pools_;
   std::vector<std::pair<std::string, std::string>> order_;
