@@ -7,6 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "benchmarks/bench_main.h"
 #include "core/dataset_io.h"
 #include "datasets/simulator.h"
 
@@ -119,4 +120,4 @@ BENCHMARK(BM_ReadMillionRows)->Unit(benchmark::kMillisecond)->Iterations(1);
 }  // namespace
 }  // namespace mubench
 
-BENCHMARK_MAIN();
+MUBENCH_BENCHMARK_MAIN();

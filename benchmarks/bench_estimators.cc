@@ -11,6 +11,7 @@
 // (every online_assess_every samples) reported apart.
 #include <benchmark/benchmark.h>
 
+#include "benchmarks/bench_main.h"
 #include <algorithm>
 #include <chrono>
 
@@ -403,4 +404,4 @@ BENCHMARK(BM_OnlineAssess)->Unit(benchmark::kMicrosecond);
 }  // namespace
 }  // namespace mubench
 
-BENCHMARK_MAIN();
+MUBENCH_BENCHMARK_MAIN();

@@ -2,6 +2,7 @@
 // seed's chicane (dry, default noise). One iteration is one sensor sample.
 #include <benchmark/benchmark.h>
 
+#include "benchmarks/bench_main.h"
 #include "core/force_source.h"
 #include "core/sensor_sample.h"
 #include "datasets/simulator.h"
@@ -30,6 +31,8 @@ void BM_ObserverStep(benchmark::State& state, const char* name) {
     if (++i == samples.size()) i = 0;
   }
 }
+BENCHMARK_CAPTURE(BM_ObserverStep, truth, "truth");
+BENCHMARK_CAPTURE(BM_ObserverStep, measured, "measured");
 BENCHMARK_CAPTURE(BM_ObserverStep, linear_kf, "linear_kf");
 BENCHMARK_CAPTURE(BM_ObserverStep, ekf, "ekf");
 BENCHMARK_CAPTURE(BM_ObserverStep, ukf, "ukf");
@@ -66,4 +69,4 @@ BENCHMARK_CAPTURE(BM_JointStep, ukf_mu, "ukf_mu");
 }  // namespace
 }  // namespace mubench
 
-BENCHMARK_MAIN();
+MUBENCH_BENCHMARK_MAIN();

@@ -5,6 +5,7 @@
 // evaluation per family.
 #include <benchmark/benchmark.h>
 
+#include "benchmarks/bench_main.h"
 #include <filesystem>
 #include <string>
 
@@ -124,4 +125,4 @@ BENCHMARK(BM_SimulateCircle1kHz)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace mubench
 
-BENCHMARK_MAIN();
+MUBENCH_BENCHMARK_MAIN();

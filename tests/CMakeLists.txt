@@ -7,7 +7,10 @@ target_compile_definitions(mubench_tests PRIVATE
   MUBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   MUBENCH_BINARY="$<TARGET_FILE:mubench>")
 add_dependencies(mubench_tests mubench)
-gtest_discover_tests(mubench_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Label `fast`: the unit tests and the quick checks, for a development loop
+# (ctest --preset release -L fast); the scripts that install packages, build
+# plugins or drive a browser are not in it.
+gtest_discover_tests(mubench_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS fast)
 
 # The command line's contract: exit codes and one-line errors.
 add_test(NAME cli.contract
@@ -18,7 +21,7 @@ set_tests_properties(cli.contract PROPERTIES TIMEOUT 300)
 # --version and results.json against HEAD, history add's refusal of an unknown commit.
 add_test(NAME provenance.build
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/provenance_test.sh $<TARGET_FILE:mubench> ${CMAKE_SOURCE_DIR})
-set_tests_properties(provenance.build PROPERTIES TIMEOUT 300)
+set_tests_properties(provenance.build PROPERTIES TIMEOUT 300 LABELS fast)
 
 # Out-of-tree plugins: install, build examples/plugin against the prefix, run it.
 add_test(NAME plugin.out_of_tree
@@ -28,6 +31,7 @@ set_tests_properties(plugin.out_of_tree PROPERTIES TIMEOUT 600)
 # Includes follow the data flow (one library per layer); the check catches planted violations.
 add_test(NAME layering.check COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layering.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME layering.self_test COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-layering.sh --self-test)
+set_tests_properties(layering.check layering.self_test PROPERTIES LABELS fast)
 
 # The HTML dashboard in headless Chromium (installs Debian's chromium when
 # missing; exit 77, skipped, when it cannot).

@@ -961,11 +961,11 @@ void RunWriter::Add(std::size_t index, const JobResult& job) {
     full["series"] = SeriesJson(ser);
     st.out.Append("results.json", ResultsJsonJob(full));  // the list closes in Finish: more jobs may follow
     st.timing.Add(jj);
-    for (const TimingRun& run : job.timing.runs) {
-      st.reference_wall.push_back(run.reference_ns);
-      st.reference_cpu.push_back(run.reference_cpu_ns);
-      ++st.reference.passes;
-    }
+    // The reference passes as stored (whole ns), taken as SummariseReference takes them.
+    for (const auto& x : jj["timing"]["reference_ns"])
+      if (x.get<double>() > 0) st.reference_wall.push_back(x.get<double>()), ++st.reference.passes;
+    for (const auto& x : jj["timing"]["reference_cpu_ns"])
+      if (x.get<double>() > 0) st.reference_cpu.push_back(x.get<double>());
     jj.erase("timing");  // the raw timings are pooled; the leaderboard needs the summary only
     const std::string dataset = jj["dataset"].get<std::string>();
     if (dataset != st.group_dataset) {
@@ -993,7 +993,7 @@ J RunWriter::Finish() {
   after["timing"] = st.timing.Rows();
   after["not_run"] = st.not_run;
   after["reference_workload_ns"] = st.reference.passes ? std::round(Quantile(st.reference_wall, 0.5)) : 0.0;
-  after["reference_workload_cpu_ns"] = st.reference.passes ? std::round(Quantile(st.reference_cpu, 0.5)) : 0.0;
+  after["reference_workload_cpu_ns"] = st.reference_cpu.empty() ? 0.0 : std::round(Quantile(st.reference_cpu, 0.5));
   after["reference_workload_passes"] = st.reference.passes;
   if (st.reference.passes == 0) AddReference(J::array(), after);
   st.out.Append("results.json", ResultsJsonTail(after));
