@@ -23,7 +23,7 @@ const BuildProvenance& Provenance();
 /// True when `commit` names a commit ("unknown" and "" do not).
 bool KnownCommit(const std::string& commit);
 
-/// One line for --version: "mubench VERSION (commit COMMIT, DATE; BUILD_TYPE, FLAVOUR; COMPILER)".
+/// One line for --version: "mubench VERSION (commit COMMIT, DATE; BUILD_TYPE, FLAVOUR; COMPILER; flags FLAGS)".
 std::string VersionLine();
 
 }  // namespace mubench

@@ -37,6 +37,7 @@ thread_local double next_sampled_wall = 0;
 
 SolveTimer::SolveTimer(bool may_sample) : wall0_(mubench::WallNs()), cpu0_(NAN), sampled_(may_sample && wall0_ >= next_sampled_wall) {
   if (sampled_) {
+    ThreadCpuClockCostNs();  // measured once, before the clocks start
     cpu0_ = ThreadCpuNs();
     wall0_ = mubench::WallNs();  // the wall time leaves the CPU clock's read out
   }

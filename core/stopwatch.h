@@ -25,7 +25,8 @@ double ThreadCpuClockCostNs();
 /// Wall and thread CPU time of one stretch of code, from construction.
 class Stopwatch {
  public:
-  Stopwatch() : cpu0_(ThreadCpuNs()), wall0_(mubench::WallNs()) {}
+  // The clock's cost is measured (once per process) before the clocks start.
+  Stopwatch() : cpu0_((ThreadCpuClockCostNs(), ThreadCpuNs())), wall0_(mubench::WallNs()) {}
   double WallNs() const { return mubench::WallNs() - wall0_; }
   /// Less one clock read's cost (ThreadCpuClockCostNs), the part of the two
   /// reads that falls between them; never negative.
@@ -41,8 +42,8 @@ class Stopwatch {
 /// previous sampled solve ended. The choice is made before the solve starts,
 /// so it does not depend on the solve's length: the sampled solves are an
 /// unbiased subset. Window estimators (a solve every few hundred samples)
-/// have every or every other solve sampled; one that solves at every sample,
-/// about one solve in fifty.
+/// have half to all of their solves sampled; one that solves at every sample
+/// (exact_incremental, 1-2 us a solve), about one in thirteen.
 class SolveTimer {
  public:
   /// `may_sample` false: a stretch that may turn out not to be a solve is

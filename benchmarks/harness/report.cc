@@ -289,8 +289,7 @@ namespace {
 
 // The reference workload of a run (schema 3.4: after the jobs, from the
 // passes they timed; a run whose jobs timed none measures five passes now).
-void AddReference(const J& jobs, J& r) {
-  ReferenceSummary ref = SummariseReference(jobs);
+void AddReference(ReferenceSummary ref, J& r) {
   if (ref.passes == 0) {
     std::vector<double> wall, cpu;
     for (int i = 0; i < 5; ++i) {
@@ -310,10 +309,11 @@ void AddReference(const J& jobs, J& r) {
 
 J BuildResults(const Suite& suite, J jobs, int shard_index, int shard_count) {
   J r = ResultsHeader(suite, shard_index, shard_count);
-  const J timing = PooledTiming(jobs);
-  AddReference(jobs, r);
+  TimingPools pools;
+  for (const auto& j : jobs) pools.Add(j);
+  AddReference(pools.Reference(), r);
   r["jobs"] = std::move(jobs);
-  r["timing"] = timing;
+  r["timing"] = pools.Rows();
   return r;
 }
 
@@ -529,7 +529,9 @@ J MergeResults(const std::vector<J>& shards) {
     hosts.insert(sh["provenance"].value("host", ""));
     for (const auto& t : sh["timing"]) reps.insert(t.value("repetitions", std::size_t{0}));
   }
-  J timing = PooledTiming(jobs);
+  TimingPools pools;
+  for (const auto& j : jobs) pools.Add(j);
+  J timing = pools.Rows();
   if (hosts.size() > 1 || reps.size() > 1)
     for (auto& t : timing) t["comparable"] = false;
   out["jobs"] = jobs;
@@ -541,8 +543,8 @@ J MergeResults(const std::vector<J>& shards) {
   out["not_run"] = not_run;
   // The reference passes the jobs timed, pooled as the jobs are (shards of
   // schema 3.3 and older have none: the slowest shard's reference).
-  if (SummariseReference(jobs).passes > 0) {
-    AddReference(jobs, out);
+  if (pools.Reference().passes > 0) {
+    AddReference(pools.Reference(), out);
   } else {
     out["reference_workload_ns"] = ref;
     out.erase("reference_workload_cpu_ns");
@@ -916,8 +918,6 @@ struct RunWriter::State {
   J not_run = J::array();  // jobs whose estimator's inputs this tire and source lack
   std::vector<JobSeries> kept;  // series the leaderboard reads (paper table), by job index
   TimingPools timing;
-  ReferenceSummary reference;                     // passes counted; medians at Finish
-  std::vector<double> reference_wall, reference_cpu;  // every job's reference passes
   std::string group_dataset;
   std::vector<std::size_t> group;  // this dataset's jobs, for its plots
   std::map<std::size_t, JobSeries> group_series;
@@ -961,11 +961,6 @@ void RunWriter::Add(std::size_t index, const JobResult& job) {
     full["series"] = SeriesJson(ser);
     st.out.Append("results.json", ResultsJsonJob(full));  // the list closes in Finish: more jobs may follow
     st.timing.Add(jj);
-    // The reference passes as stored (whole ns), taken as SummariseReference takes them.
-    for (const auto& x : jj["timing"]["reference_ns"])
-      if (x.get<double>() > 0) st.reference_wall.push_back(x.get<double>()), ++st.reference.passes;
-    for (const auto& x : jj["timing"]["reference_cpu_ns"])
-      if (x.get<double>() > 0) st.reference_cpu.push_back(x.get<double>());
     jj.erase("timing");  // the raw timings are pooled; the leaderboard needs the summary only
     const std::string dataset = jj["dataset"].get<std::string>();
     if (dataset != st.group_dataset) {
@@ -992,10 +987,7 @@ J RunWriter::Finish() {
   J after;
   after["timing"] = st.timing.Rows();
   after["not_run"] = st.not_run;
-  after["reference_workload_ns"] = st.reference.passes ? std::round(Quantile(st.reference_wall, 0.5)) : 0.0;
-  after["reference_workload_cpu_ns"] = st.reference_cpu.empty() ? 0.0 : std::round(Quantile(st.reference_cpu, 0.5));
-  after["reference_workload_passes"] = st.reference.passes;
-  if (st.reference.passes == 0) AddReference(J::array(), after);
+  AddReference(st.timing.Reference(), after);
   st.out.Append("results.json", ResultsJsonTail(after));
   st.FlushGroup();
   J results = st.head;

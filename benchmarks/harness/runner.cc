@@ -150,23 +150,26 @@ constexpr std::size_t BlockOf() {
   return std::clamp<std::size_t>((256u << 10) / sizeof(Out), 64, 1024);
 }
 
-// The solve times of one update's estimate, and of its twin's where the
-// updates are repeated (RunOptions::repeat_updates).
-void AddSolve(const MuEstimate& e, const MuEstimate* twin, TimingRun& run) {
+// The solve times of one update: its estimate's, with the twins' where the
+// updates are repeated (RunOptions::repeat_updates; `twins` of them, in
+// `twin_out` at `stride`). The twins repeat the same computation on the same
+// inputs, so the CPU time of the group is that of its CPU-sampled members
+// scaled up to all of them.
+template <class Out, class Pick>
+void AddSolve(const MuEstimate& e, const Out* twin_out, std::size_t twins, Pick pick, TimingRun& run) {
   if (!e.solved) return;
-  double wall = e.solve_ns, fit = e.fit_ns, cpu = e.solve_cpu_ns;
-  if (twin && twin->solved) {
-    wall += twin->solve_ns;
-    fit += twin->fit_ns;
-    // The twin repeats the same computation on the same inputs; where only
-    // one of the two was CPU-sampled, the pair took twice its time.
-    cpu = std::isfinite(cpu) && std::isfinite(twin->solve_cpu_ns) ? cpu + twin->solve_cpu_ns
-          : std::isfinite(cpu)                                     ? 2 * cpu
-                                                                   : 2 * twin->solve_cpu_ns;
+  double wall = e.solve_ns, fit = e.fit_ns, cpu = std::isfinite(e.solve_cpu_ns) ? e.solve_cpu_ns : 0.0;
+  std::size_t sampled = std::isfinite(e.solve_cpu_ns);
+  for (std::size_t t = 0; t < twins; ++t) {
+    const MuEstimate& x = pick(twin_out[t]);
+    if (!x.solved) continue;
+    wall += x.solve_ns;
+    fit += x.fit_ns;
+    if (std::isfinite(x.solve_cpu_ns)) cpu += x.solve_cpu_ns, ++sampled;
   }
   run.solve_ns.push_back(wall);
   if (fit > 0) run.fit_ns.push_back(fit);
-  if (std::isfinite(cpu)) run.solve_cpu_ns.push_back(cpu);
+  if (sampled > 0) run.solve_cpu_ns.push_back(cpu * static_cast<double>(twins + 1) / static_cast<double>(sampled));
 }
 
 // Runs one estimator over a job's inputs `repetitions` times; `record` sees
@@ -178,7 +181,8 @@ void TimeRuns(const std::function<std::unique_ptr<Estimator>()>& make, const std
               int repeat, JobTiming& timing, const std::function<void(std::size_t, const MuEstimate&)>& record) {
   using Out = decltype(std::declval<Estimator&>().Update(inputs.front()));
   constexpr std::size_t kBlock = BlockOf<Out>();
-  std::vector<Out> buffer(kBlock), twin_buffer(repeat > 1 ? kBlock : 0);
+  const std::size_t n_twins = static_cast<std::size_t>(repeat - 1);
+  std::vector<Out> buffer(kBlock), twin_buffer(kBlock * n_twins);  // twin t of update k at k * n_twins + t
   for (int rep = 0; rep < repetitions; ++rep) {
     auto est = make();
     std::vector<std::unique_ptr<Estimator>> twins;
@@ -191,7 +195,7 @@ void TimeRuns(const std::function<std::unique_ptr<Estimator>()>& make, const std
         for (std::size_t k = 0; k < m; ++k) buffer[k] = est->Update(inputs[i0 + k]);
       } else {
         for (std::size_t k = 0; k < m; ++k) {
-          for (auto& t : twins) twin_buffer[k] = t->Update(inputs[i0 + k]);
+          for (std::size_t t = 0; t < n_twins; ++t) twin_buffer[k * n_twins + t] = twins[t]->Update(inputs[i0 + k]);
           buffer[k] = est->Update(inputs[i0 + k]);
         }
       }
@@ -199,7 +203,7 @@ void TimeRuns(const std::function<std::unique_ptr<Estimator>()>& make, const std
       run.compute_cpu_ns += sw.CpuNs();
       for (std::size_t k = 0; k < m; ++k) {
         const MuEstimate& e = pick(buffer[k]);
-        AddSolve(e, twins.empty() ? nullptr : &pick(twin_buffer[k]), run);
+        AddSolve(e, twin_buffer.data() + k * n_twins, n_twins, pick, run);
         if (rep == 0) record(i0 + k, e);
       }
     }

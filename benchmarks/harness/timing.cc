@@ -110,25 +110,6 @@ ReferencePass TimeReferencePass() {
   return {sw.WallNs(), sw.CpuNs()};
 }
 
-ReferenceSummary SummariseReference(const J& jobs) {
-  std::vector<double> wall, cpu;
-  for (const auto& j : jobs) {
-    if (!j.is_object() || !j.contains("timing") || !j["timing"].is_object()) continue;
-    const J& t = j["timing"];
-    if (!t.contains("reference_ns") || !t.contains("reference_cpu_ns")) continue;
-    const auto w = Numbers(t["reference_ns"]), c = Numbers(t["reference_cpu_ns"]);
-    for (double x : w)
-      if (x > 0) wall.push_back(x);
-    for (double x : c)
-      if (x > 0) cpu.push_back(x);
-  }
-  ReferenceSummary r;
-  r.passes = wall.size();
-  if (!wall.empty()) r.wall_ns = QuantileInPlace(wall, 0.5);
-  if (!cpu.empty()) r.cpu_ns = QuantileInPlace(cpu, 0.5);
-  return r;
-}
-
 void AddJobTiming(const JobTiming& t, J& job) {
   const double n = static_cast<double>(std::max<std::size_t>(t.samples, 1));
   std::vector<double> per_sample, per_sample_cpu, solves, fits, solves_cpu;
@@ -212,6 +193,18 @@ void TimingPools::Add(const J& j) {
   if (samples.is_number_unsigned()) p.samples += samples.get<std::size_t>();
   if (observer.is_number() && observer.get<double>() >= 0) p.observer_ns += observer.get<double>();
   if (observer_cpu.is_number() && observer_cpu.get<double>() >= 0) p.observer_cpu_ns += observer_cpu.get<double>();
+  for (double x : Numbers(field("reference_ns")))
+    if (x > 0) reference_wall_.push_back(x);
+  for (double x : reference_cpu)
+    if (x > 0) reference_cpu_.push_back(x);
+}
+
+ReferenceSummary TimingPools::Reference() const {
+  ReferenceSummary r;
+  r.passes = reference_wall_.size();
+  if (!reference_wall_.empty()) r.wall_ns = Quantile(reference_wall_, 0.5);
+  if (!reference_cpu_.empty()) r.cpu_ns = Quantile(reference_cpu_, 0.5);
+  return r;
 }
 
 J TimingPools::Rows() const {

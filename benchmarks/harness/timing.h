@@ -47,13 +47,12 @@ struct ReferencePass {
 ReferencePass TimeReferencePass();
 
 /// The reference workload of a run: the medians of the passes its jobs
-/// timed (jobs' timing.reference_ns and reference_cpu_ns); passes = 0 when
-/// the jobs have none (results before schema 3.4).
+/// timed (jobs' timing.reference_ns and reference_cpu_ns, TimingPools);
+/// passes = 0 when the jobs have none (results before schema 3.4).
 struct ReferenceSummary {
   double wall_ns = 0, cpu_ns = 0;
   std::size_t passes = 0;
 };
-ReferenceSummary SummariseReference(const nlohmann::ordered_json& jobs);
 
 /// The raw timings of a job as stored in results.json (`timing`), and the
 /// job's summary fields (per_sample_ns, observer_ns_per_sample,
@@ -88,6 +87,8 @@ class TimingPools {
  public:
   void Add(const nlohmann::ordered_json& job);
   nlohmann::ordered_json Rows() const;
+  /// The reference passes of every job added.
+  ReferenceSummary Reference() const;
 
  private:
   struct Pool {
@@ -100,6 +101,7 @@ class TimingPools {
   };
   std::map<std::pair<std::string, std::string>, Pool> pools_;
   std::vector<std::pair<std::string, std::string>> order_;
+  std::vector<double> reference_wall_, reference_cpu_;  // every job's passes
 };
 
 }  // namespace mubench
