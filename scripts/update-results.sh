@@ -22,13 +22,9 @@ for suite in paper quick tires roads families; do
   rows+=$(python3 - "results/$suite" "$secs" <<'PY'
 import json, os, sys
 folder, secs = sys.argv[1], float(sys.argv[2])
-r = json.load(open(os.path.join(folder, "results.json"))) if os.path.exists(os.path.join(folder, "results.json")) else None
-lb = open(os.path.join(folder, "leaderboard.md")).read()
+r = json.load(open(os.path.join(folder, "results.json")))  # written by every run (only committed for some)
 size = sum(os.path.getsize(os.path.join(d, f)) for d, _, fs in os.walk(folder) for f in fs)
-jobs = len(r["jobs"]) if r else lb.count("\n| ")  # results.json is not kept for the big suites
-not_run = len(r.get("not_run", [])) if r else 0
-datasets = len(r["datasets"]) if r else "-"
-print(f"| `{r['suite'] if r else os.path.basename(folder)}` | {jobs} | {not_run} | {datasets} | {secs:.0f} s | {size / 1e6:.1f} MB |")
+print(f"| `{r['suite']}` | {len(r['jobs'])} | {len(r.get('not_run', []))} | {len(r['datasets'])} | {secs:.0f} s | {size / 1e6:.1f} MB |")
 PY
 )$'\n'
 done
