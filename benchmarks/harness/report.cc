@@ -485,7 +485,14 @@ J MergeResults(const std::vector<J>& shards) {
     const std::string sh = s["provenance"].value("shard", "");
     const auto slash = sh.find('/');
     if (slash == std::string::npos) throw InputError(fmt::format("merge: results '{}' are not a shard (provenance.shard '{}')", s.value("suite", "?"), sh));
-    const int i = std::atoi(sh.substr(0, slash).c_str()), n = std::atoi(sh.substr(slash + 1).c_str());
+    // "I/N" with whole numbers 0 <= I < N (atoi would read "0/x" as a split into 0 shards).
+    auto whole = [&](const std::string& t) {
+      if (t.empty() || t.size() > 6 || t.find_first_not_of("0123456789") != std::string::npos)
+        throw InputError(fmt::format("merge: provenance.shard: expected I/N with whole numbers, found '{}'", sh));
+      return std::stoi(t);
+    };
+    const int i = whole(sh.substr(0, slash)), n = whole(sh.substr(slash + 1));
+    if (n < 1 || i >= n) throw InputError(fmt::format("merge: provenance.shard: expected I/N with 0 <= I < N, found '{}'", sh));
     if (count < 0) count = n;
     if (n != count) throw InputError(fmt::format("merge: shards of different splits ({} and /{})", sh, count));
     if (!seen.insert(i).second) throw InputError(fmt::format("merge: shard {} given twice", sh));
