@@ -28,6 +28,9 @@ if(MUBENCH_FUZZ)
 endif()
 if(MUBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # libstdc++'s checks: dereferencing an empty std::optional or indexing past a
+  # vector's end aborts here instead of reading whatever the stack held.
+  add_compile_definitions(_GLIBCXX_ASSERTIONS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

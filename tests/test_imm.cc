@@ -211,8 +211,14 @@ TEST(Imm, SkipsNonFiniteSamples) {
         e = est->Update(b);
         ++bad;
         CheckProbabilities(e);
-        ASSERT_EQ(*e.road_p, *before.road_p);
+        // Before the first usable sample there is no road_p to compare: the
+        // optionals must agree on presence before their values are read.
+        ASSERT_EQ(e.road_p.has_value(), before.road_p.has_value());
+        if (e.road_p) {
+          ASSERT_EQ(*e.road_p, *before.road_p);
+        }
         ASSERT_EQ(e.status, before.status);
+        ASSERT_EQ(e.mu.has_value(), before.mu.has_value());
         if (e.mu) {
           ASSERT_EQ(*e.mu, *before.mu);
         }
