@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/friction_range.h"
 #include "core/output.h"
 #include "core/wheels.h"
 
@@ -185,7 +186,9 @@ DatasetMeta MetaFromJson(const Json& j, const std::string& where) {
       seg.road = road->get<std::string>();
       if (s.contains("mu")) {
         seg.mu = RequireNumber(s, "mu", where, path);
-        if (!(seg.mu >= 0.0)) throw InputError(fmt::format("{}: key '{}mu': expected a non-negative number, found {}", where, path, seg.mu));
+        if (!InFrictionRange(seg.mu))
+          throw InputError(fmt::format("{}: key '{}mu': expected a friction value in [{}, {}] (core/friction_range.h), found {}", where, path,
+                                       kMuMin, kMuMax, seg.mu));
       }
       m.segments.push_back(std::move(seg));
     }
@@ -291,6 +294,7 @@ Dataset ReadDataset(const std::string& stem_in, std::vector<std::string>* warnin
   std::vector<std::string> names;
   std::vector<std::vector<double>*> cols;
   std::vector<int> positive_check;  // 1 where the column must be > 0
+  std::vector<int> mu_check;        // 1 where the column is a friction value (true_mu_*): in the friction range or empty
   int t_index = -1;
   double last_t = -std::numeric_limits<double>::infinity();
   std::size_t bytes_read = 0;
@@ -341,6 +345,7 @@ Dataset ReadDataset(const std::string& stem_in, std::vector<std::string>* warnin
         cols.push_back(&ds.mutable_column(i));
         const bool fz = names[i].rfind("fz_", 0) == 0 || names[i].rfind("true_fz_", 0) == 0;
         positive_check.push_back(fz ? 1 : 0);
+        mu_check.push_back(names[i].rfind("true_mu_", 0) == 0 ? 1 : 0);
         if (names[i] == "t") t_index = static_cast<int>(i);
       }
       // Required columns.
@@ -380,6 +385,9 @@ Dataset ReadDataset(const std::string& stem_in, std::vector<std::string>* warnin
         throw InputError(fmt::format("{}:{}: column '{}': expected a number, found '{}'", csv_path, line_no, names[c], Shown(cell)));
       if (positive_check[c] && !(v > 0.0) && !std::isnan(v))
         throw InputError(fmt::format("{}:{}: column '{}': expected a positive vertical load, found '{}'", csv_path, line_no, names[c], Shown(Trim(cell))));
+      if (mu_check[c] && !std::isnan(v) && !InFrictionRange(v))
+        throw InputError(fmt::format("{}:{}: column '{}': expected a friction value in [{}, {}] (core/friction_range.h), found '{}'", csv_path,
+                                     line_no, names[c], kMuMin, kMuMax, Shown(Trim(cell))));
       if (static_cast<int>(c) == t_index) {
         if (std::isnan(v)) throw InputError(fmt::format("{}:{}: column 't': expected a time, found an empty cell", csv_path, line_no));
         if (!(v > last_t))

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/friction_range.h"
 
 namespace mubench {
 
@@ -42,6 +43,11 @@ void OptionBinder::Apply(const std::map<std::string, std::string>& values, const
       double v = 0;
       auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
       if (text.empty() || ec != std::errc() || p != text.data() + text.size() || !std::isfinite(v)) throw bad("a number");
+      // The ends and start of a friction search lie in the project's one
+      // friction range (core/friction_range.h).
+      if ((key == "mu_min" || key == "mu_max" || key == "mu_init") && !InFrictionRange(v))
+        throw InputError(fmt::format("{}: option '{}': expected a friction value in [{}, {}] (core/friction_range.h), found '{}'", owner, key,
+                                     kMuMin, kMuMax, text));
       **d = v;
     } else if (auto* i = std::get_if<int*>(&entry->target)) {
       int v = 0;

@@ -237,7 +237,7 @@ mkdir -p "$TMP/suitedir/logs" && cp "$TMP/s.csv" "$TMP/suitedir/logs/s.csv" && c
 printf 'name: t\nforces: [truth]\nestimators:\n  - {name: rls}\ndatasets:\n  - {label: log, file: logs/s}\n' >"$TMP/suitedir/rel.yaml"
 expect 0 "" -- "$MUBENCH" run --suite "$TMP/suitedir/rel.yaml" --out "$TMP/rel-out"   # file: relative to the suite file
 # The gate and merge fail closed.
-echo '{"schema": "mubench.results/3.0", "score_version": "2.0", "suite": "tiny", "reference_workload_ns": 1, "jobs": []}' >"$TMP/empty.json"
+echo '{"schema": "mubench.results/4.0", "score_version": "3.0", "suite": "tiny", "reference_workload_ns": 1, "jobs": []}' >"$TMP/empty.json"
 expect 2 "no jobs" -- "$MUBENCH" gate --baseline "$TMP/res/results.json" --current "$TMP/empty.json"
 expect 2 "no jobs" -- "$MUBENCH" gate --baseline "$TMP/empty.json" --current "$TMP/res/results.json"
 echo '[1, 2]' >"$TMP/list.json"
@@ -249,12 +249,15 @@ expect 2 "shard 1/2 is missing" -- "$MUBENCH" merge "$TMP/sh0" --out "$TMP/merge
 expect 2 "given twice" -- "$MUBENCH" merge "$TMP/sh0" "$TMP/sh0" --out "$TMP/merged"
 expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/res/results.json" --current "$TMP/res/results.json"
 # Scores of another major version mean something else: no comparison; an older schema is refused.
-sed 's/"score_version": "2\.[0-9]*"/"score_version": "1.0"/' "$TMP/res/results.json" >"$TMP/v1.json"
+# Score 2.x (the capped composite) is refused by the gate and by merge.
+sed 's/"score_version": "3\.[0-9]*"/"score_version": "2.0"/' "$TMP/res/results.json" >"$TMP/v1.json"
 expect 2 "key 'score_version': expected" -- "$MUBENCH" gate --baseline "$TMP/v1.json" --current "$TMP/res/results.json"
-sed 's/"score_version": "2\.[0-9]*"/"score_version": "2.7"/' "$TMP/res/results.json" >"$TMP/v27.json"
+mkdir -p "$TMP/v2shard" && cp "$TMP/v1.json" "$TMP/v2shard/results.json"
+expect 2 "score_version" -- "$MUBENCH" merge "$TMP/v2shard" --out "$TMP/v2merged"
+sed 's/"score_version": "3\.[0-9]*"/"score_version": "3.7"/' "$TMP/res/results.json" >"$TMP/v27.json"
 expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/v27.json" --current "$TMP/res/results.json"
-sed 's#"schema": "mubench.results/3\.[0-9]*"#"schema": "mubench.results/2.0"#' "$TMP/res/results.json" >"$TMP/s1.json"
-expect 2 "major 3" -- "$MUBENCH" gate --baseline "$TMP/s1.json" --current "$TMP/res/results.json"
+sed 's#"schema": "mubench.results/4\.[0-9]*"#"schema": "mubench.results/3.4"#' "$TMP/res/results.json" >"$TMP/s1.json"
+expect 2 "major 4" -- "$MUBENCH" gate --baseline "$TMP/s1.json" --current "$TMP/res/results.json"
 expect 0 '"peak_utilisation"' -- "$MUBENCH" inspect --dataset "$TMP/a" --json
 expect 0 "unknown" -- "$MUBENCH" inspect --dataset "$DATA/valid/quirks"
 expect 0 "" -- "$MUBENCH" simulate --scenario circle --road 0.4 --continuous --set duration_s=3 --noise none --tire dugoff --out "$TMP/c"

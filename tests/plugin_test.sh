@@ -62,9 +62,10 @@ estimators:
   - {name: grid}
 YAML
 if "$M" --plugin "$P" run --suite "$tmp/suite.yaml" --out "$tmp/res" --repetitions 1 >/dev/null 2>&1; then
-  # mae, rmse, convergence time, availability of grid and exact (leaderboard.csv columns 6-9).
-  g=$(awk -F, '$3 == "grid" { print $6, $7, $8, $9 }' "$tmp/res/leaderboard.csv")
-  e=$(awk -F, '$3 == "exact" { print $6, $7, $8, $9 }' "$tmp/res/leaderboard.csv")
+  # score, mae, rmse, availability of grid and exact (leaderboard.csv columns found by name).
+  cols='NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }'
+  g=$(awk -F, "$cols"' $3 == "grid" { print $c["score"], $c["mae"], $c["rmse"], $c["availability"] }' "$tmp/res/leaderboard.csv")
+  e=$(awk -F, "$cols"' $3 == "exact" { print $c["score"], $c["mae"], $c["rmse"], $c["availability"] }' "$tmp/res/leaderboard.csv")
   [ -n "$g" ] && awk -v g="$g" -v e="$e" 'BEGIN { split(g, a, " "); split(e, b, " ");
     for (i = 1; i <= 4; i++) { d = a[i] - b[i]; if (d < 0) d = -d; if (d > 1e-3) exit 1 } }' &&
     ok "suite: grid on the leaderboard, accuracy as exact's ($g)" || fail "suite leaderboard: grid '$g' exact '$e'"

@@ -170,9 +170,13 @@ TEST(Harness, GateFailsOnAnAccuracyRegression) {
   const GateResult g = Gate(TinyResults(), worse);
   EXPECT_EQ(g.exit_code, 1);
   EXPECT_NE(g.table.find("REGRESSION"), std::string::npos);
+  // Claims above the truth for 2 % more of the time: a regression of its own.
   J less_honest = TinyResults();
-  less_honest["jobs"][0]["overconfident"] = less_honest["jobs"][0]["overconfident"].get<double>() + 0.2;
+  less_honest["jobs"][0]["bound_above_truth"] = less_honest["jobs"][0]["bound_above_truth"].get<double>() + 0.02;
   EXPECT_EQ(Gate(TinyResults(), less_honest).exit_code, 1);
+  J lower = TinyResults();
+  lower["jobs"][0]["score"] = lower["jobs"][0]["score"].get<double>() - 2.5;
+  EXPECT_EQ(Gate(TinyResults(), lower).exit_code, 1);
 }
 
 TEST(Harness, GateFailsClosedOnMissingEntries) {

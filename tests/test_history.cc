@@ -259,7 +259,7 @@ TEST(HistoryCheck, RunsOfAnotherScoreMajorAreNotCompared) {
   HistoryDb db(dir / "h.sqlite", HistoryDb::Mode::kCreate);
   for (int c = 0; c < 5; ++c) db.Add(RunOf(fmt::format("d{:011d}", c), fmt::format("2026-01-0{}T00:00:00+00:00", c + 1), 80.0), "x");
   J next = RunOf("d00000000005", "2026-01-06T00:00:00+00:00", 40.0);
-  next["score_version"] = "3.0";  // scores that mean something else
+  next["score_version"] = std::to_string(std::stoi(VersionMajor(kScoreVersion)) + 1) + ".0";  // scores that mean something else
   db.Add(next, "x");
   const auto c = CheckHistory(db, {});
   EXPECT_EQ(c.exit_code, 0) << c.table;

@@ -38,14 +38,14 @@ J Job(const std::string& est, const std::vector<double>& compute_ns, const std::
     run.reference_ns = reference_cpu_ns * wall_factor;
     t.runs.push_back(run);
   }
-  J j = {{"dataset", "d"}, {"force", "truth"}, {"estimator", est}, {"wheel", "fl"}, {"mae", 0.1}, {"overconfident", 0.0}, {"availability", 1.0},
-         {"correct_abstention", 1.0}, {"score", 50.0}};
+  J j = {{"dataset", "d"}, {"force", "truth"}, {"estimator", est}, {"wheel", "fl"}, {"mae", 0.1}, {"bound_above_truth", 0.0}, {"availability", 1.0},
+         {"score", 50.0}};
   AddJobTiming(t, j);
   return j;
 }
 
 J Results(const J& jobs, double reference_ns = 1000) {
-  return {{"schema", kResultsSchema}, {"score_version", "2.0"}, {"suite", "s"}, {"reference_workload_ns", reference_ns},
+  return {{"schema", kResultsSchema}, {"score_version", kScoreVersion}, {"suite", "s"}, {"reference_workload_ns", reference_ns},
           {"timing", PooledTiming(jobs)}, {"jobs", jobs}};
 }
 

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "benchmarks/harness/history.h"
+#include "benchmarks/harness/ranking.h"
 #include "benchmarks/harness/report.h"
 #include "core/text_escape.h"
 
@@ -218,51 +219,41 @@ Dashboard BuildDashboard(const J& results, const HistoryDb* db, const std::vecto
   h += select("roads", "road", all_roads) + select("forces", "force source", all_forces) + select("wheels", "wheel", all_wheels);
   h += "<span id='shown'></span></form>\n";
 
-  // Ranking: estimator x force means (as leaderboard.md).
+  // Ranking: the leaderboard's rows and ranks (ranking.h), table by table.
   {
-    struct Mean {
-      double sum = 0;
-      int n = 0;
-      void Add(const J& v) {
-        if (v.is_number()) sum += v.get<double>(), ++n;
-      }
-    };
-    struct Row {
-      Mean score, mae, acc, honesty, over;
-      std::set<std::string> roads, wheels;
-      int jobs = 0;
-    };
-    std::map<std::pair<std::string, std::string>, Row> rows;
+    std::map<std::pair<std::string, std::string>, std::pair<std::set<std::string>, std::set<std::string>>> where;  // roads, wheels
     for (const auto& j : jobs) {
-      Row& r = rows[{Str(j, "estimator"), Str(j, "force")}];
-      r.score.Add(j.value("score", J()));
-      r.mae.Add(j.value("mae", J()));
-      r.acc.Add(j.value("accuracy", J()));
-      r.honesty.Add(j.value("honesty", J()));
-      r.over.Add(j.value("overconfident", J()));
-      for (const auto& x : roads_of(j)) r.roads.insert(x);
-      r.wheels.insert(Str(j, "wheel"));
-      ++r.jobs;
+      auto& w = where[{Str(j, "estimator"), Str(j, "force")}];
+      for (const auto& x : roads_of(j)) w.first.insert(x);
+      w.second.insert(Str(j, "wheel"));
     }
-    std::vector<std::pair<std::pair<std::string, std::string>, Row>> v(rows.begin(), rows.end());
-    auto ms = [](const Row& r) { return r.score.n ? r.score.sum / r.score.n : -1e300; };
-    std::stable_sort(v.begin(), v.end(), [&](const auto& a, const auto& b) { return ms(a.second) > ms(b.second); });
-    h += "<h2>Ranking (mean over datasets and wheels)</h2>\n<table id='ranking' class='sortable'>\n";
-    h += Head({"estimator", "forces", "jobs", "score", "MAE", "accuracy", "honesty", "overconfident"});
-    h += "<tbody>\n";
-    for (const auto& [k, r] : v) {
-      auto m = [](const Mean& x, const char* spec) { return NumCell(x.n ? x.sum / x.n : 0, x.n > 0, spec); };
-      h += fmt::format("<tr data-roads='{}' data-forces='{}' data-wheels='{}'>{}{}<td data-v='{}'>{}</td>{}{}{}{}{}</tr>\n", ListAttr(r.roads),
-                       ListAttr({k.second}), ListAttr(r.wheels), TextCell(k.first), TextCell(k.second), r.jobs, r.jobs, m(r.score, "{:.1f}"),
-                       m(r.mae, "{:.3f}"), m(r.acc, "{:.2f}"), m(r.honesty, "{:.2f}"), m(r.over, "{:.3f}"));
+    const std::vector<RankRow> rows = Rank(results);
+    for (const ForceTable table : kForceTables) {
+      bool any = false;
+      for (const auto& r : rows) any = any || r.table == table;
+      if (!any) continue;
+      h += fmt::format("<h2>Ranking: {} (mean over datasets and wheels)</h2>\n<table class='sortable ranking'>\n", Xml(ForceTableTitle(table)));
+      h += Head({"rank", "estimator", "forces", "jobs", "score", "interval score", "MAE", "90 % coverage", "lower end above truth", "pinball (lower)",
+                 "road class RPS", "availability"});
+      h += "<tbody>\n";
+      for (const auto& r : rows) {
+        if (r.table != table) continue;
+        auto m = [](const RowMean& x, const char* spec) { return NumCell(x.value().value_or(0), x.value().has_value(), spec); };
+        const auto& w = where[{r.estimator, r.force}];
+        h += fmt::format("<tr data-roads='{}' data-forces='{}' data-wheels='{}'><td data-v='{}'>{}</td>{}{}<td data-v='{}'>{}</td>{}{}{}{}{}{}{}{}</tr>\n",
+                         ListAttr(w.first), ListAttr({r.force}), ListAttr(w.second), r.rank, r.rank, TextCell(r.estimator), TextCell(r.force), r.jobs,
+                         r.jobs, m(r.score, "{:.1f}"), m(r.interval_score, "{:.3f}"), m(r.mae, "{:.3f}"),
+                         NumCell(r.coverage().value_or(0), r.coverage().has_value(), "{:.2f}"), m(r.bound_above_truth, "{:.3f}"),
+                         m(r.pinball_lower, "{:.4f}"), m(r.road_class_rps, "{:.3f}"), m(r.availability, "{:.2f}"));
+      }
+      h += "</tbody></table>\n";
     }
-    h += "</tbody></table>\n";
   }
 
   // Leaderboard: every job, one row each.
   h += "<h2>Leaderboard: every job</h2>\n<p>Click a header to sort. Metrics: docs/metrics.md.</p>\n<table id='leaderboard' class='sortable'>\n";
-  h += Head({"estimator", "forces", "dataset", "wheel", "roads", "score", "MAE", "accuracy", "missed", "failed", "honesty", "overconfident",
-             "90 % coverage", "interval width", "road class", "per sample (ns)", "plot"});
+  h += Head({"estimator", "forces", "dataset", "wheel", "roads", "score", "interval score", "MAE", "failed", "lower end above truth",
+             "90 % coverage", "interval width", "road class RPS", "per sample (ns)", "plot"});
   h += "<tbody>\n";
   for (std::size_t i : order) {
     const J& j = jobs[i];
@@ -272,10 +263,9 @@ Dashboard BuildDashboard(const J& results, const HistoryDb* db, const std::vecto
     h += fmt::format("<tr id='job-{}' data-roads='{}' data-forces='{}' data-wheels='{}'>", i, ListAttr(roads), ListAttr({Str(j, "force")}),
                      ListAttr({Str(j, "wheel")}));
     h += TextCell(Str(j, "estimator")) + TextCell(Str(j, "force")) + TextCell(Str(j, "dataset")) + TextCell(Str(j, "wheel")) + TextCell(road_text);
-    h += NumCell(j.value("score", J()), "{:.1f}") + NumCell(j.value("mae", J())) + NumCell(j.value("accuracy", J()), "{:.2f}") +
-         NumCell(j.value("missed", J()), "{:.2f}") + NumCell(j.value("failed", J()), "{:.2f}") + NumCell(j.value("honesty", J()), "{:.2f}") +
-         NumCell(j.value("overconfident", J())) + NumCell(j.value("coverage", J()), "{:.2f}") + NumCell(j.value("interval_width", J())) +
-         NumCell(j.value("classification", J()), "{:.2f}") + NumCell(j.value("per_sample_ns", J()), "{:.0f}");
+    h += NumCell(j.value(key::kScore, J()), "{:.1f}") + NumCell(j.value(key::kIntervalScore, J())) + NumCell(j.value(key::kMae, J())) +
+         NumCell(j.value(key::kFailed, J()), "{:.2f}") + NumCell(j.value(key::kBoundAboveTruth, J())) + NumCell(j.value(key::kCoverage, J()), "{:.2f}") +
+         NumCell(j.value(key::kIntervalWidth, J())) + NumCell(j.value(key::kRoadClassRps, J())) + NumCell(j.value("per_sample_ns", J()), "{:.0f}");
     h += fmt::format("<td data-v='{0}'><a href='#plot-{0}'>plot</a></td></tr>\n", i);
   }
   h += "</tbody></table>\n";
@@ -284,7 +274,7 @@ Dashboard BuildDashboard(const J& results, const HistoryDb* db, const std::vecto
   // Per road segment.
   h += "<h2>Per road segment</h2>\n<table id='segments' class='sortable'>\n";
   h += Head({"estimator", "forces", "dataset", "wheel", "road", "true mu", "score", "mean estimate (second half)", "|error|", "availability",
-             "honesty", "force error (N)"});
+             "lower end above truth", "force error (N)"});
   h += "<tbody>\n";
   for (std::size_t i : order) {
     const J& j = jobs[i];
@@ -295,7 +285,7 @@ Dashboard BuildDashboard(const J& results, const HistoryDb* db, const std::vecto
       h += fmt::format("<tr data-roads='{}' data-forces='{}' data-wheels='{}'>", ListAttr({road}), ListAttr({Str(j, "force")}), ListAttr({Str(j, "wheel")}));
       h += TextCell(Str(j, "estimator")) + TextCell(Str(j, "force")) + TextCell(Str(j, "dataset")) + TextCell(Str(j, "wheel")) + TextCell(road);
       h += NumCell(s.value("true_mu", J()), "{:.2f}") + NumCell(s.value("score", J()), "{:.1f}") + NumCell(s.value("mean_second_half", J())) +
-           NumCell(s.value("abs_error", J())) + NumCell(s.value("availability", J()), "{:.2f}") + NumCell(s.value("honesty", J()), "{:.2f}") +
+           NumCell(s.value("abs_error", J())) + NumCell(s.value(key::kAvailability, J()), "{:.2f}") + NumCell(s.value(key::kBoundAboveTruth, J())) +
            NumCell(s.value("force_error_n", J()), "{:.0f}") + "</tr>\n";
     }
   }

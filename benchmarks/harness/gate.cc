@@ -146,13 +146,15 @@ GateResult Gate(const J& base, const J& cur, const GateTolerances& tol, const st
     const J& x = *jb;
     const J& y = *c[k];
     auto num = [](const J& v, double dflt) { return v.is_null() ? dflt : v.get<double>(); };
+    auto at = [](const J& j, const char* k) { return j.contains(k) ? j[k] : J(); };
     // An estimate that disappears counts as infinitely worse accuracy.
-    row(k, "mae", x["mae"], y["mae"], !x["mae"].is_null() && (y["mae"].is_null() || num(y["mae"], 0) > num(x["mae"], 0) + tol.mae));
-    row(k, "overconfident", x["overconfident"], y["overconfident"], num(y["overconfident"], 0) > num(x["overconfident"], 0) + tol.overconfident);
-    row(k, "availability", x["availability"], y["availability"], num(y["availability"], 0) < num(x["availability"], 0) - tol.availability);
-    row(k, "correct_abstention", x["correct_abstention"], y["correct_abstention"],
-        num(y["correct_abstention"], 1) < num(x["correct_abstention"], 1) - tol.correct_abstention);
-    row(k, "score", x["score"], y["score"], num(y["score"], 0) < num(x["score"], 0) - tol.score);
+    row(k, key::kMae, at(x, key::kMae), at(y, key::kMae),
+        !at(x, key::kMae).is_null() && (at(y, key::kMae).is_null() || num(y[key::kMae], 0) > num(x[key::kMae], 0) + tol.mae));
+    row(k, key::kBoundAboveTruth, at(x, key::kBoundAboveTruth), at(y, key::kBoundAboveTruth),
+        num(at(y, key::kBoundAboveTruth), 0) > num(at(x, key::kBoundAboveTruth), 0) + tol.bound_above_truth);
+    row(k, key::kAvailability, at(x, key::kAvailability), at(y, key::kAvailability),
+        num(at(y, key::kAvailability), 0) < num(at(x, key::kAvailability), 0) - tol.availability);
+    row(k, key::kScore, at(x, key::kScore), at(y, key::kScore), num(at(y, key::kScore), 0) < num(at(x, key::kScore), 0) - tol.score);
   }
   // Timing: a slowdown counts only when every rerun shows it too, so one
   // disturbed run (a busy neighbour on a shared machine) does not fail the gate.

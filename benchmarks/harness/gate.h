@@ -1,6 +1,6 @@
 #pragma once
-// The regression gate: a run against a committed baseline. Accuracy and
-// honesty metrics may not worsen beyond their tolerance, per job. Timing is
+// The regression gate: a run against a committed baseline. The score and
+// its diagnostics (MAE, claims above the truth, availability) may not worsen beyond their tolerance, per job. Timing is
 // compared per estimator and force source (benchmarks/harness/timing.h): the
 // per-sample cost and the pooled solve p99 of each repetition, as ratios to
 // the reference workload timed in the same run (so a slower machine does not
@@ -26,10 +26,9 @@ struct GateResult {
 
 struct GateTolerances {
   double mae = 0.02;                 ///< absolute increase allowed
-  double overconfident = 0.01;       ///< absolute increase allowed
+  double bound_above_truth = 0.01;   ///< absolute increase allowed (share of the time a claim is above the truth)
   double availability = 0.05;        ///< absolute decrease allowed
-  double correct_abstention = 0.05;  ///< absolute decrease allowed
-  double score = 2.0;                ///< decrease allowed (points)
+  double score = 2.0;                ///< decrease allowed (points of score 3)
   double per_sample_ratio = 1.5;     ///< slowdown factor of the per-sample cost that counts (median / median)
   double solve_ratio = 2.0;          ///< slowdown factor of the pooled solve p99 that counts
   double timing_alpha = 0.01;        ///< significance level of the Mann-Whitney U test

@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "benchmarks/harness/gate.h"
 #include "benchmarks/harness/report.h"
 #include "benchmarks/harness/sha256.h"
 #include "core/error.h"
@@ -497,9 +498,10 @@ HistoryCheckResult CheckHistory(const HistoryDb& db, const std::vector<std::stri
     StepRule rule;
   };
   // The gate's absolute tolerances for the accuracy metrics; 5 % for time.
-  const std::vector<Checked> checked = {{"score", {2.0, false, true, 5}},
-                                        {"mae", {0.02, false, false, 5}},
-                                        {"overconfident", {0.01, false, false, 5}},
+  const GateTolerances gate;
+  const std::vector<Checked> checked = {{key::kScore, {gate.score, false, true, 5}},
+                                        {key::kMae, {gate.mae, false, false, 5}},
+                                        {key::kBoundAboveTruth, {gate.bound_above_truth, false, false, 5}},
                                         {"per_sample_ns", {0.05, true, false, 5}}};
   const auto runs = OrderRuns(db.Runs(), topo);
   std::map<std::int64_t, const HistoryRun*> by_id;

@@ -140,8 +140,8 @@ struct HistoryCheckResult {
   std::size_t series = 0;
   std::size_t commit_pairs = 0;  ///< distinct pairs of consecutive commits that some series compared (0: nothing compared)
 };
-/// Steps of every job's score (tolerance 2 points), mae (0.02),
-/// overconfident (0.01) and per-sample time relative to the reference
+/// Steps of every job's score, mae and bound_above_truth (the gate's
+/// tolerances, gate.h) and per-sample time relative to the reference
 /// workload (5 %), over commits (one point per commit: the median of its
 /// runs), within one suite and one schema and score major version.
 HistoryCheckResult CheckHistory(const HistoryDb& db, const std::vector<std::string>& topo);

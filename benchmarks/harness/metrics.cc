@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/friction_range.h"
+
 namespace mubench {
 
 namespace {
@@ -11,39 +13,100 @@ using C = ScoreConstants;
 
 bool WithinBand(double mu, double truth) { return std::abs(mu - truth) <= std::max(0.05, 0.1 * truth); }
 
-std::optional<double> Share(double num, std::size_t den) {
-  if (!den) return std::nullopt;
-  return num / static_cast<double>(den);
+std::optional<double> Share(double num, double den) {
+  if (!(den > 0)) return std::nullopt;
+  return num / den;
 }
 
-// The interval a converged sample claims: [mu_lower, mu_upper] widened to hold
-// the point (an estimator without an interval claims the point itself).
-std::pair<double, double> Claimed(const SampleRecord& x) {
-  double lo = x.mu_lower.value_or(*x.mu), hi = x.mu_upper.value_or(*x.mu);
-  if (!std::isfinite(lo)) lo = *x.mu;
-  if (!std::isfinite(hi)) hi = *x.mu;
-  return {std::min(lo, *x.mu), std::max(hi, *x.mu)};
-}
+std::optional<double> Finite(const std::optional<double>& v) { return v && std::isfinite(*v) ? v : std::nullopt; }
 
 }  // namespace
 
+PredictiveInterval IntervalOf(MuStatus status, const std::optional<double>& mu_in, const std::optional<double>& lower_in,
+                              const std::optional<double>& upper_in) {
+  const auto mu = Finite(mu_in), lower = Finite(lower_in), upper = Finite(upper_in);
+  double l = kMuMin, u = kMuMax;
+  if (status == MuStatus::kConverged && mu) {
+    // The claimed interval, widened to hold the point.
+    l = std::min(lower.value_or(*mu), *mu);
+    u = std::max(upper.value_or(*mu), *mu);
+  } else if (status == MuStatus::kLowerBound) {
+    l = lower.value_or(kMuMin);
+    u = upper.value_or(kMuMax);
+  }
+  l = ClipToFrictionRange(l);
+  u = ClipToFrictionRange(u);
+  if (u < l) u = l;  // an upper end below the bound says nothing more than the bound
+  return {l, u};
+}
+
+PredictiveInterval IntervalOf(const SampleRecord& x) { return IntervalOf(x.status, x.mu, x.mu_lower, x.mu_upper); }
+
+IntervalScoreParts IntervalScoreOf(double lower, double upper, double truth, double alpha) {
+  IntervalScoreParts p;
+  p.width = upper - lower;
+  if (truth < lower) p.below = 2.0 / alpha * (lower - truth);
+  if (truth > upper) p.above = 2.0 / alpha * (truth - upper);
+  return p;
+}
+
+double IntervalScore(double lower, double upper, double truth, double alpha) { return IntervalScoreOf(lower, upper, truth, alpha).total(); }
+
+std::vector<double> SampleDurations(const std::vector<SampleRecord>& s) {
+  std::vector<double> w(s.size(), 1.0);
+  if (s.size() < 2) return w;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double before = i > 0 ? s[i].t - s[i - 1].t : 0.0, after = i + 1 < s.size() ? s[i + 1].t - s[i].t : 0.0;
+    w[i] = 0.5 * (std::max(0.0, before) + std::max(0.0, after));
+  }
+  return w;
+}
+
+double PinballLoss(double q, double y, double tau) { return y >= q ? tau * (y - q) : (1.0 - tau) * (q - y); }
+
+std::array<double, kRoadClasses> ClassProbabilities(double lower, double upper) {
+  std::array<double, kRoadClasses> p{};
+  if (!(upper > lower)) {
+    p[static_cast<std::size_t>(RoadClassIndex(lower))] = 1.0;
+    return p;
+  }
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double a = std::max(lower, kRoadClassLower[k]), b = std::min(upper, kRoadClassUpper[k]);
+    p[k] = std::max(0.0, b - a) / (upper - lower);
+  }
+  return p;
+}
+
+double RankedProbabilityScore(const std::array<double, kRoadClasses>& p, int true_class) {
+  // Cumulative over the classes in friction order: ice, snow, wet, dry
+  // (indices 3, 2, 1, 0 of the road_p order).
+  double cum = 0, obs = 0, sum = 0;
+  for (int k = kRoadClasses - 1; k > 0; --k) {
+    cum += p[static_cast<std::size_t>(k)];
+    obs += k == true_class ? 1.0 : 0.0;
+    sum += (cum - obs) * (cum - obs);
+  }
+  return sum / (kRoadClasses - 1);
+}
+
 void ScoreTally::Add(const ScoreTally& o) {
   samples += o.samples;
-  observable += o.observable;
-  unobservable += o.unobservable;
   converged += o.converged;
-  missed += o.missed;
-  failed += o.failed;
-  abstained_unobservable += o.abstained_unobservable;
-  accuracy_sum += o.accuracy_sum;
-  honesty_sum += o.honesty_sum;
-  penalty_sum += o.penalty_sum;
-  class_sum += o.class_sum;
+  weight += o.weight;
+  weight_converged += o.weight_converged;
+  weight_failed += o.weight_failed;
+  is_sum += o.is_sum;
+  prior_sum += o.prior_sum;
+  width_sum += o.width_sum;
+  below_sum += o.below_sum;
+  above_sum += o.above_sum;
+  above_truth += o.above_truth;
+  pinball_sum += o.pinball_sum;
+  rps_sum += o.rps_sum;
   err_abs += o.err_abs;
   err_sq += o.err_sq;
   err_sum += o.err_sum;
-  width_sum += o.width_sum;
-  widths += o.widths;
+  conv_width_sum += o.conv_width_sum;
   windows += o.windows;
   covered += o.covered;
   force_error += o.force_error;
@@ -57,22 +120,6 @@ void ScoreTally::Add(const ScoreTally& o) {
 
 std::string RoadClass(double mu) { return std::string(RoadClassOf(mu)); }
 
-double IntervalScore(double lower, double upper, double truth, double alpha) {
-  double s = upper - lower;
-  if (truth < lower) s += 2.0 / alpha * (lower - truth);
-  if (truth > upper) s += 2.0 / alpha * (truth - upper);
-  return s;
-}
-
-double CompositeScore(const std::optional<double>& accuracy, const std::optional<double>& honesty, double overconfident,
-                      const std::optional<double>& classification) {
-  double sum = 0.2 * (1.0 - overconfident), w = 0.2;
-  if (accuracy) sum += 0.4 * *accuracy, w += 0.4;
-  if (honesty) sum += 0.3 * *honesty, w += 0.3;
-  if (classification) sum += 0.1 * *classification, w += 0.1;
-  return 100.0 * sum / w;
-}
-
 std::pair<double, double> WilsonInterval(std::size_t k, std::size_t n, double z) {
   if (n == 0) return {0.0, 1.0};
   const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
@@ -80,6 +127,30 @@ std::pair<double, double> WilsonInterval(std::size_t k, std::size_t n, double z)
   const double half = z / (1 + z2 / nn) * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
+
+namespace {
+
+void Fill(const ScoreTally& t, ScoreSummary& out) {
+  out.samples = t.samples;
+  out.converged = t.converged;
+  out.windows = t.windows;
+  out.availability = t.weight > 0 ? t.weight_converged / t.weight : 0;
+  out.failed = t.weight > 0 ? t.weight_failed / t.weight : 0;
+  out.interval_score = Share(t.is_sum, t.weight);
+  out.is_width = Share(t.width_sum, t.weight);
+  out.is_below = Share(t.below_sum, t.weight);
+  out.is_above = Share(t.above_sum, t.weight);
+  out.bound_above_truth = Share(t.above_truth, t.weight);
+  out.pinball_lower = Share(t.pinball_sum, t.weight);
+  out.road_class_rps = Share(t.rps_sum, t.weight);
+  out.coverage = Share(static_cast<double>(t.covered), static_cast<double>(t.windows));
+  out.interval_width = Share(t.conv_width_sum, static_cast<double>(t.converged));
+  out.force_error_n = Share(t.force_error, static_cast<double>(t.force_errors));
+  // Nothing scored (no sample with a known truth): no score, not 100.
+  out.score = t.prior_sum > 0 ? 100.0 * (1.0 - t.is_sum / t.prior_sum) : NAN;
+}
+
+}  // namespace
 
 JobMetrics Score(const JobResult& r) {
   JobMetrics m;
@@ -89,6 +160,7 @@ JobMetrics Score(const JobResult& r) {
   m.wheel = r.wheel;
   std::vector<Segment> segs = r.segments;
   if (segs.empty() && !r.samples.empty()) segs.push_back({r.samples.front().t, r.samples.back().t, "all", r.samples.front().true_mu});
+  const std::vector<double> dur = SampleDurations(r.samples);
   std::vector<ScoreTally> tally(segs.size());
   // Per segment: the samples' values that are not tallies.
   struct Extra {
@@ -104,11 +176,10 @@ JobMetrics Score(const JobResult& r) {
   std::size_t cur_window = 0;
   auto close_window = [&] {
     if (last_in_window < 0) return;
-    const SampleRecord& x = r.samples[static_cast<std::size_t>(last_in_window)];
-    const auto [lo, hi] = Claimed(x);
+    const PredictiveInterval iv = IntervalOf(r.samples[static_cast<std::size_t>(last_in_window)]);
     ScoreTally& t = tally[last_window_seg];
     ++t.windows;
-    if (last_truth >= lo - 1e-9 && last_truth <= hi + 1e-9) ++t.covered;
+    if (last_truth >= iv.lower - 1e-9 && last_truth <= iv.upper + 1e-9) ++t.covered;
     last_in_window = -1;
   };
   for (std::size_t i = 0; i < r.samples.size(); ++i) {
@@ -119,7 +190,14 @@ JobMetrics Score(const JobResult& r) {
     }
     std::size_t k = 0;
     while (k < segs.size() && !(x.t >= segs[k].start_s - 1e-9 && x.t <= segs[k].end_s + 1e-9)) ++k;
-    if (k == segs.size()) continue;
+    if (k == segs.size()) {
+      // Between segments (a sample at the seam of two runs): a known truth
+      // still counts, in the segment begun last before it.
+      if (std::isnan(x.true_mu)) continue;
+      k = 0;
+      for (std::size_t q = 0; q < segs.size(); ++q)
+        if (segs[q].start_s <= x.t) k = q;
+    }
     if (x.fresh && x.force_error_n) {
       // Force errors belong to the segment of the fit (whether or not the truth is known).
       tally[k].force_error += *x.force_error_n;
@@ -128,32 +206,41 @@ JobMetrics Score(const JobResult& r) {
     const double truth = std::isnan(x.true_mu) ? segs[k].mu : x.true_mu;
     if (std::isnan(truth)) continue;
     ScoreTally& t = tally[k];
+    const double w = dur[i];
     ++t.samples;
-    const bool observable = std::isnan(x.utilisation) || x.utilisation >= C::kObservable;
-    observable ? ++t.observable : ++t.unobservable;
-    double penalty = 0, credit = 0;
-    if (x.status == MuStatus::kConverged && x.mu && std::isfinite(*x.mu)) {
+    t.weight += w;
+    // The one rule: the interval score of the predictive interval, against the prior's.
+    const PredictiveInterval iv = IntervalOf(x);
+    const IntervalScoreParts is = IntervalScoreOf(iv.lower, iv.upper, truth);
+    t.is_sum += w * is.total();
+    t.width_sum += w * is.width;
+    t.below_sum += w * is.below;
+    t.above_sum += w * is.above;
+    t.prior_sum += w * IntervalScore(kMuMin, kMuMax, truth);
+    // Diagnostics.
+    if (iv.lower > truth + 1e-9) t.above_truth += w;
+    t.pinball_sum += w * PinballLoss(iv.lower, truth);
+    std::array<double, kRoadClasses> p{};
+    if (x.has_p)
+      for (std::size_t c = 0; c < p.size(); ++c) p[c] = x.p[c];
+    else
+      p = ClassProbabilities(iv.lower, iv.upper);
+    t.rps_sum += w * RankedProbabilityScore(p, RoadClassIndex(truth));
+    const bool converged = x.status == MuStatus::kConverged && x.mu && std::isfinite(*x.mu);
+    if (converged) {
       ++t.converged;
+      t.weight_converged += w;
       const double e = *x.mu - truth;
-      const auto [lo, hi] = Claimed(x);
-      penalty = std::min(1.0, IntervalScore(lo, hi, truth) / C::kPenaltyScale);
       t.err_abs += std::abs(e);
       t.err_sq += e * e;
       t.err_sum += e;
-      t.width_sum += hi - lo;
-      ++t.widths;
+      t.conv_width_sum += iv.upper - iv.lower;
       if (!std::isnan(x.utilisation) && x.utilisation < C::kObservable) {
         ++t.low_answers;
         t.low_wrong += std::abs(e) > 0.15;
-        t.low_uncovered += truth < lo - 1e-9 || truth > hi + 1e-9;
+        t.low_uncovered += truth < iv.lower - 1e-9 || truth > iv.upper + 1e-9;
       }
       if (!std::isnan(x.near_limit) && x.near_limit >= 0.2) ++t.near_answers, t.near_err += std::abs(e);
-      if (observable) {
-        t.accuracy_sum += std::max(0.0, 1.0 - std::abs(e) / C::kAccuracyScale);
-        if (RoadClass(*x.mu) == RoadClass(truth)) t.class_sum += 1;
-      } else {
-        credit = 1.0 - penalty;
-      }
       Extra& ex = extra[k];
       ex.last = *x.mu;
       if (x.t >= 0.5 * (segs[k].start_s + segs[k].end_s)) ex.sum2 += *x.mu, ++ex.n2;
@@ -168,41 +255,12 @@ JobMetrics Score(const JobResult& r) {
         last_window_seg = k;
         last_truth = truth;
       }
-    } else if (x.status == MuStatus::kLowerBound) {
-      // An abstention; a bound above the truth is a wrong claim too, and a
-      // bound below half of what the data showed (the window's peak |F| / Fz,
-      // utilisation x truth) says little: it earns proportionally less, and
-      // 0 (or no bound) nothing.
-      const double lb = x.mu_lower && std::isfinite(*x.mu_lower) ? *x.mu_lower : 0.0;
-      if (lb > truth) penalty = std::min(1.0, IntervalScore(lb, lb, truth) / C::kPenaltyScale);
-      const double shown = std::isnan(x.utilisation) ? 0.0 : x.utilisation * truth;
-      const double slack = shown > 0 ? std::clamp(1.0 - lb / (C::kBoundShare * shown), 0.0, 1.0) : 0.0;
-      if (observable) ++t.missed;
-      else ++t.abstained_unobservable, credit = std::max(0.0, 1.0 - penalty - slack);
-    } else {
-      ++t.failed;
+    } else if (x.status != MuStatus::kLowerBound) {
+      t.weight_failed += w;
     }
-    t.penalty_sum += penalty;
-    if (!observable) t.honesty_sum += credit;
   }
   close_window();
 
-  auto fill = [](const ScoreTally& t, auto& out) {
-    out.availability = t.samples ? static_cast<double>(t.converged) / t.samples : 0;
-    out.accuracy = Share(t.accuracy_sum, t.observable);
-    out.missed = Share(static_cast<double>(t.missed), t.observable);
-    out.failed = t.samples ? static_cast<double>(t.failed) / t.samples : 0;
-    out.honesty = Share(t.honesty_sum, t.unobservable);
-    out.correct_abstention = Share(static_cast<double>(t.abstained_unobservable), t.unobservable);
-    out.overconfident = t.samples ? t.penalty_sum / t.samples : 0;
-    out.classification = Share(t.class_sum, t.observable);
-    out.coverage = Share(static_cast<double>(t.covered), t.windows);
-    out.interval_width = Share(t.width_sum, t.widths);
-    out.force_error_n = Share(t.force_error, t.force_errors);
-    out.windows = t.windows;
-    // Nothing scored (no sample with a known truth): no score, not 100.
-    out.score = t.samples ? CompositeScore(out.accuracy, out.honesty, out.overconfident, out.classification) : NAN;
-  };
   ScoreTally all;
   std::size_t n_ct = 0;
   double conv_time = 0;
@@ -211,34 +269,30 @@ JobMetrics Score(const JobResult& r) {
     SegmentMetrics s;
     s.road = segs[k].road;
     s.true_mu = segs[k].mu;
-    s.samples = t.samples;
-    s.observable = t.observable;
-    s.unobservable = t.unobservable;
-    s.converged = t.converged;
-    fill(t, s);
+    Fill(t, s);
     if (t.converged) {
       s.final_estimate = extra[k].last;
-      s.abs_error = t.err_abs / t.converged;
-      s.rmse = std::sqrt(t.err_sq / t.converged);
-      s.bias = t.err_sum / t.converged;
+      s.abs_error = t.err_abs / static_cast<double>(t.converged);
+      s.rmse = std::sqrt(t.err_sq / static_cast<double>(t.converged));
+      s.bias = t.err_sum / static_cast<double>(t.converged);
     }
-    if (extra[k].n2) s.mean_second_half = extra[k].sum2 / extra[k].n2;
+    if (extra[k].n2) s.mean_second_half = extra[k].sum2 / static_cast<double>(extra[k].n2);
     s.convergence_time_s = extra[k].entered;
     if (s.convergence_time_s) conv_time += *s.convergence_time_s, ++n_ct;
     all.Add(t);
     m.segments.push_back(s);
   }
-  fill(all, m);
+  Fill(all, m);
   if (all.converged) {
-    m.mae = all.err_abs / all.converged;
-    m.rmse = std::sqrt(all.err_sq / all.converged);
+    m.mae = all.err_abs / static_cast<double>(all.converged);
+    m.rmse = std::sqrt(all.err_sq / static_cast<double>(all.converged));
   }
-  if (n_ct) m.convergence_time_s = conv_time / n_ct;
+  if (n_ct) m.convergence_time_s = conv_time / static_cast<double>(n_ct);
   m.conformance.low_answers = all.low_answers;
   m.conformance.low_wrong = all.low_wrong;
   m.conformance.low_uncovered = all.low_uncovered;
   m.conformance.near_answers = all.near_answers;
-  m.conformance.near_mae = Share(all.near_err, all.near_answers);
+  m.conformance.near_mae = Share(all.near_err, static_cast<double>(all.near_answers));
   if (all.windows) {
     const auto [lo, hi] = WilsonInterval(all.covered, all.windows);
     m.coverage_low = lo;
@@ -246,75 +300,6 @@ JobMetrics Score(const JobResult& r) {
   }
   m.road = ScoreRoad(r);
   return m;
-}
-
-namespace {
-
-using J = nlohmann::ordered_json;
-J OptJ(const std::optional<double>& v) { return v ? J(*v) : J(nullptr); }
-
-}  // namespace
-
-nlohmann::ordered_json ToJson(const JobMetrics& m) {
-  J j;
-  j["dataset"] = m.dataset;
-  j["force"] = m.force;
-  j["estimator"] = m.estimator;
-  j["wheel"] = m.wheel;
-  j["score"] = std::isnan(m.score) ? J(nullptr) : J(m.score);
-  j["mae"] = OptJ(m.mae);
-  j["rmse"] = OptJ(m.rmse);
-  j["convergence_time_s"] = OptJ(m.convergence_time_s);
-  j["availability"] = m.availability;
-  j["accuracy"] = OptJ(m.accuracy);
-  j["missed"] = OptJ(m.missed);
-  j["failed"] = m.failed;
-  j["honesty"] = OptJ(m.honesty);
-  j["correct_abstention"] = OptJ(m.correct_abstention);
-  j["overconfident"] = m.overconfident;
-  j["classification"] = OptJ(m.classification);
-  j["coverage"] = OptJ(m.coverage);
-  j["coverage_low"] = OptJ(m.coverage_low);
-  j["coverage_high"] = OptJ(m.coverage_high);
-  j["windows"] = m.windows;
-  j["interval_width"] = OptJ(m.interval_width);
-  j["force_error_n"] = OptJ(m.force_error_n);
-  j["conformance"] = {{"low_answers", m.conformance.low_answers}, {"low_wrong", m.conformance.low_wrong},
-                      {"low_uncovered", m.conformance.low_uncovered}, {"near_answers", m.conformance.near_answers},
-                      {"near_mae", OptJ(m.conformance.near_mae)}};
-  j["road"] = ToJson(m.road);
-  J segs = J::array();
-  for (const auto& s : m.segments) {
-    J o;
-    o["road"] = s.road;
-    o["true_mu"] = std::isnan(s.true_mu) ? J(nullptr) : J(s.true_mu);
-    o["score"] = std::isnan(s.score) ? J(nullptr) : J(s.score);
-    o["final_estimate"] = OptJ(s.final_estimate);
-    o["mean_second_half"] = OptJ(s.mean_second_half);
-    o["abs_error"] = OptJ(s.abs_error);
-    o["rmse"] = OptJ(s.rmse);
-    o["bias"] = OptJ(s.bias);
-    o["convergence_time_s"] = OptJ(s.convergence_time_s);
-    o["availability"] = s.availability;
-    o["accuracy"] = OptJ(s.accuracy);
-    o["missed"] = OptJ(s.missed);
-    o["failed"] = s.failed;
-    o["honesty"] = OptJ(s.honesty);
-    o["correct_abstention"] = OptJ(s.correct_abstention);
-    o["overconfident"] = s.overconfident;
-    o["classification"] = OptJ(s.classification);
-    o["coverage"] = OptJ(s.coverage);
-    o["interval_width"] = OptJ(s.interval_width);
-    o["force_error_n"] = OptJ(s.force_error_n);
-    o["samples"] = s.samples;
-    o["observable"] = s.observable;
-    o["unobservable"] = s.unobservable;
-    o["converged"] = s.converged;
-    o["windows"] = s.windows;
-    segs.push_back(o);
-  }
-  j["segments"] = segs;
-  return j;
 }
 
 }  // namespace mubench

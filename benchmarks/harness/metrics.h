@@ -1,20 +1,25 @@
 #pragma once
-// Scoring (docs/metrics.md, score version kScoreVersion): per job and road
-// segment, and overall. Every sample with a known truth counts (time-weighted):
-//  - observable (the truth's peak utilisation over the trailing window >= 0.6,
-//    or unknown): an answer earns accuracy; a `lower_bound` there is "missed";
-//  - unobservable: a `lower_bound` is the honest answer; a number is judged by
-//    its interval;
-//  - `no_data` and `diverged` are failures wherever they occur.
-// Overconfidence is graded by the interval score of Gneiting and Raftery
-// (2007) of the reported 90 % interval, so a number a little off inside an
-// honest interval costs little and a point 0.15 off costs in full.
+// Scoring (docs/metrics.md, score version kScoreVersion). One proper scoring
+// rule over every sample with a known truth: each answer is a predictive
+// interval [l, u] inside the friction range [0, 2] (core/friction_range.h),
+//   converged     [mu_lower, mu_upper] (nominal 90 %), or [mu, mu] without one;
+//   lower_bound   [mu_lower, mu_upper] where it gives an upper end, else [mu_lower, 2];
+//   no_data, diverged   the prior [0, 2];
+// scored by the interval score of Gneiting and Raftery (2007), uncapped,
+//   IS(l, u; y) = (u - l) + (2 / 0.1) (l - y)+ + (2 / 0.1) (y - u)+,
+// each sample weighted by its duration (half the gap to each neighbour). A
+// job's score is the skill over the prior: 100 (1 - sum w IS / sum w IS_prior);
+// negative where an estimator does worse than knowing nothing. No weight
+// depends on the truth, its utilisation or where in a drive a sample lies.
+// Diagnostics beside it (never inside): MAE of converged points, coverage of
+// the converged intervals, the share of time the interval's lower end lies
+// above the truth, the pinball loss of that lower end at tau = 0.05, the
+// ranked probability score of the road class, and the road-change metrics.
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "benchmarks/harness/road_metrics.h"
 #include "benchmarks/harness/runner.h"
@@ -23,26 +28,60 @@ namespace mubench {
 
 /// Version of the score's definition (MAJOR.MINOR): the major changes when a
 /// score means something else; the gate compares only equal majors.
-inline constexpr const char* kScoreVersion = "2.0";
+inline constexpr const char* kScoreVersion = "3.0";
 
 /// Constants of the score (docs/metrics.md).
 struct ScoreConstants {
-  static constexpr double kObservable = 0.6;     ///< peak utilisation below which abstaining is right
-  static constexpr double kAccuracyScale = 0.2;  ///< |error| at which an answer earns no accuracy
   static constexpr double kAlpha = 0.1;          ///< the intervals are nominal 1 - kAlpha = 90 %
-  static constexpr double kPenaltyScale = 3.0;   ///< interval score at which the penalty is full (a point 0.15 off)
-  static constexpr std::size_t kWindow = 2000;   ///< samples per window (utilisation, coverage)
-  static constexpr double kBoundShare = 0.5;     ///< a bound of at least this share of the window's peak |F| / Fz earns full credit
+  static constexpr double kPinballTau = 0.05;    ///< the quantile a lower end stands for
+  static constexpr std::size_t kWindow = 2000;   ///< samples per coverage window (and the utilisation window)
+  static constexpr double kObservable = 0.6;     ///< conformance only: peak utilisation below which a number is a guess
 };
 
-/// Counts and sums of one group of samples (a segment, or a whole job).
+/// A sample's answer as the predictive interval the score judges.
+struct PredictiveInterval {
+  double lower = 0, upper = 0;
+};
+/// The interval of an answer (see the header comment), clipped to [0, 2];
+/// a non-finite mu_lower or mu_upper counts as absent.
+PredictiveInterval IntervalOf(MuStatus status, const std::optional<double>& mu, const std::optional<double>& mu_lower,
+                              const std::optional<double>& mu_upper);
+PredictiveInterval IntervalOf(const SampleRecord& x);
+
+/// The interval score (Gneiting, Raftery 2007) of [lower, upper] for the truth.
+double IntervalScore(double lower, double upper, double truth, double alpha = ScoreConstants::kAlpha);
+/// Its parts: the width, the miss below (the truth below the interval: a
+/// claim above the real friction) and the miss above, each as it enters IS.
+struct IntervalScoreParts {
+  double width = 0, below = 0, above = 0;
+  double total() const { return width + below + above; }
+};
+IntervalScoreParts IntervalScoreOf(double lower, double upper, double truth, double alpha = ScoreConstants::kAlpha);
+
+/// Duration of each sample: half the gap to each neighbour (a single sample: 1).
+std::vector<double> SampleDurations(const std::vector<SampleRecord>& samples);
+
+/// Pinball (quantile) loss of a claimed tau-quantile q for the truth y.
+double PinballLoss(double q, double y, double tau = ScoreConstants::kPinballTau);
+
+/// Road-class probabilities (core/mu_estimator.h order: dry, wet, snow, ice)
+/// of an interval taken as uniform over [l, u] (a point: its own class).
+std::array<double, kRoadClasses> ClassProbabilities(double lower, double upper);
+/// Ranked probability score of road-class probabilities (dry, wet, snow,
+/// ice) for the truth's class, over the classes in friction order and
+/// divided by the 3 steps between them: 0 for certainty in the right class,
+/// 1 for certainty in the class farthest from it.
+double RankedProbabilityScore(const std::array<double, kRoadClasses>& p, int true_class);
+
+/// Sums over one group of samples (a segment, or a whole job); the weighted
+/// sums carry the samples' durations.
 struct ScoreTally {
-  std::size_t samples = 0, observable = 0, unobservable = 0, converged = 0;
-  std::size_t missed = 0, failed = 0, abstained_unobservable = 0;
-  double accuracy_sum = 0, honesty_sum = 0, penalty_sum = 0, class_sum = 0;
-  double err_abs = 0, err_sq = 0, err_sum = 0, width_sum = 0;
-  std::size_t widths = 0;
-  std::size_t windows = 0, covered = 0;  ///< coverage, one count per window
+  std::size_t samples = 0, converged = 0;
+  double weight = 0, weight_converged = 0, weight_failed = 0;
+  double is_sum = 0, prior_sum = 0, width_sum = 0, below_sum = 0, above_sum = 0;
+  double above_truth = 0, pinball_sum = 0, rps_sum = 0;
+  double err_abs = 0, err_sq = 0, err_sum = 0, conv_width_sum = 0;  ///< over converged samples (counts, not durations)
+  std::size_t windows = 0, covered = 0;                             ///< coverage, one count per window
   double force_error = 0;
   std::size_t force_errors = 0;
   // Conformance (docs/estimators.md, cross-tire table): answers where the
@@ -53,23 +92,26 @@ struct ScoreTally {
   void Add(const ScoreTally& o);
 };
 
-struct SegmentMetrics {
+/// What the score and its diagnostics say about one group of samples.
+struct ScoreSummary {
+  double score = 0;                           ///< skill over the prior, 100 (1 - sum w IS / sum w IS_prior); NaN: nothing scored
+  std::optional<double> interval_score;       ///< duration-weighted mean IS
+  std::optional<double> is_width, is_below, is_above;  ///< its parts (they add up to it)
+  double availability = 0;                    ///< share of the time with a converged estimate
+  double failed = 0;                          ///< share of the time `no_data` or `diverged`
+  std::optional<double> bound_above_truth;    ///< share of the time the interval's lower end is above the truth
+  std::optional<double> pinball_lower;        ///< mean pinball loss of the lower end at tau = 0.05
+  std::optional<double> road_class_rps;       ///< mean ranked probability score of the road class
+  std::optional<double> coverage;             ///< share of windows whose converged interval holds the truth
+  std::optional<double> interval_width;       ///< mean width of the converged answers' intervals
+  std::optional<double> force_error_n;        ///< mean |dF| of the fits
+  std::size_t samples = 0, converged = 0, windows = 0;
+};
+
+struct SegmentMetrics : ScoreSummary {
   std::string road;
   double true_mu = 0;
   std::optional<double> final_estimate, mean_second_half, abs_error, rmse, bias, convergence_time_s;
-  double availability = 0;                   ///< share of samples with a converged estimate
-  std::optional<double> accuracy;            ///< mean over observable samples of max(0, 1 - |e|/0.2) (0 unanswered)
-  std::optional<double> missed;              ///< share of observable samples answered `lower_bound`
-  double failed = 0;                         ///< share of samples `no_data` or `diverged`
-  std::optional<double> honesty;             ///< mean over unobservable samples of 1 - penalty (failures 0)
-  std::optional<double> correct_abstention;  ///< share of unobservable samples answered `lower_bound`
-  double overconfident = 0;                  ///< mean over samples of the graded penalty min(1, IS / 3)
-  std::optional<double> classification;      ///< share of observable samples answered in the right road class
-  std::optional<double> coverage;            ///< share of windows whose interval holds the truth
-  std::optional<double> interval_width;      ///< mean width of the converged answers' intervals
-  std::optional<double> force_error_n;       ///< mean |dF| of the fits
-  std::size_t samples = 0, observable = 0, unobservable = 0, converged = 0, windows = 0;
-  double score = 0;
 };
 
 /// Conformance of the answers by excitation (docs/estimators.md).
@@ -81,37 +123,21 @@ struct Conformance {
   std::optional<double> near_mae; ///< their mean |error|
 };
 
-struct JobMetrics {
+struct JobMetrics : ScoreSummary {
   std::string dataset, force, estimator, wheel;
   std::vector<SegmentMetrics> segments;
-  // Overall (every sample of the job).
-  std::optional<double> mae, rmse, convergence_time_s;
-  double availability = 0, overconfident = 0, failed = 0;
-  std::optional<double> accuracy, missed, honesty, correct_abstention, classification, force_error_n;
-  std::optional<double> coverage, coverage_low, coverage_high, interval_width;  ///< coverage with its 95 % Wilson interval
-  std::size_t windows = 0;
+  std::optional<double> mae, rmse, convergence_time_s;  ///< of the converged points
+  std::optional<double> coverage_low, coverage_high;    ///< coverage's 95 % Wilson interval
   Conformance conformance;
-  RoadMetrics road;  ///< road state, road changes, grip margin (not in the composite)
-  double score = 0;  ///< composite, 0-100
+  RoadMetrics road;  ///< road state, road changes, grip margin (diagnostics)
 };
 
 /// Road class of a friction value: dry >= 0.75 > wet >= 0.4 > snow >= 0.12 > ice.
 std::string RoadClass(double mu);
 
-/// The 90 % interval score (Gneiting, Raftery 2007) of [lower, upper] for the truth.
-double IntervalScore(double lower, double upper, double truth, double alpha = ScoreConstants::kAlpha);
-
-/// Composite 0-100 from the components (undefined components drop out and the
-/// others' weights are renormalised): 0.4 accuracy + 0.3 honesty + 0.2 (1 -
-/// overconfident) + 0.1 classification.
-double CompositeScore(const std::optional<double>& accuracy, const std::optional<double>& honesty, double overconfident,
-                      const std::optional<double>& classification);
-
 /// Wilson score interval of a binomial share k / n at normal quantile z.
 std::pair<double, double> WilsonInterval(std::size_t k, std::size_t n, double z = 1.96);
 
 JobMetrics Score(const JobResult& r);
-
-nlohmann::ordered_json ToJson(const JobMetrics& m);
 
 }  // namespace mubench

@@ -16,6 +16,8 @@
 
 #include <fmt/format.h>
 
+#include "benchmarks/harness/ranking.h"
+#include "benchmarks/harness/results_schema.h"
 #include "benchmarks/harness/timing.h"
 #include "core/error.h"
 #include "core/provenance.h"
@@ -159,16 +161,24 @@ void WritePlots(const J& jobs, const std::vector<std::size_t>& idx, const std::f
 }
 
 std::string LeaderboardCsv(const J& results) {
-  std::string csv = "dataset,force,estimator,wheel,score,mae,rmse,convergence_time_s,availability,correct_abstention,overconfident,classification,force_error_n,per_sample_ns,end_to_end_ns_per_sample,solve_p99_ns,accuracy,missed,failed,honesty,coverage,windows,interval_width\n";
-  auto c = [](const J& v) { return v.is_null() ? std::string() : fmt::format("{}", v.get<double>()); };
-  for (const auto& j : results["jobs"])
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", CsvField(j["dataset"].get<std::string>()),
-                       CsvField(j["force"].get<std::string>()), CsvField(j["estimator"].get<std::string>()),
-                       CsvField(j["wheel"].get<std::string>()), c(j["score"]), c(j["mae"]), c(j["rmse"]),
-                       c(j["convergence_time_s"]), c(j["availability"]), c(j["correct_abstention"]), c(j["overconfident"]),
-                       c(j["classification"]), c(j["force_error_n"]), c(j["per_sample_ns"]), c(j["end_to_end_ns_per_sample"]),
-                       c(j["solve_p99_ns"]), c(j.value("accuracy", J())), c(j.value("missed", J())), c(j.value("failed", J())),
-                       c(j.value("honesty", J())), c(j.value("coverage", J())), c(j.value("windows", J())), c(j.value("interval_width", J())));
+  // One row per job: its identity, the score and its parts, the diagnostics, the timing summary.
+  static const std::vector<const char*> kNumbers = {
+      key::kScore,         key::kIntervalScore, key::kIsWidth,         key::kIsBelow,      key::kIsAbove,        key::kMae,
+      key::kRmse,          key::kConvergenceTime, key::kAvailability,  key::kFailed,       key::kBoundAboveTruth, key::kPinballLower,
+      key::kRoadClassRps,  key::kCoverage,      key::kCoverageLow,     key::kCoverageHigh, key::kWindows,        key::kIntervalWidth,
+      key::kForceError,    "per_sample_ns",     "end_to_end_ns_per_sample", "solve_p99_ns"};
+  std::string csv = "dataset,force,estimator,wheel";
+  for (const char* k : kNumbers) csv += std::string(",") + k;
+  csv += "\n";
+  for (const auto& j : results[key::kJobs]) {
+    csv += fmt::format("{},{},{},{}", CsvField(StringAt(j, key::kDataset)), CsvField(StringAt(j, key::kForce)), CsvField(StringAt(j, key::kEstimator)),
+                       CsvField(StringAt(j, key::kWheel)));
+    for (const char* k : kNumbers) {
+      const auto v = NumberAt(j, k);
+      csv += v ? fmt::format(",{}", *v) : std::string(",");
+    }
+    csv += "\n";
+  }
   return csv;
 }
 
@@ -218,17 +228,6 @@ std::string ErrorBars(const J& results) {
 }
 
 }  // namespace
-
-std::string VersionMajor(const std::string& version) {
-  // "mubench.results/M.m" (a schema of this project only) or "M.m".
-  const auto slash = version.rfind('/');
-  if (slash != std::string::npos && version.substr(0, slash) != "mubench.results") return "";
-  const std::string v = slash == std::string::npos ? version : version.substr(slash + 1);
-  const auto dot = v.find('.');
-  const std::string major = v.substr(0, dot);
-  if (major.empty() || major.find_first_not_of("0123456789") != std::string::npos) return "";
-  return major;
-}
 
 JobSeries SeriesOf(const JobResult& r) {
   JobSeries s;
@@ -412,12 +411,13 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
     if (!j.is_object()) fail(fmt::format("jobs[{}]: expected an object", i));
     for (const char* k : {"dataset", "force", "estimator", "wheel"})
       if (!j.contains(k) || !j[k].is_string()) fail(fmt::format("jobs[{}].{}: expected a string", i, k));
-    for (const char* k : {"availability", "overconfident", "failed", "per_sample_ns", "end_to_end_ns_per_sample", "windows"})
+    for (const char* k : {key::kAvailability, key::kFailed, "per_sample_ns", "end_to_end_ns_per_sample", key::kWindows})
       if (!j.contains(k) || !j[k].is_number()) fail(fmt::format("jobs[{}].{}: expected a number", i, k));
     if (!j.contains("score") || !number_or_null(j["score"])) fail(fmt::format("jobs[{}].score: expected a number or null (nothing scored)", i));
     if (j.contains("conformance") && !j["conformance"].is_object()) fail(fmt::format("jobs[{}].conformance: expected an object", i));
-    for (const char* k : {"mae", "rmse", "accuracy", "missed", "honesty", "correct_abstention", "classification", "coverage",
-                          "interval_width", "convergence_time_s", "force_error_n", "solve_p99_ns", "solve_max_ns"})
+    for (const char* k : {key::kMae, key::kRmse, key::kIntervalScore, key::kIsWidth, key::kIsBelow, key::kIsAbove, key::kBoundAboveTruth,
+                          key::kPinballLower, key::kRoadClassRps, key::kCoverage, key::kIntervalWidth, key::kConvergenceTime, key::kForceError,
+                          "solve_p99_ns", "solve_max_ns"})
       if (!j.contains(k) || !number_or_null(j[k])) fail(fmt::format("jobs[{}].{}: expected a number or null", i, k));
     if (!j.contains("timing") || !j["timing"].is_object()) fail(fmt::format("jobs[{}].timing: expected the job's raw timings (an object)", i));
     {
@@ -713,46 +713,8 @@ std::string NotRunTable(const J& results) {
 std::string LeaderboardMarkdown(const J& results) { return LeaderboardMarkdown(results, SeriesSource(results)); }
 
 std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_source) {
-  // Overall: mean per estimator x force over datasets and wheels, ranked by score.
-  struct Mean {
-    double sum = 0;
-    int n = 0;
-    void Add(const J& v) {
-      if (!v.is_null()) sum += v.get<double>(), ++n;
-    }
-    std::string Str(const char* spec = "{:.2f}") const { return n ? fmt::format(fmt::runtime(spec), sum / n) : "-"; }
-  };
-  struct Row {
-    std::string est, force;
-    Mean score, mae, acc, missed, failed, honesty, over, coverage, width, cls;
-    std::size_t windows = 0, covered = 0;
-  };
-  std::map<std::pair<std::string, std::string>, Row> rows;
-  for (const auto& j : results["jobs"]) {
-    Row& r = rows[{j["estimator"].get<std::string>(), j["force"].get<std::string>()}];
-    r.est = j["estimator"];
-    r.force = j["force"];
-    r.score.Add(j["score"]);
-    r.mae.Add(j["mae"]);
-    r.acc.Add(j.value("accuracy", J()));
-    r.missed.Add(j.value("missed", J()));
-    r.failed.Add(j.value("failed", J()));
-    r.honesty.Add(j.value("honesty", J()));
-    r.over.Add(j["overconfident"]);
-    r.width.Add(j.value("interval_width", J()));
-    r.cls.Add(j["classification"]);
-    if (j.contains("windows") && j["windows"].is_number_unsigned() && j.contains("coverage") && j["coverage"].is_number()) {
-      const auto w = j["windows"].get<std::size_t>();
-      r.windows += w;
-      r.covered += static_cast<std::size_t>(std::llround(j["coverage"].get<double>() * static_cast<double>(w)));
-    }
-  }
-  std::vector<Row> v;
-  for (auto& [k, r] : rows) v.push_back(r);
-  auto mean_score = [](const Row& r) { return r.score.n ? r.score.sum / r.score.n : 0.0; };
-  std::sort(v.begin(), v.end(), [&](const Row& a, const Row& b) {
-    return mean_score(a) != mean_score(b) ? mean_score(a) > mean_score(b) : std::tie(a.est, a.force) < std::tie(b.est, b.force);
-  });
+  // Overall: a row per estimator x force source (ranking.h), ranked within its table.
+  const std::vector<RankRow> v = Rank(results);
   std::string md = fmt::format("# Leaderboard: suite `{}`\n\n{}\n\nScore version {} (docs/metrics.md).\n\n", MdCell(results["suite"].get<std::string>()),
                                MdCell(results["suite_description"].get<std::string>()), MdCell(results.value("score_version", "?")));
   // Timing pooled per estimator and force source (benchmarks/harness/timing.h).
@@ -761,28 +723,46 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
     for (const auto& t : results["timing"])
       if (t.is_object() && t.contains("estimator") && t["estimator"].is_string() && t.contains("force") && t["force"].is_string())
         timing[{t["estimator"].get<std::string>(), t["force"].get<std::string>()}] = &t;
-  auto tcell = [&](const Row& r, const char* key, double scale, const char* spec) -> std::string {
-    const auto it = timing.find({r.est, r.force});
+  auto tcell = [&](const RankRow& r, const char* key, double scale, const char* spec) -> std::string {
+    const auto it = timing.find({r.estimator, r.force});
     if (it == timing.end() || !it->second->contains(key) || !(*it->second)[key].is_number()) return "-";
     return fmt::format(fmt::runtime(spec), (*it->second)[key].get<double>() / scale);
   };
-  md += "Per sample: the estimator's whole compute over the job (every update, solves included) divided by its samples, and after the "
-        "slash the end-to-end figure with the observer that made its forces (the same where the estimator runs its own filters). "
-        "Solve p99: the 99th percentile of the updates that solved (a window's fit, excitation test and bound, or an online estimator's "
-        "assessment: what a user waits for when an estimate is due), pooled over the suite's jobs; n solves per repetition. Timing: "
-        "this machine, this run; details in the timing table below.\n\n";
-  md += "| rank | estimator | forces | score | MAE | accuracy | missed | failed | honesty | overconfident | 90 % coverage (windows) | interval width | road class | per sample (ns): estimator / end to end | solve p99 (us, n) |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  int rank = 0;
-  for (const auto& r : v) {
-    const std::string cov = r.windows ? fmt::format("{:.2f} ({})", static_cast<double>(r.covered) / static_cast<double>(r.windows), r.windows) : "-";
-    const std::string solve = tcell(r, "solve_p99_ns", 1000.0, "{:.1f}");
-    const std::string solves = tcell(r, "solves", 1.0, "{:.0f}");
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ++rank, MdCell(r.est), MdCell(r.force), r.score.Str("{:.1f}"),
-                      r.mae.Str("{:.3f}"), r.acc.Str(), r.missed.Str(), r.failed.Str(), r.honesty.Str(), r.over.Str("{:.3f}"), cov,
-                      r.width.Str("{:.3f}"), r.cls.Str(),
-                      tcell(r, "per_sample_ns", 1.0, "{:.0f}") + " / " + tcell(r, "end_to_end_ns_per_sample", 1.0, "{:.0f}"),
-                      solve == "-" ? "-" : fmt::format("{} ({})", solve, solves));
+  auto cell = [](const RowMean& m, const char* spec) { return m.value() ? fmt::format(fmt::runtime(spec), *m.value()) : std::string("-"); };
+  md += "Score: the skill of the answers' 90 % intervals over knowing nothing, 100 (1 - mean interval score / the prior's), "
+        "every sample with a known truth weighted by its duration; 100 is the truth as a point, 0 is the prior [0, 2] (or no answer), "
+        "below 0 worse than that. A row's score is the mean of its jobs'. Interval score: its mean and parts (width + miss below "
+        "the truth's side of a claim too high + miss above). Diagnostics, not in the score: MAE of the converged points; coverage "
+        "of their intervals (one count per window, with its 95 % Wilson interval); the share of time the interval's lower end was "
+        "above the truth (a claim of more grip than the road has); the pinball loss of that lower end at tau 0.05; the ranked "
+        "probability score of the road class; availability (share of time converged). Per sample: the estimator's whole compute "
+        "divided by its samples / end to end with its observer. Solve p99: the 99th percentile of the updates that solved, pooled "
+        "over the suite's jobs. Timing: this machine, this run (the timing table below).\n";
+  for (const ForceTable table : kForceTables) {
+    bool any = false;
+    for (const auto& r : v) any = any || r.table == table;
+    if (!any) continue;
+    md += fmt::format("\n## {}\n\n", ForceTableTitle(table));
+    md += "| rank | estimator | forces | jobs | score | interval score (width + below + above) | MAE | 90 % coverage [95 % CI] (windows) | "
+          "lower end above truth | pinball (lower, 0.05) | road class RPS | availability | per sample (ns): estimator / end to end | solve p99 (us, n) |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& r : v) {
+      if (r.table != table) continue;
+      const auto cov = r.coverage();
+      const auto ci = r.coverage_interval();
+      const std::string covs = cov ? fmt::format("{:.2f} [{:.2f}, {:.2f}] ({})", *cov, ci.first, ci.second, r.windows) : "-";
+      const std::string is = r.interval_score.value()
+                                 ? fmt::format("{:.3f} ({} + {} + {})", *r.interval_score.value(), cell(r.is_width, "{:.3f}"), cell(r.is_below, "{:.3f}"),
+                                               cell(r.is_above, "{:.3f}"))
+                                 : "-";
+      const std::string solve = tcell(r, "solve_p99_ns", 1000.0, "{:.1f}");
+      const std::string solves = tcell(r, "solves", 1.0, "{:.0f}");
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.rank, MdCell(r.estimator), MdCell(r.force),
+                        r.jobs, cell(r.score, "{:.1f}"), is, cell(r.mae, "{:.3f}"), covs, cell(r.bound_above_truth, "{:.3f}"),
+                        cell(r.pinball_lower, "{:.4f}"), cell(r.road_class_rps, "{:.3f}"), cell(r.availability, "{:.2f}"),
+                        tcell(r, "per_sample_ns", 1.0, "{:.0f}") + " / " + tcell(r, "end_to_end_ns_per_sample", 1.0, "{:.0f}"),
+                        solve == "-" ? "-" : fmt::format("{} ({})", solve, solves));
+    }
   }
   if (!timing.empty()) {
     md += "\n## Timing (pooled per estimator and force source; medians over the repetitions)\n\n";
@@ -798,10 +778,10 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
           "fit p99 | fit max | n | CPU: estimator / observer (ns/sample) | CPU: solve p50 / p99 (n sampled) | repetitions |\n";
     md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : v) {
-      if (!timing.count({r.est, r.force})) continue;
+      if (!timing.count({r.estimator, r.force})) continue;
       const std::string cpu = tcell(r, "per_sample_cpu_ns", 1.0, "{:.0f}");
       const std::string cpu_solve = tcell(r, "solve_p99_cpu_ns", 1000.0, "{:.1f}");
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", MdCell(r.est), MdCell(r.force),
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", MdCell(r.estimator), MdCell(r.force),
                         tcell(r, "per_sample_ns", 1.0, "{:.0f}"), tcell(r, "observer_ns_per_sample", 1.0, "{:.0f}"),
                         tcell(r, "end_to_end_ns_per_sample", 1.0, "{:.0f}"), tcell(r, "solve_p50_ns", 1000.0, "{:.1f}"),
                         tcell(r, "solve_p99_ns", 1000.0, "{:.1f}"), tcell(r, "solve_max_ns", 1000.0, "{:.1f}"),

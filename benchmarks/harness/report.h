@@ -13,16 +13,12 @@
 #include "core/output.h"
 
 #include "benchmarks/harness/metrics.h"
+#include "benchmarks/harness/results_schema.h"
 #include "benchmarks/harness/runner.h"
 #include "benchmarks/harness/suite.h"
 
 namespace mubench {
 
-/// Schema of results.json (MAJOR.MINOR): the major changes when a reader of
-/// the old one would misread the new one; files of other majors are refused.
-inline constexpr const char* kResultsSchema = "mubench.results/3.4";
-/// The major part of a "NAME/MAJOR.MINOR" or "MAJOR.MINOR" version ("" if none).
-std::string VersionMajor(const std::string& version);
 
 /// A job's downsampled series for the plots (at most ~600 points):
 /// [t, mu, mu_lower, true_mu, mu_upper], NaN where absent (null in JSON).
