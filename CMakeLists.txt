@@ -151,10 +151,10 @@ target_link_libraries(mubench PRIVATE mubench_lib CLI11::CLI11)
 # registries, dataset types; the list is checked by scripts/check-layering.sh)
 # and a CMake package: find_package(mubench CONFIG) gives mubench::mubench.
 set(MUBENCH_PUBLIC_HEADERS
-  core/dataset.h core/error.h core/mu_estimator.h core/observer.h core/options.h core/provenance.h core/quantile.h core/stopwatch.h
+  core/dataset.h core/error.h core/friction_range.h core/mu_estimator.h core/observer.h core/options.h core/provenance.h core/quantile.h core/stopwatch.h
   core/sensor_sample.h core/vehicle_params.h core/wheels.h
   estimators/dugoff_window.h estimators/excitation.h estimators/plugin.h estimators/registry.h
-  estimators/sliding_window.h estimators/window_solver.h estimators/observers/observer_registry.h)
+  estimators/claim_memory.h estimators/sliding_window.h estimators/window_solver.h estimators/observers/observer_registry.h)
 foreach(h ${MUBENCH_PUBLIC_HEADERS})
   get_filename_component(dir ${h} DIRECTORY)
   install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mubench/${dir})

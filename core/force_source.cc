@@ -11,6 +11,17 @@
 
 namespace mubench {
 
+std::vector<double> GroundSpeed(const Dataset& ds) {
+  if (const auto* vx = ds.Find("vx")) return *vx;
+  std::vector<double> out(ds.rows(), kNaN);
+  const std::vector<double>* w[kNumWheels];
+  for (int k = 0; k < kNumWheels; ++k)
+    if (!(w[k] = ds.Find("omega_" + std::string(kWheelNames[k])))) return out;
+  const double r = ds.meta.vehicle.wheel_radius_m;
+  for (std::size_t i = 0; i < ds.rows(); ++i) out[i] = 0.25 * r * ((*w[0])[i] + (*w[1])[i] + (*w[2])[i] + (*w[3])[i]);
+  return out;
+}
+
 std::vector<TireSample> TireSamplesFromColumns(const Dataset& ds, const std::string& prefix, int wheel) {
   const std::string w(kWheelNames[wheel]);
   for (const char* c : {"fy_", "fz_", "alpha_"})
@@ -32,9 +43,11 @@ std::vector<TireSample> TireSamplesFromColumns(const Dataset& ds, const std::str
   const std::vector<double>*pfy = ds.Find(prefix + "fy_" + pw), *pfz = ds.Find(prefix + "fz_" + pw), *palpha = ds.Find(prefix + "alpha_" + pw);
   if (!pfy || !pfz || !palpha) torque = nullptr;
   const std::vector<double> rate = torque ? SteerRate(ds) : std::vector<double>{};
+  const std::vector<double> speed = GroundSpeed(ds);
   std::vector<TireSample> out(ds.rows());
   for (std::size_t i = 0; i < ds.rows(); ++i) {
     out[i] = {t[i], fy[i], fz[i], alpha[i], c, false, fx ? (*fx)[i] : 0.0};
+    out[i].speed_mps = speed[i];
     out[i].nominal_load_n = ds.meta.vehicle.static_load_n(wheel);
     if (mz) out[i].mz_nm = (*mz)[i];
     if (kappa) out[i].kappa = (*kappa)[i];
@@ -102,11 +115,13 @@ std::vector<TireSample> TireSamplesFromStates(const Dataset& ds, const std::vect
   const VehicleParams& v = ds.meta.vehicle;
   const double c = v.cornering_stiffness_n_per_rad(wheel);
   const std::vector<double> rate = IsFront(wheel) ? SteerRate(ds) : std::vector<double>{};
+  const std::vector<double> speed = GroundSpeed(ds);
   std::vector<TireSample> out(states.size());
   for (std::size_t i = 0; i < states.size(); ++i) {
     const TireState& s = states[i].tires[wheel];
     TireSample& o = out[i];
     o.t_s = t[i];
+    o.speed_mps = i < speed.size() ? speed[i] : kNaN;
     o.fy_n = s.fy_n;
     o.fz_n = s.fz_n;
     o.alpha_rad = s.alpha_rad;

@@ -37,6 +37,9 @@ double AxleAligningMoment(const VehicleParams& v, double steer_torque_nm, double
 /// The road-wheel steering rate (rad/s): the `steer` column's slope over
 /// +-10 samples (NaN everywhere without the column).
 std::vector<double> SteerRate(const Dataset& ds);
+/// The speed over ground a car's sensors give, per row: the `vx` column, else
+/// the mean wheel speed x R; NaN where neither is there.
+std::vector<double> GroundSpeed(const Dataset& ds);
 
 /// Samples of one wheel from an observer's output: forces, load, slip angle,
 /// and where the source has them the moment, the slip ratio and (front

@@ -47,6 +47,10 @@ struct TireSample {
   /// The wheel's static load (N), the load at which c_alpha_n_per_rad holds
   /// (the vehicle description's), where the source knows it; NaN where not.
   double nominal_load_n = NAN;
+  /// Speed over ground (m/s) where the source knows it (the dataset's `vx`,
+  /// else its wheel speeds x R); NaN where not. Claims are held for a
+  /// distance driven, not a time (estimators/claim_memory.h).
+  double speed_mps = NAN;
 };
 
 enum class MuStatus {
@@ -99,6 +103,10 @@ struct MuEstimate {
   /// of the old one: the window adapter's change test fired and its refit
   /// confirmed another road; imm's most probable mode left a confident one.
   bool road_change = false;
+  /// The estimator's claim had no evidence within its memory (distance
+  /// driven, estimators/claim_memory.h) and was replaced by what the samples
+  /// since then show alone.
+  bool claim_expired = false;
 };
 
 /// The road state an estimate reports (docs/metrics.md, "Road state"): when

@@ -44,9 +44,11 @@ void ExactIncrementalOptions::Bind(OptionBinder& b) {
   b.Add("mu_max", &mu_max, "upper end of the search");
   b.Add("assess_every", &assess_every, "updates between two runs of the excitation test (its verdict holds in between)");
   excitation.Bind(b);
+  claim.Bind(b);
 }
 
 bool ExactIncrementalOptions::IsValid(std::string* error) const {
+  if (!claim.IsValid(error)) return false;
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
     return false;
@@ -348,6 +350,7 @@ ExactIncrementalEstimator::ExactIncrementalEstimator(const ExactIncrementalOptio
 }
 
 void ExactIncrementalEstimator::Reset() {
+  memory_.Reset();
   count_ = 0;
   skipped_ = 0;
   std::fill(usable_.begin(), usable_.end(), 0);
@@ -369,7 +372,9 @@ const DugoffWindow& ExactIncrementalEstimator::BuildWindow(long long first) {
   return window_;
 }
 
-MuEstimate ExactIncrementalEstimator::Update(const TireSample& s) {
+MuEstimate ExactIncrementalEstimator::Update(const TireSample& s) { return memory_.Apply(s, Claim(s)); }
+
+MuEstimate ExactIncrementalEstimator::Claim(const TireSample& s) {
   assessed_ = false;
   if (s.discontinuity && count_ > 0) {
     // The source restarted: the window begins again with this sample (as the adapter).

@@ -32,6 +32,7 @@
 #include "estimators/dugoff_window.h"
 #include "estimators/excitation.h"
 #include "estimators/quartic.h"
+#include "estimators/claim_memory.h"
 
 namespace mubench {
 
@@ -44,6 +45,8 @@ struct ExactIncrementalOptions {
   int assess_every = 426;       ///< updates between two runs of the excitation test (1 s at 426 Hz)
   ExcitationOptions excitation;  ///< the shared test (its online_* options are not used here)
 
+  /// Claims do not outlive their evidence (estimators/claim_memory.h).
+  ClaimMemoryOptions claim;
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
 };
@@ -143,6 +146,8 @@ class ExactIncrementalEstimator : public MuEstimator {
   const IncrementalDugoffCost& cost() const { return cost_; }
 
  private:
+  /// The estimator's own answer, before the claim memory.
+  MuEstimate Claim(const TireSample& sample);
   MuEstimate Estimate();
   /// The window's usable terms, oldest first (as the adapter builds it).
   const DugoffWindow& BuildWindow(long long first);
@@ -160,6 +165,7 @@ class ExactIncrementalEstimator : public MuEstimator {
   int since_assessed_ = 0;
   ExcitationVerdict verdict_;
   std::optional<double> mean_error_;
+  ClaimMemory memory_{o_.claim};
 };
 
 std::unique_ptr<MuEstimator> CreateExactIncremental(const OptionMap& options);

@@ -14,10 +14,11 @@ void FilterMuOptions::Bind(OptionBinder& b) {
   excitation.Bind(b);
   b.Add("max_mu_std", &max_mu_std, "largest mu standard deviation claimed as an estimate");
   b.Add("alpha_min_rad", &alpha_min_rad, "tire samples below this slip angle do not enter the excitation test (rad)");
+  claim.Bind(b);
 }
 
 bool FilterMuOptions::IsValid(std::string* error) const {
-  if (!kalman.IsValid(error) || !excitation.IsValid(error)) return false;
+  if (!kalman.IsValid(error) || !excitation.IsValid(error) || !claim.IsValid(error)) return false;
   if (!(max_mu_std > 0) || !(alpha_min_rad >= 0)) {
     if (error) *error = "max_mu_std must be positive and alpha_min_rad non-negative";
     return false;
@@ -35,6 +36,7 @@ void FilterMuEstimator::Reset(const VehicleParams& vehicle) {
   v_ = vehicle;
   filter_->Reset(vehicle);
   for (auto& e : excitation_) e->Reset();
+  for (auto& m : memory_) m.Reset();
   skipped_ = 0;
 }
 
@@ -92,6 +94,15 @@ std::array<MuEstimate, kNumWheels> FilterMuEstimator::Update(const SensorSample&
       e.status = MuStatus::kLowerBound;
     }
     e.mean_force_error_n = 0.5 * filter_->tire_residual_n(IsFront(w));
+  }
+  // Claims do not outlive their evidence: each wheel's answer through its
+  // memory, on the lateral force the excitation test's bound is made of.
+  for (int w = 0; w < kNumWheels; ++w) {
+    const TireState& t = forces.tires[w];
+    TireSample ts{s.t, t.fy_n, t.fz_n, t.alpha_rad, v_.cornering_stiffness_n_per_rad(w)};
+    ts.speed_mps = s.vx;
+    ts.discontinuity = forces.reinitialised;
+    out[w] = memory_[w].Apply(ts, out[w]);
   }
   return out;
 }

@@ -17,6 +17,7 @@
 #include "core/mu_estimator.h"
 #include "core/observer.h"
 #include "estimators/excitation.h"
+#include "estimators/claim_memory.h"
 #include "estimators/observers/filter_observer.h"
 
 namespace mubench {
@@ -26,6 +27,8 @@ struct FilterMuOptions {
   ExcitationOptions excitation;
   double max_mu_std = 0.1;      ///< largest mu standard deviation claimed as an estimate (1)
   double alpha_min_rad = 1e-3;  ///< tire samples below this slip angle do not enter the test (rad)
+  /// Claims do not outlive their evidence (estimators/claim_memory.h), per wheel.
+  ClaimMemoryOptions claim;
 
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
@@ -43,6 +46,7 @@ class FilterMuEstimator {
   std::array<std::unique_ptr<OnlineExcitation>, kNumWheels> excitation_;
   VehicleParams v_;
   std::size_t skipped_ = 0;
+  std::array<ClaimMemory, kNumWheels> memory_{ClaimMemory(o_.claim), ClaimMemory(o_.claim), ClaimMemory(o_.claim), ClaimMemory(o_.claim)};
 };
 
 }  // namespace mubench

@@ -46,9 +46,11 @@ void ImmOptions::Bind(OptionBinder& b) {
   b.Add("bound_memory", &bound_memory, "usable samples the lower bound looks back over");
   b.Add("assess_every", &assess_every, "usable samples between two computations of the bound");
   b.Add("bound_quantile", &bound_quantile, "quantile of (|F| - 2 noise) / Fz taken as the lower bound");
+  claim.Bind(b);
 }
 
 bool ImmOptions::IsValid(std::string* error) const {
+  if (!claim.IsValid(error)) return false;
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
     return false;
@@ -127,6 +129,7 @@ void ImmEstimator::ResetModes() {
 }
 
 void ImmEstimator::Reset() {
+  memory_.Reset();
   ResetModes();
   index_ = usable_ = 0;
   skipped_ = 0;
@@ -168,7 +171,9 @@ double ImmEstimator::Predict(const DugoffTerm& t, double mu, double k, double* d
   return DugoffWindow::Model(t, mu_eff, k);
 }
 
-MuEstimate ImmEstimator::Update(const TireSample& s) {
+MuEstimate ImmEstimator::Update(const TireSample& s) { return memory_.Apply(s, Claim(s)); }
+
+MuEstimate ImmEstimator::Claim(const TireSample& s) {
   MuEstimate e;
   e.fresh = true;
   const long long i = index_++;

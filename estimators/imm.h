@@ -45,6 +45,7 @@
 #include "core/options.h"
 #include "estimators/dugoff_window.h"
 #include "estimators/excitation.h"
+#include "estimators/claim_memory.h"
 
 namespace mubench {
 
@@ -91,6 +92,8 @@ struct ImmOptions {
   int assess_every = 426;             ///< usable samples between two computations of the bound (1 s at 426 Hz)
   double bound_quantile = 0.98;       ///< quantile of (|F| - 2 noise) / Fz taken as the lower bound
 
+  /// Claims do not outlive their evidence (estimators/claim_memory.h): this estimator reads the curve below the limit, so a fifth of mu counts as evidence.
+  ClaimMemoryOptions claim{.estimate_share = 0.2};
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
 };
@@ -122,6 +125,8 @@ class ImmEstimator : public MuEstimator {
   double RelativeModelError(double s) const;
 
  private:
+  /// The estimator's own answer, before the claim memory.
+  MuEstimate Claim(const TireSample& sample);
   struct Mode {
     double mu = 0, k = 1;              ///< the state
     double pmm = 0, pmk = 0, pkk = 0;  ///< its covariance
@@ -154,6 +159,7 @@ class ImmEstimator : public MuEstimator {
   ExcitationWorkspace ws_;
   double abs_error_ = 0.0;
   double resid_ms_ = 0.0;  // the best mode's mean squared residual: noise no mode explains
+  ClaimMemory memory_{o_.claim};
 };
 
 std::unique_ptr<MuEstimator> CreateImm(const OptionMap& options);

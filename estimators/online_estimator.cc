@@ -16,9 +16,11 @@ void OnlineOptions::Bind(OptionBinder& b) {
   b.Add("mu_max", &mu_max, "upper bound of the estimate");
   b.Add("min_updates", &min_updates, "mu-sensitive updates before an estimate is claimed");
   b.Add("regime_ratio", &regime_ratio, "a force below this share of the linear tire's marks the saturated regime");
+  claim.Bind(b);
 }
 
 bool OnlineOptions::IsValid(std::string* error) const {
+  if (!claim.IsValid(error)) return false;
   if (!excitation.IsValid(error)) return false;
   if (!(mu_min > 0 && mu_min <= mu_init && mu_init <= mu_max)) {
     if (error) *error = fmt::format("expected 0 < mu_min <= mu_init <= mu_max, found {}, {}, {}", mu_min, mu_init, mu_max);
@@ -34,6 +36,7 @@ bool OnlineOptions::IsValid(std::string* error) const {
 OnlineMuEstimator::OnlineMuEstimator(const OnlineOptions& o) : oo_(o), excitation_(o.excitation) {}
 
 void OnlineMuEstimator::Reset() {
+  memory_.Reset();
   excitation_.Reset();
   updates_ = usable_ = 0;
   last_usable_ = -1;
@@ -43,7 +46,9 @@ void OnlineMuEstimator::Reset() {
   ResetState();
 }
 
-MuEstimate OnlineMuEstimator::Update(const TireSample& s) {
+MuEstimate OnlineMuEstimator::Update(const TireSample& s) { return memory_.Apply(s, Claim(s)); }
+
+MuEstimate OnlineMuEstimator::Claim(const TireSample& s) {
   MuEstimate e;
   e.fresh = true;
   const long long i = index_++;

@@ -11,6 +11,7 @@
 #include "core/mu_estimator.h"
 #include "estimators/dugoff_window.h"
 #include "estimators/excitation.h"
+#include "estimators/claim_memory.h"
 
 namespace mubench {
 
@@ -25,6 +26,8 @@ struct OnlineOptions {
   /// to be in Dugoff's saturated regime (lambda < 1, so mu < its breakpoint).
   double regime_ratio = 0.9;
 
+  /// Claims do not outlive their evidence (estimators/claim_memory.h).
+  ClaimMemoryOptions claim;
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
 };
@@ -46,12 +49,15 @@ class OnlineMuEstimator : public MuEstimator {
   OnlineOptions oo_;
 
  private:
+  /// The estimator's own answer, before the claim memory.
+  MuEstimate Claim(const TireSample& sample);
   OnlineExcitation excitation_;
   long long updates_ = 0;
   long long usable_ = 0;
   long long last_usable_ = -1, index_ = 0;
   std::size_t skipped_ = 0;
   double mean_abs_error_ = 0;
+  ClaimMemory memory_{oo_.claim};
 };
 
 }  // namespace mubench

@@ -38,9 +38,11 @@ void SlidingWindowOptions::Bind(OptionBinder& b) {
   b.Add("change_threshold", &change_threshold, "CUSUM threshold: summed normalised excess that signals a road change");
   b.Add("change_model_error", &change_model_error, "share of the predicted force added to the fit's RMS error as model error");
   b.Add("change_floor", &change_floor, "least force error scale of the change test, as a share of Fz");
+  claim.Bind(b);
 }
 
 bool SlidingWindowOptions::IsValid(std::string* error) const {
+  if (!claim.IsValid(error)) return false;
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
     return false;
@@ -197,6 +199,7 @@ void SlidingWindowEstimator::BuildWindow() {
 }
 
 void SlidingWindowEstimator::Reset() {
+  memory_.Reset();
   ClearWindow();
   skipped_ = 0;
   last_ = MuEstimate{};
@@ -204,7 +207,9 @@ void SlidingWindowEstimator::Reset() {
   last_verdict_ = ExcitationVerdict{};
 }
 
-MuEstimate SlidingWindowEstimator::Update(const TireSample& s) {
+MuEstimate SlidingWindowEstimator::Update(const TireSample& s) { return memory_.Apply(s, Claim(s)); }
+
+MuEstimate SlidingWindowEstimator::Claim(const TireSample& s) {
   if (s.discontinuity && count_ > 0) {
     // The source restarted: the window begins again with this sample, and
     // the estimate from before it is withdrawn (no_data until the window

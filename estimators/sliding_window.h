@@ -41,6 +41,7 @@
 #include "core/mu_estimator.h"
 #include "estimators/excitation.h"
 #include "estimators/window_solver.h"
+#include "estimators/claim_memory.h"
 
 namespace mubench {
 
@@ -55,6 +56,8 @@ struct SlidingWindowOptions {
   double change_model_error = 0.15;  ///< share of the predicted force added to the fit's RMS error as model error (1)
   double change_floor = 0.02;     ///< least force error scale, as a share of Fz (1): a fit to noise-free forces is not exact on a new sample
 
+  /// Claims do not outlive their evidence (estimators/claim_memory.h).
+  ClaimMemoryOptions claim;
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
 };
@@ -86,6 +89,8 @@ class SlidingWindowEstimator : public MuEstimator {
   static bool ConfirmsChange(const MuEstimate& before, const MuEstimate& after);
 
  private:
+  /// The estimator's own answer, before the claim memory.
+  MuEstimate Claim(const TireSample& sample);
   MuEstimate FitWindow();
   /// window_ = the usable terms of the last `samples` samples, oldest first.
   void BuildWindow();
@@ -127,6 +132,7 @@ class SlidingWindowEstimator : public MuEstimator {
   MuEstimate last_;
   WindowFit last_fit_;
   ExcitationVerdict last_verdict_;
+  ClaimMemory memory_{wo_.claim};
 };
 
 }  // namespace mubench

@@ -77,6 +77,7 @@ void SlipSlopeOptions::Bind(OptionBinder& b) {
   b.Add("smooth", &smooth, "the slip slope's regression averages each sample with this many neighbours on either side (the slip's noise would flatten it)");
   b.Add("confirm", &confirm, "a mapped answer only when the window before mapped to a mu inside this window's interval (a window across a road change fits neither road)");
   b.Add("max_slope_error", &max_slope_error, "largest relative standard error of the slip slope for a mapped answer, else a bound");
+  claim.Bind(b);
 }
 
 std::vector<std::pair<double, double>> SlipSlopeOptions::Map() const {
@@ -102,6 +103,7 @@ std::vector<std::pair<double, double>> SlipSlopeOptions::Map() const {
 }
 
 bool SlipSlopeOptions::IsValid(std::string* error) const {
+  if (!claim.IsValid(error)) return false;
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
     return false;
@@ -330,6 +332,7 @@ SlipSlopeFit FitSlipSlope(const std::vector<SlipSlopeTerm>& terms, const SlipSlo
 }
 
 void SlipSlopeEstimator::Reset() {
+  memory_.Reset();
   win_.Reset();
   previous_ok_ = false;
   previous_mu_ = 0;
@@ -337,7 +340,9 @@ void SlipSlopeEstimator::Reset() {
   last_fit_ = SlipSlopeFit{};
 }
 
-MuEstimate SlipSlopeEstimator::Update(const TireSample& s) {
+MuEstimate SlipSlopeEstimator::Update(const TireSample& s) { return memory_.Apply(s, Claim(s)); }
+
+MuEstimate SlipSlopeEstimator::Claim(const TireSample& s) {
   const bool usable = std::isfinite(s.kappa) && std::abs(s.kappa) <= 1.0 && std::isfinite(s.fx_n) && std::isfinite(s.fz_n) && s.fz_n > 0 &&
                       s.fz_n <= 1e6 && std::abs(s.fx_n) <= 5 * s.fz_n && std::isfinite(s.fy_n) && std::abs(s.fy_n) <= 5 * s.fz_n;
   const SlipSlopeTerm t = usable ? SlipSlopeTerm{s.fx_n / s.fz_n, s.kappa, s.fz_n, std::hypot(s.fx_n, s.fy_n) / s.fz_n} : SlipSlopeTerm{};

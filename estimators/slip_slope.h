@@ -49,6 +49,7 @@
 #include "core/mu_estimator.h"
 #include "core/options.h"
 #include "estimators/sample_window.h"
+#include "estimators/claim_memory.h"
 
 namespace mubench {
 
@@ -74,6 +75,8 @@ struct SlipSlopeOptions {
   double max_slope_error = 0.05;    ///< largest sigma_k / k of the linear slope for a mapped answer (1)
   bool confirm = true;              ///< a mapped answer only when the window before mapped to a mu inside this one's interval
 
+  /// Claims do not outlive their evidence (estimators/claim_memory.h): this estimator reads the curve's shape far below the limit, so a tenth of mu counts as evidence.
+  ClaimMemoryOptions claim{.estimate_share = 0.1};
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
   /// slope_map parsed (empty when not given); throws InputError on a bad map.
@@ -130,6 +133,8 @@ class SlipSlopeEstimator : public MuEstimator {
   const SlipSlopeFit& last_fit() const { return last_fit_; }
 
  private:
+  /// The estimator's own answer, before the claim memory.
+  MuEstimate Claim(const TireSample& sample);
   MuEstimate FitWindow();
   bool RoadChanged();
   /// The map's piecewise-linear mu at slope k, held at its ends.
@@ -142,6 +147,7 @@ class SlipSlopeEstimator : public MuEstimator {
   SlipSlopeFit last_fit_;
   bool previous_ok_ = false;  ///< the window before gave a mapped mu (confirm)
   double previous_mu_ = 0;
+  ClaimMemory memory_{o_.claim};
 };
 
 std::unique_ptr<MuEstimator> CreateSlipSlope(const OptionMap& options);

@@ -175,9 +175,11 @@ void TrailOptions::Bind(OptionBinder& b) {
   b.Add("max_misfit", &max_misfit, "largest RMS moment residual, in units of the nominal moment noise, for an answer, else a bound; 0: no limit");
   b.Add("confirm", &confirm, "answer only when the window before passed every test with a mu inside this window's interval (a window across a road change fits neither road)");
   b.Add("model_error", &model_error, "share of mu added to each side of the interval for the brush model's own error");
+  claim.Bind(b);
 }
 
 bool TrailOptions::IsValid(std::string* error) const {
+  if (!claim.IsValid(error)) return false;
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
     return false;
@@ -400,6 +402,7 @@ std::vector<TrailTerm> Smoothed(const std::vector<TrailTerm>& terms, int half) {
 }
 
 void TrailEstimator::Reset() {
+  memory_.Reset();
   win_.Reset();
   previous_ok_ = false;
   last_ = MuEstimate{};
@@ -456,7 +459,9 @@ bool TrailEstimator::TermOf(const TireSample& s, TrailTerm* t) const {
   return true;
 }
 
-MuEstimate TrailEstimator::Update(const TireSample& sample) {
+MuEstimate TrailEstimator::Update(const TireSample& sample) { return memory_.Apply(sample, Claim(sample)); }
+
+MuEstimate TrailEstimator::Claim(const TireSample& sample) {
   TrailTerm t;
   const bool usable = TermOf(sample, &t);
   const bool due = win_.Add(usable, t, sample.discontinuity, o_.cadence);

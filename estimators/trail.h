@@ -55,6 +55,7 @@
 #include "core/mu_estimator.h"
 #include "core/options.h"
 #include "estimators/sample_window.h"
+#include "estimators/claim_memory.h"
 
 namespace mubench {
 
@@ -99,6 +100,8 @@ struct TrailOptions {
   bool confirm = true;             ///< answer only when the window before passed every test with a mu inside this one's interval
   double change_ratio = 3.0;       ///< newest step's normalised RMS error against the last fit that means another road (1; 0: never)
 
+  /// Claims do not outlive their evidence (estimators/claim_memory.h): this estimator reads the curve's shape far below the limit, so a tenth of mu counts as evidence.
+  ClaimMemoryOptions claim{.estimate_share = 0.1};
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
 };
@@ -194,6 +197,8 @@ class TrailEstimator : public MuEstimator {
   const TrailFit& last_fit() const { return last_fit_; }
 
  private:
+  /// The estimator's own answer, before the claim memory.
+  MuEstimate Claim(const TireSample& sample);
   /// The sample as a term, or false when it cannot be used.
   bool TermOf(const TireSample& s, TrailTerm* t) const;
   MuEstimate FitWindow();
@@ -208,6 +213,7 @@ class TrailEstimator : public MuEstimator {
   double previous_mu_ = 0;
   MuEstimate last_;
   TrailFit last_fit_;
+  ClaimMemory memory_{o_.claim};
 };
 
 std::unique_ptr<MuEstimator> CreateTrail(const OptionMap& options);

@@ -126,7 +126,10 @@ TEST(Imm, NoEvidenceKeepsThePrior) {
 }
 
 // After evidence, a stretch without it keeps the probabilities where the last
-// evidence left them; the claim holds for hold_samples, then only the bound.
+// evidence left them, for the claim memory's distance (50 m; no speed in these
+// samples: 15 m/s, 3.3 s); past it the claim expires: the road class is no
+// longer known (uniform probabilities) and only what the quiet samples show
+// remains (estimators/claim_memory.h).
 TEST(Imm, ProbabilitiesHoldAfterTheLastEvidence) {
   auto est = CreateEstimator("imm");
   MuEstimate e;
@@ -134,17 +137,28 @@ TEST(Imm, ProbabilitiesHoldAfterTheLastEvidence) {
   ASSERT_EQ(e.status, MuStatus::kConverged);
   const auto last = *e.road_p;
   const auto quiet = DugoffSweep({.mu = 0.6, .samples = 4000, .alpha_amp_rad = 0.3 * testing::LinearAmplitude(0.05), .t0_s = 6000 / 426.0});
-  int converged = 0, bound = 0;
-  for (const auto& s : quiet) {
-    e = est->Update(s);
+  int converged = 0, expired = 0, first_expired = -1;
+  for (std::size_t i = 0; i < quiet.size(); ++i) {
+    e = est->Update(quiet[i]);
     CheckProbabilities(e);
+    if (e.claim_expired) {
+      if (first_expired < 0) first_expired = static_cast<int>(i);
+      ++expired;
+      ASSERT_NE(e.status, MuStatus::kConverged);
+      for (double p : *e.road_p) ASSERT_EQ(p, 0.25);
+      continue;
+    }
+    ASSERT_LT(expired, 1) << "a claim came back without evidence at " << i;
     for (int j = 0; j < 4; ++j) ASSERT_EQ((*e.road_p)[static_cast<std::size_t>(j)], last[static_cast<std::size_t>(j)]);
     converged += e.status == MuStatus::kConverged;
-    bound += e.status == MuStatus::kLowerBound;
   }
   EXPECT_LE(converged, 2000);  // at most one hold after the last evidence
-  EXPECT_GT(bound, 1500);
-  EXPECT_EQ(e.status, MuStatus::kLowerBound);
+  // The memory is 50 m at 15 m/s = 1420 samples; the last evidence lies up to
+  // a sweep's half period (under 1 s) before the quiet stretch.
+  EXPECT_GT(first_expired, 1420 - 426);
+  EXPECT_LE(first_expired, 1421);
+  EXPECT_EQ(expired, static_cast<int>(quiet.size()) - first_expired);
+  EXPECT_NE(e.status, MuStatus::kConverged);
 }
 
 // A road change wet -> ice: the ice mode wins and road_change fires, once,
