@@ -30,6 +30,7 @@
 
 #include <Eigen/Core>
 
+#include "core/friction_range.h"
 #include "core/options.h"
 #include "core/vehicle_params.h"
 #include "core/wheels.h"
@@ -95,6 +96,7 @@ class FilterModel {
 
   /// Bounds that keep the slow states physical.
   static constexpr double kMinScale = 0.4, kMaxScale = 2.5, kMinMu = 0.03, kMaxMu = 1.6;
+  static_assert(kMinMu >= kMuMin && kMaxMu <= kMuMax, "the friction state lies in the project's friction range");
 
  private:
   template <typename T>
