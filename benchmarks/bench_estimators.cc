@@ -20,6 +20,7 @@
 #include "datasets/simulator.h"
 #include "estimators/brush_lm.h"
 #include "estimators/ceres_lm.h"
+#include "estimators/claim_memory.h"
 #include "estimators/exact.h"
 #include "estimators/exact_incremental.h"
 #include "estimators/lm.h"
@@ -163,6 +164,24 @@ BENCHMARK_CAPTURE(BM_WindowStream, trail, "trail", {})->Unit(benchmark::kNanosec
 BENCHMARK_CAPTURE(BM_WindowStream, trail_column, "trail", {{"moment", "steer_torque"}})->Unit(benchmark::kNanosecond);
 // The Magic Formula shape with load sensitivity (trail-mf of the families suite).
 BENCHMARK_CAPTURE(BM_WindowStream, trail_mf, "trail", {{"shape", "magic_formula"}, {"load_sensitivity_p", "2"}})->Unit(benchmark::kNanosecond);
+
+// The claim memory alone (estimators/claim_memory.h), which every built-in
+// estimator runs its answer through: one Apply per sample over the stream,
+// the claim a bound it supports half the time; items = samples.
+void BM_ClaimMemory(benchmark::State& state) {
+  ClaimMemory memory;
+  const auto& s = Samples();
+  MuEstimate claim;
+  claim.status = MuStatus::kLowerBound;
+  claim.mu_lower = 0.3;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(memory.Apply(s[i], claim).status);
+    if (++i == s.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ClaimMemory)->Unit(benchmark::kNanosecond);
 
 // slip_slope over mild traction ramps on the four roads (measured Fx, kappa):
 // items = samples.

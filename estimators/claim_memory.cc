@@ -45,7 +45,8 @@ MuEstimate ClaimMemory::Apply(const TireSample& s, MuEstimate e) {
   // Time only moves on (a sample stamped earlier, such as a bad one at t = 0,
   // does not rewind the clock; a source that restarts says so with a discontinuity).
   if (std::isfinite(s.t_s) && (!started_ || s.t_s > last_t_)) last_t_ = s.t_s, started_ = true;
-  const double use = std::hypot(std::isfinite(s.fx_n) ? s.fx_n : 0.0, s.fy_n) / s.fz_n;
+  const double fx = std::isfinite(s.fx_n) ? s.fx_n : 0.0;
+  const double use = std::sqrt(fx * fx + s.fy_n * s.fy_n) / s.fz_n;  // not std::hypot: 10x its cost, no overflow at forces
   if (std::isfinite(use) && s.fz_n > 0) {
     while (!window_.empty() && window_.back().use <= use) window_.pop_back();
     window_.push_back({odometer_, use});
