@@ -12,13 +12,15 @@
 namespace mubench {
 
 std::vector<double> GroundSpeed(const Dataset& ds) {
-  if (const auto* vx = ds.Find("vx")) return *vx;
-  std::vector<double> out(ds.rows(), kNaN);
+  const std::vector<double>* vx = ds.Find("vx");
+  std::vector<double> out = vx ? *vx : std::vector<double>(ds.rows(), kNaN);
   const std::vector<double>* w[kNumWheels];
   for (int k = 0; k < kNumWheels; ++k)
     if (!(w[k] = ds.Find("omega_" + std::string(kWheelNames[k])))) return out;
   const double r = ds.meta.vehicle.wheel_radius_m;
-  for (std::size_t i = 0; i < ds.rows(); ++i) out[i] = 0.25 * r * ((*w[0])[i] + (*w[1])[i] + (*w[2])[i] + (*w[3])[i]);
+  // The wheel speeds where vx is absent or empty.
+  for (std::size_t i = 0; i < ds.rows(); ++i)
+    if (std::isnan(out[i])) out[i] = 0.25 * r * ((*w[0])[i] + (*w[1])[i] + (*w[2])[i] + (*w[3])[i]);
   return out;
 }
 

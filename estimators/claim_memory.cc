@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "core/friction_range.h"
+
 namespace mubench {
 
 void ClaimMemoryOptions::Bind(OptionBinder& b) {
@@ -47,7 +49,9 @@ MuEstimate ClaimMemory::Apply(const TireSample& s, MuEstimate e) {
   if (std::isfinite(s.t_s) && (!started_ || s.t_s > last_t_)) last_t_ = s.t_s, started_ = true;
   const double fx = std::isfinite(s.fx_n) ? s.fx_n : 0.0;
   const double use = std::sqrt(fx * fx + s.fy_n * s.fy_n) / s.fz_n;  // not std::hypot: 10x its cost, no overflow at forces
-  if (std::isfinite(use) && s.fz_n > 0) {
+  // A use beyond the friction range (a lifted wheel's tiny load, a glitch)
+  // is no evidence of anything.
+  if (std::isfinite(use) && s.fz_n > 0 && use <= kMuMax) {
     while (!window_.empty() && window_.back().use <= use) window_.pop_back();
     window_.push_back({odometer_, use});
   }
@@ -75,7 +79,13 @@ MuEstimate ClaimMemory::Apply(const TireSample& s, MuEstimate e) {
     e.status = MuStatus::kNoData;
     e.mu_lower.reset();
   }
-  if (e.road_p) e.road_p->fill(1.0 / kRoadClasses);  // the road class is no longer known
+  if (e.road_p) {
+    // The road class is known no better than the bound says: equally likely
+    // among the classes that reach above it.
+    int n = 0;
+    for (std::size_t k = 0; k < e.road_p->size(); ++k) n += kRoadClassUpper[k] > bound;
+    for (std::size_t k = 0; k < e.road_p->size(); ++k) (*e.road_p)[k] = kRoadClassUpper[k] > bound ? 1.0 / n : 0.0;
+  }
   e.claim_expired = true;
   return e;
 }

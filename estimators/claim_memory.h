@@ -9,7 +9,10 @@
 // estimators that read the curve's shape). A claim whose last evidence lies
 // more than `memory_m` of driving behind is replaced by what the samples since
 // then show alone: their own bound (never above the claim's lower end), or
-// nothing. Distance is the speed over ground (TireSample::speed_mps) times
+// nothing. A sample whose |F| / Fz lies beyond the friction range (a lifted
+// wheel's tiny load) is no evidence. What the rule cannot see: a new road
+// that still shows the share of the old claim (a dry estimate of 1.0 driven
+// at 0.55 on a wet road of 0.6) keeps it; that is the change tests' work. Distance is the speed over ground (TireSample::speed_mps) times
 // the time between samples; without a speed, `fallback_speed_mps`.
 //
 // The one helper of every window estimator (sliding_window, sample_window's
@@ -47,7 +50,8 @@ class ClaimMemory {
   /// Takes the sample and the estimator's answer to it; returns the answer,
   /// or, where its claim has no evidence within the memory, what the
   /// samples of the memory show alone (a `lower_bound` of their largest
-  /// |F| / Fz, capped at the claim's lower end; `no_data` without one).
+  /// |F| / Fz, capped at the claim's lower end; `no_data` without one; road_p,
+/// where given, equal over the classes that reach above that bound).
   MuEstimate Apply(const TireSample& s, MuEstimate e);
   /// The largest |F| / Fz of the usable samples within the memory (0: none).
   double RecentUse() const { return window_.empty() ? 0.0 : window_.front().use; }

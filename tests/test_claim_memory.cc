@@ -2,6 +2,7 @@
 // the helper on hand-made samples, then every estimator on simulated drives
 // whose road changes on a straight.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -102,6 +103,32 @@ TEST(ClaimMemory, NothingShownIsNoData) {
   EXPECT_TRUE(e.claim_expired);
   EXPECT_EQ(e.status, MuStatus::kNoData);
   EXPECT_FALSE(e.mu_lower);
+}
+
+TEST(ClaimMemory, AnUnphysicalSampleIsNoEvidence) {
+  // |F| / Fz of 5 (a lifted wheel's tiny load) does not hold a claim of 0.5.
+  ClaimMemory m;
+  MuEstimate e;
+  for (std::size_t i = 0; i < 400; ++i) e = m.Apply(At(i, i % 50 == 0 ? 5.0 : 0.0), BoundOf(0.5));
+  EXPECT_TRUE(e.claim_expired);
+}
+
+TEST(ClaimMemory, AnExpiredClaimsRoadClassIsWhatItsBoundAllows) {
+  // imm-like probabilities: after expiry, equal over the classes above the
+  // bound the memory shows (0.3: snow, wet and dry; 0.01: all four).
+  for (const double shown : {0.3, 0.01}) {
+    ClaimMemory m;
+    MuEstimate claim = EstimateOf(0.9, 0.8, 1.0);
+    claim.road_p = std::array<double, kRoadClasses>{0.97, 0.01, 0.01, 0.01};
+    MuEstimate e;
+    for (std::size_t i = 0; i < 400; ++i) e = m.Apply(At(i, shown), claim);
+    ASSERT_TRUE(e.claim_expired);
+    ASSERT_TRUE(e.road_p);
+    const double n = shown > 0.12 ? 3.0 : 4.0;
+    EXPECT_DOUBLE_EQ((*e.road_p)[0], 1.0 / n);
+    EXPECT_DOUBLE_EQ((*e.road_p)[2], 1.0 / n);
+    EXPECT_DOUBLE_EQ((*e.road_p)[3], shown > 0.12 ? 0.0 : 0.25);
+  }
 }
 
 TEST(ClaimMemory, DistanceNotTime) {

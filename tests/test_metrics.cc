@@ -159,6 +159,8 @@ TEST(Score, EveryStatusIsAnIntervalInTheFrictionRange) {
   EXPECT_EQ(iv(S::kConverged, 2.5, std::nullopt, 3.0), std::pair(2.0, 2.0));            // clipped to [0, 2]
   EXPECT_EQ(iv(S::kLowerBound, std::nullopt, 0.3, std::nullopt), std::pair(0.3, 2.0));
   EXPECT_EQ(iv(S::kLowerBound, std::nullopt, 0.3, 0.8), std::pair(0.3, 0.8));
+  EXPECT_EQ(iv(S::kLowerBound, std::nullopt, 0.5, 0.3), std::pair(0.5, 2.0));  // an upper end below the bound is ignored
+  EXPECT_EQ(iv(S::kLowerBound, std::nullopt, std::nullopt, 0.8), std::pair(0.0, 0.8));
   EXPECT_EQ(iv(S::kLowerBound, std::nullopt, std::nullopt, std::nullopt), std::pair(0.0, 2.0));
   EXPECT_EQ(iv(S::kLowerBound, std::nullopt, NAN, std::nullopt), std::pair(0.0, 2.0));
   EXPECT_EQ(iv(S::kNoData, std::nullopt, 0.3, 0.5), std::pair(0.0, 2.0));
@@ -302,6 +304,14 @@ TEST(Score, SamplesWeighTheirDuration) {
   EXPECT_DOUBLE_EQ(w[2], 1.25);
   EXPECT_DOUBLE_EQ(w[3], 1.0);
   EXPECT_EQ(SampleDurations({Failure()}), std::vector<double>{1.0});
+  // A pause of the log (100 s without a row): each side counts 1 s of it.
+  std::vector<SampleRecord> p(3, Failure());
+  p[1].t = 0.01;
+  p[2].t = 100.01;
+  const auto wp = SampleDurations(p);
+  EXPECT_DOUBLE_EQ(wp[0], 0.005);
+  EXPECT_DOUBLE_EQ(wp[1], 0.005 + C::kMaxHalfGapS);
+  EXPECT_DOUBLE_EQ(wp[2], C::kMaxHalfGapS);
   // The same answers sampled twice as densely score the same.
   const JobResult a = Uniform(401, 0.4, Bound(0.2));
   JobResult b = Uniform(801, 0.4, Bound(0.2));

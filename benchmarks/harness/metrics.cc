@@ -33,10 +33,11 @@ PredictiveInterval IntervalOf(MuStatus status, const std::optional<double>& mu_i
   } else if (status == MuStatus::kLowerBound) {
     l = lower.value_or(kMuMin);
     u = upper.value_or(kMuMax);
+    if (u < l) u = kMuMax;  // an upper end below the bound contradicts it: only the bound is claimed
   }
   l = ClipToFrictionRange(l);
   u = ClipToFrictionRange(u);
-  if (u < l) u = l;  // an upper end below the bound says nothing more than the bound
+  if (u < l) u = l;
   return {l, u};
 }
 
@@ -55,9 +56,12 @@ double IntervalScore(double lower, double upper, double truth, double alpha) { r
 std::vector<double> SampleDurations(const std::vector<SampleRecord>& s) {
   std::vector<double> w(s.size(), 1.0);
   if (s.size() < 2) return w;
+  // A gap longer than 2 x kMaxHalfGap is a pause of the log, not a sample's
+  // duration: each side counts at most kMaxHalfGap of it.
+  auto half = [](double gap) { return std::isfinite(gap) ? std::clamp(0.5 * gap, 0.0, ScoreConstants::kMaxHalfGapS) : 0.0; };
   for (std::size_t i = 0; i < s.size(); ++i) {
     const double before = i > 0 ? s[i].t - s[i - 1].t : 0.0, after = i + 1 < s.size() ? s[i + 1].t - s[i].t : 0.0;
-    w[i] = 0.5 * (std::max(0.0, before) + std::max(0.0, after));
+    w[i] = half(before) + half(after);
   }
   return w;
 }
@@ -249,14 +253,17 @@ JobMetrics Score(const JobResult& r) {
       } else {
         ex.entered.reset();  // left the band: it has not converged yet
       }
+
       if (x.fresh) {
         // Coverage counts a fit where it is made, not where it is held.
         last_in_window = static_cast<long>(i);
         last_window_seg = k;
         last_truth = truth;
       }
-    } else if (x.status != MuStatus::kLowerBound) {
-      t.weight_failed += w;
+    } else {
+      // Not converged: a stretch of converged answers inside the band has ended.
+      extra[k].entered.reset();
+      if (x.status != MuStatus::kLowerBound) t.weight_failed += w;
     }
   }
   close_window();

@@ -7,7 +7,8 @@
 //   no_data, diverged   the prior [0, 2];
 // scored by the interval score of Gneiting and Raftery (2007), uncapped,
 //   IS(l, u; y) = (u - l) + (2 / 0.1) (l - y)+ + (2 / 0.1) (y - u)+,
-// each sample weighted by its duration (half the gap to each neighbour). A
+// each sample weighted by its duration (half the gap to each neighbour, at
+// most 1 s of each). A
 // job's score is the skill over the prior: 100 (1 - sum w IS / sum w IS_prior);
 // negative where an estimator does worse than knowing nothing. No weight
 // depends on the truth, its utilisation or where in a drive a sample lies.
@@ -36,6 +37,7 @@ struct ScoreConstants {
   static constexpr double kPinballTau = 0.05;    ///< the quantile a lower end stands for
   static constexpr std::size_t kWindow = 2000;   ///< samples per coverage window (and the utilisation window)
   static constexpr double kObservable = 0.6;     ///< conformance only: peak utilisation below which a number is a guess
+  static constexpr double kMaxHalfGapS = 1.0;    ///< most of a gap to a neighbour a sample's duration takes (s): a longer gap is a pause
 };
 
 /// A sample's answer as the predictive interval the score judges.
@@ -58,7 +60,8 @@ struct IntervalScoreParts {
 };
 IntervalScoreParts IntervalScoreOf(double lower, double upper, double truth, double alpha = ScoreConstants::kAlpha);
 
-/// Duration of each sample: half the gap to each neighbour (a single sample: 1).
+/// Duration of each sample: half the gap to each neighbour, at most
+/// kMaxHalfGapS of each (a single sample: 1).
 std::vector<double> SampleDurations(const std::vector<SampleRecord>& samples);
 
 /// Pinball (quantile) loss of a claimed tau-quantile q for the truth y.
