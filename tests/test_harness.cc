@@ -273,7 +273,7 @@ TEST(Harness, RunFolderHasEveryOutput) {
   for (const char* f : {"results.json", "leaderboard.md", "leaderboard.csv", "plots/error-per-road.svg", "plots/mu-two-roads-truth-fl.svg"})
     EXPECT_TRUE(std::filesystem::exists(dir / (std::string("run/") + f))) << f;
   const std::string md = testing::ReadText(dir / "run/leaderboard.md");
-  EXPECT_NE(md.find("| rank | estimator"), std::string::npos);
+  EXPECT_NE(md.find("| rank | group | estimator"), std::string::npos);
   EXPECT_EQ(TinyResults()["schema"], kResultsSchema);
   // results.json is written job by job, yet reads as the whole object dumped.
   EXPECT_EQ(testing::ReadText(dir / "run/results.json"), TinyResults().dump(1) + "\n");

@@ -233,16 +233,17 @@ Dashboard BuildDashboard(const J& results, const HistoryDb* db, const std::vecto
       for (const auto& r : rows) any = any || r.table == table;
       if (!any) continue;
       h += fmt::format("<h2>Ranking: {} (mean over datasets and wheels)</h2>\n<table class='sortable ranking'>\n", Xml(ForceTableTitle(table)));
-      h += Head({"rank", "estimator", "forces", "jobs", "score", "interval score", "MAE", "90 % coverage", "lower end above truth", "pinball (lower)",
-                 "road class RPS", "availability"});
+      h += Head({"rank", "group", "estimator", "forces", "n", "score", "95 % CI", "interval score", "MAE", "90 % coverage", "lower end above truth",
+                 "pinball (lower)", "road class RPS", "availability"});
       h += "<tbody>\n";
       for (const auto& r : rows) {
         if (r.table != table) continue;
         auto m = [](const RowMean& x, const char* spec) { return NumCell(x.value().value_or(0), x.value().has_value(), spec); };
         const auto& w = where[{r.estimator, r.force}];
-        h += fmt::format("<tr data-roads='{}' data-forces='{}' data-wheels='{}'><td data-v='{}'>{}</td>{}{}<td data-v='{}'>{}</td>{}{}{}{}{}{}{}{}</tr>\n",
-                         ListAttr(w.first), ListAttr({r.force}), ListAttr(w.second), r.rank, r.rank, TextCell(r.estimator), TextCell(r.force), r.jobs,
-                         r.jobs, m(r.score, "{:.1f}"), m(r.interval_score, "{:.3f}"), m(r.mae, "{:.3f}"),
+        const std::string ci = std::isfinite(r.score_ci95.first) ? fmt::format("{:.1f} - {:.1f}", r.score_ci95.first, r.score_ci95.second) : "-";
+        h += fmt::format("<tr data-roads='{}' data-forces='{}' data-wheels='{}'><td data-v='{}'>{}</td>{}{}{}<td data-v='{}'>{}</td>{}{}{}{}{}{}{}{}{}</tr>\n",
+                         ListAttr(w.first), ListAttr({r.force}), ListAttr(w.second), r.rank, r.rank, TextCell(r.rank_group), TextCell(r.estimator),
+                         TextCell(r.force), r.n_jobs, r.n_jobs, m(r.score, "{:.1f}"), TextCell(ci), m(r.interval_score, "{:.3f}"), m(r.mae, "{:.3f}"),
                          NumCell(r.coverage().value_or(0), r.coverage().has_value(), "{:.2f}"), m(r.bound_above_truth, "{:.3f}"),
                          m(r.pinball_lower, "{:.4f}"), m(r.road_class_rps, "{:.3f}"), m(r.availability, "{:.2f}"));
       }

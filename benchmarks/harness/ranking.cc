@@ -3,10 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <iterator>
+#include <limits>
+#include <set>
 #include <tuple>
 
+#include <fmt/format.h>
+
 #include "benchmarks/harness/metrics.h"
+#include "benchmarks/harness/rank_tests.h"
 #include "benchmarks/harness/results_schema.h"
+#include "core/quantile.h"
 
 namespace mubench {
 
@@ -32,16 +39,67 @@ std::optional<double> RankRow::coverage() const {
 
 std::pair<double, double> RankRow::coverage_interval() const { return WilsonInterval(covered, windows); }
 
+namespace {
+
+using J = nlohmann::ordered_json;
+
+// A job's place in the suite: dataset, instance, wheel (the blocks of the tests).
+struct Block {
+  std::string dataset, instance, wheel;
+  std::string key() const { return dataset + "\x1f" + instance + "\x1f" + wheel; }
+};
+
+Block BlockOf(const J& j) {
+  const auto inst = NumberAt(j, "instance");
+  return {StringAt(j, key::kDataset, "?"), inst ? fmt::format("{}", *inst) : "0", StringAt(j, key::kWheel, "?")};
+}
+
+struct RowData {
+  std::map<std::string, double> score;      ///< by block key, scored jobs only
+  std::map<std::string, Block> block;       ///< by block key
+  std::map<std::string, std::string> hash;  ///< answers hash by block key, every job
+  std::vector<double> ranks;                ///< its rank among the table's rows, per scored job
+};
+
+}  // namespace
+
+std::string AnswersHash(const std::vector<SampleRecord>& samples) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](std::int64_t v) {
+    for (int b = 0; b < 8; ++b) {
+      h ^= static_cast<std::uint64_t>(v >> (8 * b)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  };
+  auto q = [](const std::optional<double>& v) -> std::int64_t {
+    if (!v || !std::isfinite(*v)) return std::numeric_limits<std::int64_t>::min();
+    return static_cast<std::int64_t>(std::llround(*v * 1e6));
+  };
+  for (const auto& x : samples) {
+    mix(static_cast<std::int64_t>(x.status));
+    mix(q(x.mu));
+    mix(q(x.mu_lower));
+    mix(q(x.mu_upper));
+  }
+  return fmt::format("{:016x}", h);
+}
+
 std::vector<RankRow> Rank(const nlohmann::ordered_json& results) {
   std::map<std::pair<std::string, std::string>, RankRow> rows;
+  std::map<std::pair<std::string, std::string>, RowData> data;
   if (results.is_object() && results.contains(key::kJobs) && results[key::kJobs].is_array())
     for (const auto& j : results[key::kJobs]) {
       const JobMetrics m = ReadJobMetrics(j);
       RankRow& r = rows[{m.estimator, m.force}];
+      RowData& d = data[{m.estimator, m.force}];
       r.estimator = m.estimator;
       r.force = m.force;
       r.table = ForceTableOf(m.force);
       ++r.jobs;
+      const Block b = BlockOf(j);
+      d.block[b.key()] = b;
+      d.hash[b.key()] = StringAt(j, "answers_hash", "");
+      if (std::isfinite(m.score)) d.score[b.key()] = m.score, ++r.n_jobs;
       r.score.Add(std::isfinite(m.score) ? std::optional<double>(m.score) : std::nullopt);
       r.interval_score.Add(m.interval_score);
       r.is_width.Add(m.is_width);
@@ -58,22 +116,125 @@ std::vector<RankRow> Rank(const nlohmann::ordered_json& results) {
         r.covered += static_cast<std::size_t>(std::llround(*m.coverage * static_cast<double>(m.windows)));
       }
     }
-  std::vector<RankRow> v;
-  for (auto& [k, r] : rows) v.push_back(r);
-  auto table_index = [](ForceTable t) { return static_cast<int>(t); };
-  std::sort(v.begin(), v.end(), [&](const RankRow& a, const RankRow& b) {
-    if (a.table != b.table) return table_index(a.table) < table_index(b.table);
-    const auto sa = a.score.value(), sb = b.score.value();
-    if (sa.has_value() != sb.has_value()) return sa.has_value();
-    if (sa && *sa != *sb) return *sa > *sb;
-    return std::tie(a.estimator, a.force) < std::tie(b.estimator, b.force);
-  });
-  int rank = 0;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (i == 0 || v[i].table != v[i - 1].table) rank = 0;
-    v[i].rank = ++rank;
+  std::vector<RankRow> out;
+  for (const ForceTable table : kForceTables) {
+    std::vector<std::pair<std::string, std::string>> keys;
+    for (const auto& [k, r] : rows)
+      if (r.table == table) keys.push_back(k);
+    if (keys.empty()) continue;
+    // Each job's ranks among the table's rows that ran it (ties share the mean rank).
+    std::map<std::string, std::vector<std::pair<double, std::size_t>>> by_block;
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      for (const auto& [b, v] : data[keys[i]].score) by_block[b].push_back({v, i});
+    for (auto& [b, list] : by_block) {
+      std::sort(list.begin(), list.end(), [](const auto& a, const auto& c) { return a.first > c.first; });
+      for (std::size_t x = 0; x < list.size();) {
+        std::size_t y = x;
+        while (y + 1 < list.size() && list[y + 1].first == list[x].first) ++y;
+        for (std::size_t z = x; z <= y; ++z) data[keys[list[z].second]].ranks.push_back(0.5 * static_cast<double>(x + y) + 1.0);
+        x = y + 1;
+      }
+    }
+    // The order's key: the mean score where every row ran the same jobs, else
+    // the mean over the jobs all of them ran, else the mean rank.
+    bool same_jobs = true;
+    std::set<std::string> common;
+    for (const auto& [b, v] : data[keys[0]].score) common.insert(b);
+    for (std::size_t i = 1; i < keys.size(); ++i) {
+      std::set<std::string> mine, both;
+      for (const auto& [b, v] : data[keys[i]].score) mine.insert(b);
+      same_jobs = same_jobs && mine == common;
+      std::set_intersection(common.begin(), common.end(), mine.begin(), mine.end(), std::inserter(both, both.end()));
+      common = std::move(both);
+    }
+    std::map<std::pair<std::string, std::string>, double> order_key;
+    for (const auto& k : keys) {
+      const RowData& d = data[k];
+      double key_value = -INFINITY;
+      if (!d.score.empty()) {
+        if (same_jobs) {
+          key_value = *rows[k].score.value();
+        } else if (!common.empty()) {
+          double sum = 0;
+          for (const auto& b : common) sum += d.score.at(b);
+          key_value = sum / static_cast<double>(common.size());
+        } else {
+          double sum = 0;
+          for (double x : d.ranks) sum += x;
+          key_value = -sum / static_cast<double>(d.ranks.size());
+        }
+      }
+      order_key[k] = key_value;
+    }
+    std::sort(keys.begin(), keys.end(), [&](const auto& a, const auto& b) {
+      if (order_key[a] != order_key[b]) return order_key[a] > order_key[b];
+      return a < b;
+    });
+    // Paired tests on common jobs, every pair of the table, Holm-corrected.
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    std::vector<double> p;
+    for (std::size_t a = 0; a < keys.size(); ++a)
+      for (std::size_t b = a + 1; b < keys.size(); ++b) {
+        std::vector<double> diff;
+        for (const auto& [blk, v] : data[keys[a]].score) {
+          const auto it = data[keys[b]].score.find(blk);
+          if (it != data[keys[b]].score.end()) diff.push_back(v - it->second);
+        }
+        pairs.push_back({a, b});
+        p.push_back(WilcoxonSignedRankP(diff));
+      }
+    const std::vector<double> adj = HolmAdjust(p);
+    std::vector<std::pair<std::size_t, std::size_t>> different;
+    for (std::size_t t = 0; t < pairs.size(); ++t)
+      if (adj[t] < kRankAlpha) different.push_back(pairs[t]);
+    const std::vector<std::string> letters = CompactLetters(keys.size(), different);
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      RankRow r = rows[keys[i]];
+      const RowData& d = data[keys[i]];
+      r.rank = static_cast<int>(i) + 1;
+      r.rank_group = letters[i];
+      if (!d.ranks.empty()) r.median_rank = Quantile(d.ranks, 0.5);
+      std::vector<NestedValue> nested;
+      for (const auto& [b, v] : d.score) nested.push_back({d.block.at(b).dataset, d.block.at(b).instance, d.block.at(b).wheel, v});
+      r.score_ci95 = HierarchicalBootstrapCi(nested);
+      // The same answers as a row above it: the same jobs, the same answers in each.
+      for (std::size_t a = 0; a < i; ++a) {
+        const RowData& o = data[keys[a]];
+        bool same = o.hash.size() == d.hash.size();
+        for (const auto& [b, h] : d.hash) {
+          if (!same) break;
+          const auto it = o.hash.find(b);
+          same = it != o.hash.end() && !h.empty() && it->second == h;
+        }
+        if (same) {
+          r.same_answers_as = keys[a].second == r.force ? keys[a].first : keys[a].first + " on " + keys[a].second;
+          break;
+        }
+      }
+      out.push_back(std::move(r));
+    }
   }
-  return v;
+  return out;
+}
+
+J RowsJson(const std::vector<RankRow>& rows) {
+  J a = J::array();
+  auto num = [](double v) { return std::isfinite(v) ? J(v) : J(nullptr); };
+  for (const auto& r : rows) {
+    J o;
+    o["estimator"] = r.estimator;
+    o["forces"] = r.force;
+    o["table"] = r.table == ForceTable::kProduction ? "production" : r.table == ForceTable::kMeasured ? "measured" : "truth";
+    o["rank"] = r.rank;
+    o["n_jobs"] = r.n_jobs;
+    o["score"] = r.score.value() ? J(*r.score.value()) : J(nullptr);
+    o["score_ci95"] = J::array({num(r.score_ci95.first), num(r.score_ci95.second)});
+    o["rank_group"] = r.rank_group;
+    o["same_answers_as"] = r.same_answers_as.empty() ? J(nullptr) : J(r.same_answers_as);
+    o["median_rank"] = num(r.median_rank);
+    a.push_back(std::move(o));
+  }
+  return a;
 }
 
 }  // namespace mubench

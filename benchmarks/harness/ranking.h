@@ -7,12 +7,15 @@
 // and the vehicle-level estimators, force `sensors`); `measured`
 // (instrumented wheel hubs) has its own table, and `truth` forces one of their
 // own as the oracle reference.
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "benchmarks/harness/runner.h"
 
 namespace mubench {
 
@@ -37,6 +40,11 @@ struct RankRow {
   ForceTable table = ForceTable::kProduction;
   int rank = 0;             ///< within its table, from 1
   std::size_t jobs = 0;     ///< jobs of the row (scored or not)
+  std::size_t n_jobs = 0;   ///< jobs with a score
+  std::pair<double, double> score_ci95{NAN, NAN};  ///< hierarchical bootstrap interval of the mean score
+  double median_rank = NAN;  ///< median over its jobs of its rank among the table's rows that ran the job
+  std::string rank_group;    ///< compact letter display: rows sharing a letter were not separated
+  std::string same_answers_as;  ///< the row above with the same answers at every sample of every job ("" none)
   RowMean score, interval_score, is_width, is_below, is_above, mae, availability, bound_above_truth, pinball_lower, road_class_rps,
       interval_width;
   std::size_t windows = 0, covered = 0;  ///< coverage pooled over the jobs' windows
@@ -45,9 +53,26 @@ struct RankRow {
   std::pair<double, double> coverage_interval() const;
 };
 
-/// Every row of `results` (its "jobs"), ranked within each table: by mean
-/// score, a row without a scored job last, ties by estimator then force.
-/// Rows come table by table (kForceTables order), each in rank order.
+/// Every row of `results` (its "jobs"), ranked within each table, with its
+/// evidence (docs/metrics.md, "Rank groups"). Order: by mean score where the
+/// table's rows ran the same jobs; else by mean score over the jobs every row
+/// of the table ran (so skipping hard jobs cannot raise a rank), or, with no
+/// such job, by mean rank per job. A row without a scored job comes last;
+/// ties by estimator then force. Groups: every pair of the table's rows is
+/// compared on the jobs both ran (a job: dataset, instance, wheel) by the
+/// two-sided Wilcoxon signed-rank test of their score differences, Holm-
+/// corrected over the table's pairs at alpha = kRankAlpha. Rows come table by
+/// table (kForceTables order), each in rank order.
 std::vector<RankRow> Rank(const nlohmann::ordered_json& results);
+
+inline constexpr double kRankAlpha = 0.05;
+
+/// The rows as results.json keeps them ("rows").
+nlohmann::ordered_json RowsJson(const std::vector<RankRow>& rows);
+
+/// A job's answers as one number: every sample's status and mu, mu_lower,
+/// mu_upper rounded to 1e-6 (FNV-1a, hex). Two jobs with the same hash gave
+/// the same answers to 1e-6.
+std::string AnswersHash(const std::vector<SampleRecord>& samples);
 
 }  // namespace mubench

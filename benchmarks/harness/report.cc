@@ -271,6 +271,7 @@ J JobJson(const JobResult& job, bool with_series) {
   if (!job.not_run.empty())
     return {{"dataset", job.dataset}, {"force", job.force}, {"estimator", job.estimator}, {"wheel", job.wheel}, {"not_run", job.not_run}};
   J j = ToJson(Score(job));
+  j["answers_hash"] = AnswersHash(job.samples);
   AddJobTiming(job.timing, j);
   if (with_series) j["series"] = SeriesJson(SeriesOf(job));
   return j;
@@ -313,6 +314,7 @@ J BuildResults(const Suite& suite, J jobs, int shard_index, int shard_count) {
   AddReference(pools.Reference(), r);
   r["jobs"] = std::move(jobs);
   r["timing"] = pools.Rows();
+  r["rows"] = RowsJson(Rank(r));
   return r;
 }
 
@@ -558,6 +560,7 @@ J MergeResults(const std::vector<J>& shards) {
     out["reference_workload_passes"] = 0;
   }
   out["provenance"]["shard"] = "merged";
+  out["rows"] = RowsJson(Rank(out));
   return out;
 }
 
@@ -729,6 +732,10 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
     return fmt::format(fmt::runtime(spec), (*it->second)[key].get<double>() / scale);
   };
   auto cell = [](const RowMean& m, const char* spec) { return m.value() ? fmt::format(fmt::runtime(spec), *m.value()) : std::string("-"); };
+  md += "Group: rows that share a letter were not separated by paired Wilcoxon signed-rank tests on the jobs both ran (every pair "
+        "of the table, Holm-corrected, alpha 0.05); n: the row's scored jobs; the interval: a hierarchical bootstrap of the mean "
+        "(datasets, then instances, then wheels); median rank: over its jobs, among the table's rows that ran each; same answers as: "
+        "a row above whose answers agree to 1e-6 at every sample of every job (docs/metrics.md, \"Rank groups\").\n\n";
   md += "Score: the skill of the answers' 90 % intervals over knowing nothing, 100 (1 - mean interval score / the prior's), "
         "every sample with a known truth weighted by its duration; 100 is the truth as a point, 0 is the prior [0, 2] (or no answer), "
         "below 0 worse than that. A row's score is the mean of its jobs'. Interval score: its mean and parts (width + miss below "
@@ -743,9 +750,10 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
     for (const auto& r : v) any = any || r.table == table;
     if (!any) continue;
     md += fmt::format("\n## {}\n\n", ForceTableTitle(table));
-    md += "| rank | estimator | forces | jobs | score | interval score (width + below + above) | MAE | 90 % coverage [95 % CI] (windows) | "
-          "lower end above truth | pinball (lower, 0.05) | road class RPS | availability | per sample (ns): estimator / end to end | solve p99 (us, n) |\n";
-    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md += "| rank | group | estimator | forces | n | score [95 % CI] | median rank | same answers as | interval score (width + below + above) | MAE | "
+          "90 % coverage [95 % CI] (windows) | lower end above truth | pinball (lower, 0.05) | road class RPS | availability | per sample (ns): "
+          "estimator / end to end | solve p99 (us, n) |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : v) {
       if (r.table != table) continue;
       const auto cov = r.coverage();
@@ -757,8 +765,14 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
                                  : "-";
       const std::string solve = tcell(r, "solve_p99_ns", 1000.0, "{:.1f}");
       const std::string solves = tcell(r, "solves", 1.0, "{:.0f}");
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.rank, MdCell(r.estimator), MdCell(r.force),
-                        r.jobs, cell(r.score, "{:.1f}"), is, cell(r.mae, "{:.3f}"), covs, cell(r.bound_above_truth, "{:.3f}"),
+      const std::string score = r.score.value() ? (std::isfinite(r.score_ci95.first)
+                                                       ? fmt::format("{:.1f} [{:.1f}, {:.1f}]", *r.score.value(), r.score_ci95.first, r.score_ci95.second)
+                                                       : fmt::format("{:.1f}", *r.score.value()))
+                                                : "-";
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.rank, r.rank_group,
+                        MdCell(r.estimator), MdCell(r.force), r.n_jobs, score,
+                        std::isfinite(r.median_rank) ? fmt::format("{:g}", r.median_rank) : "-",
+                        r.same_answers_as.empty() ? "-" : MdCell(r.same_answers_as), is, cell(r.mae, "{:.3f}"), covs, cell(r.bound_above_truth, "{:.3f}"),
                         cell(r.pinball_lower, "{:.4f}"), cell(r.road_class_rps, "{:.3f}"), cell(r.availability, "{:.2f}"),
                         tcell(r, "per_sample_ns", 1.0, "{:.0f}") + " / " + tcell(r, "end_to_end_ns_per_sample", 1.0, "{:.0f}"),
                         solve == "-" ? "-" : fmt::format("{} ({})", solve, solves));
@@ -975,11 +989,16 @@ J RunWriter::Finish() {
   after["timing"] = st.timing.Rows();
   after["not_run"] = st.not_run;
   AddReference(st.timing.Reference(), after);
+  {
+    J jobs_only;
+    jobs_only["jobs"] = st.jobs;
+    after["rows"] = RowsJson(Rank(jobs_only));
+  }
   st.out.Append("results.json", ResultsJsonTail(after));
   st.FlushGroup();
   J results = st.head;
   results["jobs"] = std::move(st.jobs);
-  for (const char* k : {"timing", "not_run", "reference_workload_ns", "reference_workload_cpu_ns", "reference_workload_passes"})
+  for (const char* k : {"timing", "not_run", "reference_workload_ns", "reference_workload_cpu_ns", "reference_workload_passes", "rows"})
     results[k] = after[k];
   st.kept.resize(results["jobs"].size());
   const SeriesSource series(results, &st.kept);
