@@ -447,6 +447,9 @@ TEST(Score, ABoundOnlyEstimatorRanksBelowTheEstimatorsThatEstimate) {
   }
   Suite suite = LoadSuite("paper");
   suite.forces = {"linear_kf", "ekf", "ukf"};
+  // The seed's run (instance 0) on its front-left wheel: the protocol as the paper ran it.
+  suite.datasets.resize(1);
+  suite.wheels = {"fl"};
   suite.estimators.push_back({"test_bound_only", "test_bound_only", {}});
   const auto results = BuildResults(suite, RunSuite(suite, {.jobs = 2}), 0, 1);
   const std::vector<RankRow> rows = Rank(results);

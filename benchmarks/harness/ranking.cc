@@ -50,8 +50,10 @@ struct Block {
 };
 
 Block BlockOf(const J& j) {
+  // An instance's block is its entry's (instance_of), then the instance.
   const auto inst = NumberAt(j, "instance");
-  return {StringAt(j, key::kDataset, "?"), inst ? fmt::format("{}", *inst) : "0", StringAt(j, key::kWheel, "?")};
+  const std::string of = StringAt(j, "instance_of", "");
+  return {of.empty() ? StringAt(j, key::kDataset, "?") : of, inst ? fmt::format("{}", *inst) : "0", StringAt(j, key::kWheel, "?")};
 }
 
 struct RowData {

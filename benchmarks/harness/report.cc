@@ -152,10 +152,14 @@ void WritePlots(const J& jobs, const std::vector<std::size_t>& idx, const std::f
     }
     std::vector<const J*> group;
     std::vector<JobSeries> data;
+    bool any = false;
     for (std::size_t i : members) {
       group.push_back(&jobs[i]);
       data.push_back(series_of(i));
+      any = any || !data.back().empty();
     }
+    // An instance k > 0 keeps no series (docs/metrics.md, "Instances"): no plot.
+    if (!any) continue;
     out.Write("plots/" + SafeFileName(fmt::format("mu-{}-{}-{}.svg", d, f, w)), MuPlotSvg(group, data));
   }
 }
@@ -271,9 +275,14 @@ J JobJson(const JobResult& job, bool with_series) {
   if (!job.not_run.empty())
     return {{"dataset", job.dataset}, {"force", job.force}, {"estimator", job.estimator}, {"wheel", job.wheel}, {"not_run", job.not_run}};
   J j = ToJson(Score(job));
+  if (!job.instance_of.empty()) {
+    j["instance_of"] = job.instance_of;
+    j["instance"] = job.instance;
+  }
   j["answers_hash"] = AnswersHash(job.samples);
   AddJobTiming(job.timing, j);
-  if (with_series) j["series"] = SeriesJson(SeriesOf(job));
+  // Instances k > 0 are scored, not plotted: their series would multiply results.json.
+  if (with_series) j["series"] = SeriesJson(job.instance > 0 ? JobSeries{} : SeriesOf(job));
   return j;
 }
 
@@ -351,6 +360,18 @@ J ResultsHeader(const Suite& suite, int shard_index, int shard_count, int repeat
     o["roads"] = d.roads;
     o["tire"] = d.file.empty() ? J(d.tire.empty() ? "mf_default" : d.tire) : J(nullptr);
     o["vehicle"] = d.file.empty() ? J(d.vehicle.empty() ? "midsize" : d.vehicle) : J(nullptr);
+    if (!d.instance_of.empty()) {
+      // An instance (suite key `instances`): what it drew.
+      o["instance_of"] = d.instance_of;
+      o["instance"] = d.instance;
+      o["seed"] = d.seed;
+      J mu = J::array();
+      for (double m : d.road_mu) mu.push_back(std::isfinite(m) ? J(m) : J(nullptr));
+      o["road_mu"] = mu;
+      J params = J::object();
+      for (const auto& [k, v] : d.params) params[k] = v;
+      o["params"] = params;
+    }
     datasets.push_back(o);
   }
   r["datasets"] = datasets;
@@ -809,7 +830,7 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
     }
   }
   // Per road state: mean estimate over the segment's second half and its error.
-  md += "\n## Per road state (mean estimate over each segment's second half, and the mean |error| over its converged samples; `-`: no estimate, the data gave only a bound)\n\n";
+  md += "\n## Per road state (mean estimate over each segment's second half, and the mean |error| over its converged samples; `-`: no estimate, the data gave only a bound; instance 0 of each dataset)\n\n";
   std::set<std::string> roads;
   for (const auto& j : results["jobs"])
     for (const auto& s : j["segments"]) roads.insert(s["road"].get<std::string>());
@@ -819,6 +840,7 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
   for (std::size_t i = 0; i < roads.size(); ++i) md += "---|";
   md += "\n";
   for (const auto& j : results["jobs"]) {
+    if (NumberAt(j, "instance").value_or(0) > 0) continue;  // instances k > 0 are in the pooled rows, not listed
     md += fmt::format("| {} | {} | {} | {} |", MdCell(j["estimator"].get<std::string>()), MdCell(j["force"].get<std::string>()),
                       MdCell(j["dataset"].get<std::string>()), MdCell(j["wheel"].get<std::string>()));
     for (const auto& road : roads) {
@@ -943,7 +965,7 @@ RunWriter::~RunWriter() = default;
 
 void RunWriter::Add(std::size_t index, const JobResult& job) {
   J j = JobJson(job, false);
-  JobSeries series = job.not_run.empty() ? SeriesOf(job) : JobSeries{};
+  JobSeries series = job.not_run.empty() && job.instance == 0 ? SeriesOf(job) : JobSeries{};
   std::lock_guard<std::mutex> lock(s_->mu);
   State& st = *s_;
   st.pending.emplace(index, std::make_pair(std::move(j), std::move(series)));

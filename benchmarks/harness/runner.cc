@@ -37,6 +37,9 @@ Dataset Build(const SuiteDataset& d) {
   cfg.scenario_params = d.params;
   cfg.roads.clear();
   for (const auto& r : d.roads) cfg.roads.push_back(ParseRoadState(r, "suite dataset " + d.label));
+  // An instance's own friction per road (suite.h, InstanceOf).
+  for (std::size_t i = 0; i < d.road_mu.size() && i < cfg.roads.size(); ++i)
+    if (std::isfinite(d.road_mu[i])) cfg.roads[i].mu = d.road_mu[i];
   cfg.mode = d.mode == "continuous" ? RoadMode::kContinuous : d.mode == "concat" && d.roads.size() > 1 ? RoadMode::kConcat : RoadMode::kSingle;
   cfg.road_params = d.road_params;
   cfg.road_start_m = d.road_start_m;
@@ -258,6 +261,8 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
       const auto p = Acquire(slot, suite.datasets[job.d], suite.forces);
       JobResult r;
       r.dataset = suite.datasets[job.d].label;
+      r.instance = suite.datasets[job.d].instance;
+      r.instance_of = suite.datasets[job.d].instance_of;
       r.force = job.force;
       r.estimator = job.est->label;
       r.wheel = std::string(kWheelNames[job.wheel]);

@@ -43,6 +43,8 @@ struct SampleRecord {
 
 struct JobResult {
   std::string dataset, force, estimator, wheel;
+  int instance = 0;         ///< the dataset's instance (suite key `instances`)
+  std::string instance_of;  ///< the entry it is an instance of (empty: no instances)
   std::vector<Segment> segments;
   std::vector<SampleRecord> samples;
   JobTiming timing;

@@ -1,5 +1,6 @@
 #include "benchmarks/harness/suite.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
+#include "core/rng.h"
 #include "datasets/road.h"
 #include "core/tire_presets.h"
 #include "datasets/scenario.h"
@@ -25,11 +27,11 @@ namespace mubench {
 namespace {
 
 const char* kPaper = R"(name: paper
-description: the seed's protocol (Ghandour et al. 2010) - the 60 km/h chicane on dry, wet, snow and ice, simulated apart and concatenated, front-left wheel, windows of 2000 samples at 426 Hz, LM from 0.01, every estimator, forces from truth, the linear_kf baseline, ekf and ukf
+description: the seed's protocol (Ghandour et al. 2010) - the 60 km/h chicane on dry, wet, snow and ice, simulated apart and concatenated, windows of 2000 samples at 426 Hz, LM from 0.01, every estimator, forces from truth, the linear_kf baseline, ekf and ukf; instance 0 is the seed's run, 9 more perturb noise, speed, path and each road's mu; front-left and rear-left wheels
 datasets:
-  - {label: paper-chicane, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 1}
+  - {label: paper-chicane, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 1, instances: 10}
 forces: [truth, linear_kf, ekf, ukf]
-wheels: [fl]
+wheels: [fl, rl]
 estimators:
   - {name: lm}
   - {name: lm, label: lm-seed, options: {excitation: "false", change_detection: "false"}}
@@ -81,11 +83,11 @@ estimators:
 )";
 
 const char* kQuick = R"(name: quick
-description: the CI subset - the seed's chicane on the four roads (also stitched at 60/60/40/30 km/h with drifting sensor biases) and a circle to the limit on a wet road, truth, linear_kf and ukf forces, four estimators
+description: the CI subset - the seed's chicane on the four roads (also stitched at 60/60/40/30 km/h with drifting sensor biases) and a circle to the limit on a wet road, two instances of each, truth, linear_kf and ukf forces, four estimators
 datasets:
-  - {label: chicane-4roads, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 1}
-  - {label: chicane-stitched, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 3, noise: realistic, params: {speed_kmh: [60, 60, 40, 30]}}
-  - {label: circle-wet, scenario: circle, roads: [wet], mode: single, seed: 2, params: {duration_s: 30}}
+  - {label: chicane-4roads, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 1, instances: 2}
+  - {label: chicane-stitched, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 3, noise: realistic, params: {speed_kmh: [60, 60, 40, 30]}, instances: 2}
+  - {label: circle-wet, scenario: circle, roads: [wet], mode: single, seed: 2, params: {duration_s: 30}, instances: 2}
 forces: [truth, linear_kf, ukf]
 wheels: [fl, rl]
 estimators:
@@ -330,6 +332,7 @@ Suite Parse(const std::string& text, const std::string& path) {
       for (const auto& d : v) {
         if (!d.IsMap()) Fail(d, path, "key 'datasets': each entry is a map ({label: ..., scenario: ...} or {file: ...})");
         SuiteDataset ds;
+        int instances = 1;
         std::set<std::string> given;
         for (const auto& f : d) {
           const std::string k = f.first.Scalar();
@@ -344,6 +347,13 @@ Suite Parse(const std::string& text, const std::string& path) {
             ds.mode = Scalar(x, path, k);
             if (ds.mode != "single" && ds.mode != "concat" && ds.mode != "continuous")
               Fail(x, path, fmt::format("key 'mode': expected single, concat or continuous, found '{}'", ds.mode));
+          } else if (k == "instances") {
+            const std::string t = Scalar(x, path, k);
+            int n = 0;
+            const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), n);
+            if (ec != std::errc() || ptr != t.data() + t.size() || n < 1 || n > 1000)
+              Fail(x, path, fmt::format("key 'instances': expected a whole number from 1 to 1000, found '{}'", t));
+            instances = n;
           } else if (k == "seed") {
             const std::string t = Scalar(x, path, k);
             try {
@@ -423,11 +433,11 @@ Suite Parse(const std::string& text, const std::string& path) {
             }
           } else {
             Fail(f.first, path,
-                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, tire, vehicle, vehicle_mismatch, params, stretches, distance_m", k));
+                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, tire, vehicle, vehicle_mismatch, params, stretches, distance_m, instances", k));
           }
         }
         if (!ds.file.empty()) {
-          for (const char* sim : {"scenario", "roads", "stretches", "distance_m", "mode", "seed", "noise", "tire", "vehicle", "vehicle_mismatch", "params"})
+          for (const char* sim : {"scenario", "roads", "stretches", "distance_m", "mode", "seed", "instances", "noise", "tire", "vehicle", "vehicle_mismatch", "params"})
             if (given.count(sim))
               Fail(d, path, fmt::format("dataset '{}': 'file' and '{}' exclude each other (a file is read, not simulated)", ds.file, sim));
           // Relative to the suite file, not to the working folder.
@@ -466,7 +476,17 @@ Suite Parse(const std::string& text, const std::string& path) {
         }
         if (ds.label.empty()) ds.label = ds.file.empty() ? ds.scenario : ds.file;
         if (!labels.insert(ds.label).second) Fail(d, path, fmt::format("dataset label '{}' is used twice; labels must be unique", ds.label));
-        s.datasets.push_back(ds);
+        if (instances == 1) {
+          s.datasets.push_back(ds);
+        } else {
+          ds.instance_of = ds.label;
+          for (int k = 0; k < instances; ++k) {
+            SuiteDataset inst = InstanceOf(ds, k);
+            if (k > 0 && !labels.insert(inst.label).second)
+              Fail(d, path, fmt::format("dataset label '{}' (instance {} of '{}') is used twice; labels must be unique", inst.label, k, ds.label));
+            s.datasets.push_back(std::move(inst));
+          }
+        }
       }
     } else if (key == "estimators") {
       if (!v.IsSequence()) Fail(v, path, "key 'estimators': expected a list");
@@ -532,6 +552,47 @@ Suite LoadSuite(const std::string& name_or_file) {
   std::stringstream ss;
   ss << in.rdbuf();
   return Parse(ss.str(), name_or_file);
+}
+
+SuiteDataset InstanceOf(const SuiteDataset& entry, int k) {
+  SuiteDataset d = entry;
+  d.instance = k;
+  if (d.instance_of.empty()) d.instance_of = entry.label;
+  if (k == 0) return d;
+  d.label = fmt::format("{}#{}", entry.label, k);
+  // One generator per (seed, k): instance k draws the same whatever N is.
+  std::uint64_t z = entry.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(k) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 31)) * 0x94D049BB133111EBull;
+  Rng rng(z ^ (z >> 29));
+  auto around = [&](double share) { return 1.0 + share * (2.0 * rng.Uniform() - 1.0); };
+  d.seed = static_cast<std::uint64_t>(rng.Uniform() * 0x1.0p53);  // the sensor noise's seed
+  const ScenarioInfo* info = FindScenario(d.scenario);
+  auto scale = [&](const char* key, double factor) {
+    if (!info) return;
+    double base = NAN;
+    for (const auto& p : info->params)
+      if (p.key == key) base = p.value;
+    if (std::isnan(base)) return;  // the scenario has no such parameter
+    const auto it = entry.params.find(key);
+    d.params[key] = (it != entry.params.end() ? it->second : base) * factor;
+    for (std::size_t r = 0; r < d.road_params.size(); ++r) {
+      const auto rt = entry.road_params[r].find(key);
+      if (rt != entry.road_params[r].end()) d.road_params[r][key] = rt->second * factor;
+    }
+  };
+  const double speed = around(kInstanceSpeed), amplitude = around(kInstanceAmplitude);
+  scale("speed_kmh", speed);
+  scale("amplitude_m", amplitude);
+  scale("offset_m", amplitude);
+  d.road_mu.clear();
+  for (const auto& road : d.roads) {
+    const double u = rng.Uniform();
+    double mu = NAN;
+    for (const auto& r : kInstanceMu)
+      if (road == r.road) mu = r.lo + u * (r.hi - r.lo);
+    d.road_mu.push_back(mu);  // NaN: a road given as a number keeps it
+  }
+  return d;
 }
 
 }  // namespace mubench

@@ -30,7 +30,27 @@ struct SuiteDataset {
   std::map<std::string, double> vehicle_mismatch;  ///< relative errors of the written vehicle
   std::string tire;     ///< tire preset or family (core/tire_presets.h); empty: the default truth
   std::string vehicle;  ///< vehicle preset (datasets/vehicle_presets.h); empty: the default vehicle
+  /// Instances (suite key `instances: N`): entry k of N, the label of the
+  /// entry as written (empty without instances), and each road's friction
+  /// as the instance drew it (empty: the named roads' values).
+  int instance = 0;
+  std::string instance_of;
+  std::vector<double> road_mu;
 };
+
+/// The ranges an instance k > 0 draws from (docs/metrics.md, "Instances"),
+/// uniformly: speed x (1 +- kInstanceSpeed), path amplitude x (1 +-
+/// kInstanceAmplitude), each named road's mu within its class.
+inline constexpr double kInstanceSpeed = 0.10, kInstanceAmplitude = 0.15;
+struct MuRange {
+  const char* road;
+  double lo, hi;
+};
+inline constexpr MuRange kInstanceMu[] = {{"dry", 0.8, 1.1}, {"wet", 0.45, 0.7}, {"snow", 0.15, 0.3}, {"ice", 0.03, 0.1}};
+/// Instance k of `entry` (k = 0: the entry as written): its sensor-noise seed
+/// from (entry's seed, k), speed, path amplitude and roads' mu drawn from
+/// the same, so instance k is the same whatever the number of instances.
+SuiteDataset InstanceOf(const SuiteDataset& entry, int k);
 
 struct SuiteEstimator {
   std::string label;  ///< name shown in the leaderboard (name, or name[options])
