@@ -45,7 +45,8 @@ sed -e 's#"estimator": "rls"#"estimator": "<script>alert(1)</script>"#' \
 sed 's#"git_commit": "[^"]*"#"git_commit": "000000000001"#' "$TMP/run/results.json" >"$TMP/run2/results.json"
 "$MUBENCH" history add "$TMP/run2/results.json" --db "$TMP/h.sqlite" >/dev/null || { echo "FAIL: history add"; exit 1; }
 "$MUBENCH" history add "$TMP/run/results.json" --db "$TMP/h.sqlite" --commit 000000000000 >/dev/null || { echo "FAIL: history add"; exit 1; }
-"$MUBENCH" report --html "$TMP/dash" --results "$TMP/run" --db "$TMP/h.sqlite" || { echo "FAIL: report --html"; exit 1; }
+"$MUBENCH" report --html "$TMP/dash" --results "$TMP/run" --db "$TMP/h.sqlite" 2>&1 | tee "$TMP/report.log"
+[ "${PIPESTATUS[0]}" -eq 0 ] || { echo "FAIL: report --html"; exit 1; }
 echo "index.html: $(wc -c <"$TMP/dash/index.html") bytes"
 jobs=$(grep -c '"wheel": ' "$TMP/run/results.json")
 
@@ -68,7 +69,12 @@ rows=$(grep -o '<tr id="job-[0-9]*"' "$DOM" | wc -l)
 check "leaderboard rows ($rows) = jobs in results.json ($jobs)" test "$rows" -eq "$jobs"
 check "the script ran: every job shown" grep -q ">$jobs of $jobs jobs shown<" "$DOM"
 svgs=$(grep -o '<svg' "$DOM" | wc -l)
-check "svg plots ($svgs) for every job ($jobs) and trends" test "$svgs" -gt "$jobs"
+# Every plot the report says it put inline, and every trend chart (instances
+# k > 0 keep no series: scored, not plotted; beyond the cap plots are files).
+inline=$(sed -n 's/.* \([0-9]*\) plots inline.*/\1/p' "$TMP/report.log")
+trends=$(sed -n 's/.* \([0-9]*\) trend charts.*/\1/p' "$TMP/report.log")
+check "the report counted its plots ($inline inline, $trends trends)" test -n "$inline" -a -n "$trends" -a "${inline:-0}" -gt 0
+check "svg plots ($svgs) = inline plots and trends" test "$svgs" -ge "$((inline + trends))"
 for f in roads forces wheels; do check "filter control $f" grep -q "<select id=\"filter-$f\" data-filter=\"$f\">" "$DOM"; done
 check "the filters are visible (script ran)" grep -q '<form id="filters" class="filters"' "$DOM"
 # A filtered view: ?forces=ukf shows the ukf jobs only.

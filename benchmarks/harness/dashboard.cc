@@ -319,7 +319,8 @@ Dashboard BuildDashboard(const J& results, const HistoryDb* db, const std::vecto
                      ListAttr({Str(j, "wheel")}));
     const JobSeries series = SeriesFromJson(j.contains("series") ? j["series"] : J());
     if (series.empty()) {
-      h += fmt::format("<p>no series in results.json for this job</p><figcaption>{}</figcaption></figure>\n", Xml(label));
+      h += fmt::format("<p>no series in results.json for this job{}</p><figcaption>{}</figcaption></figure>\n",
+                       NumberAt(j, "instance").value_or(0) > 0 ? " (an instance k > 0: scored, not plotted)" : "", Xml(label));
       continue;
     }
     const std::string svg = MuPlotSvg({&j}, {series});
