@@ -1,6 +1,7 @@
 #include "benchmarks/harness/results_schema.h"
 
 #include <cmath>
+#include <vector>
 
 namespace mubench {
 
@@ -16,44 +17,73 @@ std::size_t CountAt(const J& j, const char* k) {
   return it != j.end() && it->is_number_unsigned() ? it->get<std::size_t>() : 0;
 }
 
-// The score and diagnostics shared by a job and a segment.
-void PutSummary(const ScoreSummary& s, J& o) {
-  o[key::kScore] = NumJ(s.score);
-  o[key::kIntervalScore] = OptJ(s.interval_score);
-  o[key::kIsWidth] = OptJ(s.is_width);
-  o[key::kIsBelow] = OptJ(s.is_below);
-  o[key::kIsAbove] = OptJ(s.is_above);
-  o[key::kAvailability] = s.availability;
-  o[key::kFailed] = s.failed;
-  o[key::kBoundAboveTruth] = OptJ(s.bound_above_truth);
-  o[key::kPinballLower] = OptJ(s.pinball_lower);
-  o[key::kRoadClassRps] = OptJ(s.road_class_rps);
-  o[key::kCoverage] = OptJ(s.coverage);
-  o[key::kWindows] = s.windows;
-  o[key::kIntervalWidth] = OptJ(s.interval_width);
-  o[key::kForceError] = OptJ(s.force_error_n);
-  o[key::kSamples] = s.samples;
-  o[key::kConverged] = s.converged;
+// One metric of a struct T: its key and its member (a number that may be
+// absent, a number, or a count). The writer and the reader go through the
+// same table, so a key is named once.
+template <class T>
+struct Field {
+  const char* key;
+  std::optional<double> T::*opt = nullptr;
+  double T::*num = nullptr;
+  std::size_t T::*count = nullptr;
+  double missing = 0.0;  ///< a number's value when absent on reading
+};
+
+template <class T>
+void Put(const std::vector<Field<T>>& fields, const T& s, J& o) {
+  for (const auto& f : fields) {
+    if (f.opt) o[f.key] = OptJ(s.*f.opt);
+    else if (f.num) o[f.key] = f.missing != f.missing ? NumJ(s.*f.num) : J(s.*f.num);
+    else o[f.key] = s.*f.count;
+  }
 }
 
-void GetSummary(const J& o, ScoreSummary& s) {
-  s.score = NumberAt(o, key::kScore).value_or(NAN);
-  s.interval_score = NumberAt(o, key::kIntervalScore);
-  s.is_width = NumberAt(o, key::kIsWidth);
-  s.is_below = NumberAt(o, key::kIsBelow);
-  s.is_above = NumberAt(o, key::kIsAbove);
-  s.availability = NumberAt(o, key::kAvailability).value_or(0.0);
-  s.failed = NumberAt(o, key::kFailed).value_or(0.0);
-  s.bound_above_truth = NumberAt(o, key::kBoundAboveTruth);
-  s.pinball_lower = NumberAt(o, key::kPinballLower);
-  s.road_class_rps = NumberAt(o, key::kRoadClassRps);
-  s.coverage = NumberAt(o, key::kCoverage);
-  s.windows = CountAt(o, key::kWindows);
-  s.interval_width = NumberAt(o, key::kIntervalWidth);
-  s.force_error_n = NumberAt(o, key::kForceError);
-  s.samples = CountAt(o, key::kSamples);
-  s.converged = CountAt(o, key::kConverged);
+template <class T, class U>
+void Get(const std::vector<Field<T>>& fields, const J& o, U& s) {
+  for (const auto& f : fields) {
+    if (f.opt) s.*f.opt = NumberAt(o, f.key);
+    else if (f.num) s.*f.num = NumberAt(o, f.key).value_or(f.missing);
+    else s.*f.count = CountAt(o, f.key);
+  }
 }
+
+using S = ScoreSummary;
+// The score and diagnostics shared by a job and a segment, in results.json's order.
+const std::vector<Field<S>> kSummary = {
+    {key::kScore, nullptr, &S::score, nullptr, NAN},  // NaN (null): nothing scored
+    {key::kIntervalScore, &S::interval_score},
+    {key::kIsWidth, &S::is_width},
+    {key::kIsBelow, &S::is_below},
+    {key::kIsAbove, &S::is_above},
+    {key::kAvailability, nullptr, &S::availability},
+    {key::kFailed, nullptr, &S::failed},
+    {key::kBoundAboveTruth, &S::bound_above_truth},
+    {key::kPinballLower, &S::pinball_lower},
+    {key::kRoadClassRps, &S::road_class_rps},
+    {key::kCoverage, &S::coverage},
+    {key::kWindows, nullptr, nullptr, &S::windows},
+    {key::kIntervalWidth, &S::interval_width},
+    {key::kForceError, &S::force_error_n},
+    {key::kSamples, nullptr, nullptr, &S::samples},
+    {key::kConverged, nullptr, nullptr, &S::converged},
+};
+// A job's own, after the summary.
+const std::vector<Field<JobMetrics>> kJob = {
+    {key::kMae, &JobMetrics::mae},
+    {key::kRmse, &JobMetrics::rmse},
+    {key::kConvergenceTime, &JobMetrics::convergence_time_s},
+    {key::kCoverageLow, &JobMetrics::coverage_low},
+    {key::kCoverageHigh, &JobMetrics::coverage_high},
+};
+// A segment's own, after the summary.
+const std::vector<Field<SegmentMetrics>> kSegment = {
+    {key::kFinalEstimate, &SegmentMetrics::final_estimate},
+    {key::kMeanSecondHalf, &SegmentMetrics::mean_second_half},
+    {key::kAbsError, &SegmentMetrics::abs_error},
+    {key::kRmse, &SegmentMetrics::rmse},
+    {key::kBias, &SegmentMetrics::bias},
+    {key::kConvergenceTime, &SegmentMetrics::convergence_time_s},
+};
 
 }  // namespace
 
@@ -88,12 +118,8 @@ J ToJson(const JobMetrics& m) {
   j[key::kForce] = m.force;
   j[key::kEstimator] = m.estimator;
   j[key::kWheel] = m.wheel;
-  PutSummary(m, j);
-  j[key::kMae] = OptJ(m.mae);
-  j[key::kRmse] = OptJ(m.rmse);
-  j[key::kConvergenceTime] = OptJ(m.convergence_time_s);
-  j[key::kCoverageLow] = OptJ(m.coverage_low);
-  j[key::kCoverageHigh] = OptJ(m.coverage_high);
+  Put(kSummary, static_cast<const S&>(m), j);
+  Put(kJob, m, j);
   j[key::kConformance] = {{"low_answers", m.conformance.low_answers}, {"low_wrong", m.conformance.low_wrong},
                           {"low_uncovered", m.conformance.low_uncovered}, {"near_answers", m.conformance.near_answers},
                           {"near_mae", OptJ(m.conformance.near_mae)}};
@@ -103,13 +129,8 @@ J ToJson(const JobMetrics& m) {
     J o;
     o[key::kRoad] = s.road;
     o[key::kTrueMu] = NumJ(s.true_mu);
-    PutSummary(s, o);
-    o[key::kFinalEstimate] = OptJ(s.final_estimate);
-    o[key::kMeanSecondHalf] = OptJ(s.mean_second_half);
-    o[key::kAbsError] = OptJ(s.abs_error);
-    o[key::kRmse] = OptJ(s.rmse);
-    o[key::kBias] = OptJ(s.bias);
-    o[key::kConvergenceTime] = OptJ(s.convergence_time_s);
+    Put(kSummary, static_cast<const S&>(s), o);
+    Put(kSegment, s, o);
     segs.push_back(o);
   }
   j[key::kSegments] = segs;
@@ -122,12 +143,8 @@ JobMetrics ReadJobMetrics(const J& j) {
   m.force = StringAt(j, key::kForce, "?");
   m.estimator = StringAt(j, key::kEstimator, "?");
   m.wheel = StringAt(j, key::kWheel, "?");
-  GetSummary(j, m);
-  m.mae = NumberAt(j, key::kMae);
-  m.rmse = NumberAt(j, key::kRmse);
-  m.convergence_time_s = NumberAt(j, key::kConvergenceTime);
-  m.coverage_low = NumberAt(j, key::kCoverageLow);
-  m.coverage_high = NumberAt(j, key::kCoverageHigh);
+  Get(kSummary, j, m);
+  Get(kJob, j, m);
   if (j.is_object() && j.contains(key::kConformance) && j[key::kConformance].is_object()) {
     const J& c = j[key::kConformance];
     m.conformance.low_answers = CountAt(c, "low_answers");
@@ -142,13 +159,8 @@ JobMetrics ReadJobMetrics(const J& j) {
       SegmentMetrics s;
       s.road = StringAt(o, key::kRoad, "?");
       s.true_mu = NumberAt(o, key::kTrueMu).value_or(NAN);
-      GetSummary(o, s);
-      s.final_estimate = NumberAt(o, key::kFinalEstimate);
-      s.mean_second_half = NumberAt(o, key::kMeanSecondHalf);
-      s.abs_error = NumberAt(o, key::kAbsError);
-      s.rmse = NumberAt(o, key::kRmse);
-      s.bias = NumberAt(o, key::kBias);
-      s.convergence_time_s = NumberAt(o, key::kConvergenceTime);
+      Get(kSummary, o, s);
+      Get(kSegment, o, s);
       m.segments.push_back(std::move(s));
     }
   return m;
