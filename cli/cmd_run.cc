@@ -40,6 +40,7 @@ Action AddRun(CLI::App& app) {
     bool force = false;
     long long progress_every = 100;
     int repeat_updates = 1;
+    std::string print = "summary";
   };
   auto a = std::make_shared<Args>();
   app.add_option("--suite", a->suite, "paper, quick, tires, tires-quick, roads, families, full or a suite FILE.yaml")->required();
@@ -53,6 +54,9 @@ Action AddRun(CLI::App& app) {
                  "Where stderr is not a terminal: a progress line every N jobs (0: none; on a terminal a bar is drawn)")
       ->capture_default_str();
   app.add_option("--shard", a->shard, "I/N: run every N-th job starting at I (merge the shards with mubench merge)");
+  app.add_option("--print", a->print, "summary: each table's top rows and where the files are; full: the whole leaderboard.md")
+      ->check(CLI::IsMember({"summary", "full"}))
+      ->capture_default_str();
   // A test of the timing gate (scripts/gate-under-load.sh), not for results:
   // hidden from --help, recorded in results.json (docs/metrics.md, "Timing").
   app.add_option("--test-repeat-updates", a->repeat_updates)->group("");
@@ -93,8 +97,8 @@ Action AddRun(CLI::App& app) {
       job = JobResult{};
     });
     if (count == 0) throw InputError(fmt::format("--shard {}: this shard of suite '{}' has no jobs", a->shard, suite.name));
-    writer.Finish();
-    std::cout << writer.leaderboard();
+    const auto results = writer.Finish();
+    std::cout << (a->print == "full" ? writer.leaderboard() : TerminalSummary(results, out));
     std::cerr << fmt::format("wrote {}/results.json, leaderboard.md, leaderboard.csv and plots/ ({} jobs)\n", out, count);
     return 0;
   };
@@ -106,9 +110,13 @@ Action AddMerge(CLI::App& app) {
     std::string out;
     bool force = false;
     long long progress_every = 100;
+    std::string print = "summary";
   };
   auto a = std::make_shared<Args>();
   app.add_option("inputs", a->inputs, "Shard results folders or results.json files")->required();
+  app.add_option("--print", a->print, "summary: each table's top rows and where the files are; full: the whole leaderboard.md")
+      ->check(CLI::IsMember({"summary", "full"}))
+      ->capture_default_str();
   app.add_option("--out", a->out, "Merged results folder; replaced only if mubench wrote it")->required();
   app.add_flag("--force", a->force, "Replace --out even if it is a file or a non-empty folder mubench did not write");
   return [a] {
@@ -122,7 +130,7 @@ Action AddMerge(CLI::App& app) {
     }
     const auto merged = MergeResults(shards);
     WriteRunFolder(merged, folder);
-    std::cout << LeaderboardMarkdown(merged);
+    std::cout << (a->print == "full" ? LeaderboardMarkdown(merged) : TerminalSummary(merged, a->out));
     return 0;
   };
 }

@@ -1,5 +1,7 @@
 #include "core/text_escape.h"
 
+#include <fmt/format.h>
+
 namespace mubench {
 
 namespace {
@@ -48,6 +50,17 @@ std::string CsvField(const std::string& text) {
   std::string out = "\"";
   out += Escape(text, [](char c) -> const char* { return c == '"' ? "\"\"" : nullptr; });
   out += '"';
+  return out;
+}
+
+std::string TerminalText(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) out += fmt::format("\\x{:02x}", u);
+    else out += c;
+  }
   return out;
 }
 

@@ -11,6 +11,9 @@ std::string Xml(const std::string& text);
 /// A markdown table cell: '|' escaped, < > & as entities, control characters
 /// (line breaks included) as spaces.
 std::string MdCell(const std::string& text);
+/// Text for a terminal: control characters (escape sequences, line breaks,
+/// DEL) as \xHH, so a label cannot move the cursor or recolour the screen.
+std::string TerminalText(const std::string& text);
 /// A CSV field (RFC 4180): quoted, with '"' doubled, when it holds , " CR or LF.
 std::string CsvField(const std::string& text);
 

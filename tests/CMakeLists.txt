@@ -12,6 +12,15 @@ add_dependencies(mubench_tests mubench)
 # plugins or drive a browser are not in it.
 gtest_discover_tests(mubench_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS fast)
 
+# Label `evidence`: whole suites run with test-only estimators (twins and
+# shifted copies of lm) to show what a ranking separates (docs/metrics.md,
+# "Rank groups"). A minute or two in Release; the sanitizer build leaves them
+# out (its preset excludes the label: the code paths are the unit tests').
+file(GLOB MUBENCH_EVIDENCE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/evidence/test_*.cc)
+add_executable(mubench_evidence_tests ${MUBENCH_EVIDENCE_SOURCES})
+target_link_libraries(mubench_evidence_tests PRIVATE mubench_lib GTest::gtest GTest::gtest_main)
+gtest_discover_tests(mubench_evidence_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS evidence)
+
 # The command line's contract: exit codes and one-line errors.
 add_test(NAME cli.contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mubench> ${CMAKE_CURRENT_SOURCE_DIR}/data)

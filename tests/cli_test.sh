@@ -311,10 +311,16 @@ expect 2 "unknown observer 'guess'" -- "$MUBENCH" estimate --dataset "$TMP/snow"
 
 # mubench run, merge and gate
 printf 'name: cli\ndatasets:\n  - {label: c, scenario: chicane, roads: [snow], mode: single, params: {duration_s: 5}}\nforces: [truth]\nestimators:\n  - {name: lm}\n  - {name: rls}\n' >"$TMP/suite.yaml"
-expect 0 "| rank | group | estimator" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --jobs 2 --out "$TMP/run"
+expect 0 "rank  group  estimator" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --jobs 2 --out "$TMP/run"
+expect 0 "full tables: $TMP/run/leaderboard.md" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --jobs 2 --out "$TMP/run"
+expect 0 "| rank | group | estimator" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --jobs 2 --out "$TMP/run" --print full
+expect 2 "--print" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --out "$TMP/run" --print some
+# A label that is a terminal escape sequence is printed as text, not obeyed.
+printf 'name: cli\ndatasets:\n  - {label: c, scenario: chicane, roads: [snow], mode: single, params: {duration_s: 5}}\nforces: [truth]\nestimators:\n  - {name: lm, label: "x\\e[2Jy"}\n' >"$TMP/esc.yaml"
+expect 0 'x\\x1b\[2Jy' -- "$MUBENCH" run --suite "$TMP/esc.yaml" --out "$TMP/esc-run"
 expect 0 "" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 0/2 --out "$TMP/s0"
 expect 0 "" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --shard 1/2 --out "$TMP/s1"
-expect 0 "| rank | group | estimator" -- "$MUBENCH" merge "$TMP/s0" "$TMP/s1" --out "$TMP/merged"
+expect 0 "rank  group  estimator" -- "$MUBENCH" merge "$TMP/s0" "$TMP/s1" --out "$TMP/merged"
 # Separately timed runs (sanitizers, a busy machine): accuracy is compared, timing only loosely
 # (timing regressions are tested in test_timing_gate.cc with controlled inputs).
 expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/merged/results.json" --per-sample-ratio 1000 --solve-ratio 1000

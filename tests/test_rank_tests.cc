@@ -56,6 +56,22 @@ TEST(Holm, StepDownByHand) {
   EXPECT_EQ(HolmAdjust({0.6, 0.7}), (std::vector<double>{1.0, 1.0}));
 }
 
+TEST(CompactLetters, BeyondTwentySixGroupsNamesStayUnambiguous) {
+  // 60 items, every pair different: 60 groups, a-z, A-Z, then {53}...
+  std::vector<std::pair<std::size_t, std::size_t>> all;
+  for (std::size_t i = 0; i < 60; ++i)
+    for (std::size_t j = i + 1; j < 60; ++j) all.push_back({i, j});
+  const auto letters = CompactLetters(60, all);
+  EXPECT_EQ(letters[0], "a");
+  EXPECT_EQ(letters[25], "z");
+  EXPECT_EQ(letters[26], "A");
+  EXPECT_EQ(letters[51], "Z");
+  EXPECT_EQ(letters[52], "{53}");
+  EXPECT_EQ(letters[59], "{60}");
+  const auto groups = CompactLetterGroups(60, all);
+  for (std::size_t k = 0; k < 60; ++k) EXPECT_EQ(groups[k], std::vector<std::size_t>{k});
+}
+
 TEST(CompactLetters, InsertAndAbsorb) {
   EXPECT_EQ(CompactLetters(3, {}), (std::vector<std::string>{"a", "a", "a"}));
   // 0 and 2 differ, 1 is like both.
@@ -149,6 +165,72 @@ TEST(Ranking, FewJobsSeparateNothingAndTwinsAreTheSameAnswers) {
   EXPECT_EQ(js[1]["same_answers_as"], "good");
   EXPECT_TRUE(js[2]["same_answers_as"].is_null());
   EXPECT_EQ(js[0]["n_jobs"], 3);
+}
+
+TEST(KendallTau, ByHandWithTies) {
+  // The same order: 1; reversed: -1.
+  EXPECT_DOUBLE_EQ(KendallTauB({1, 2, 3, 4}, {10, 20, 30, 40}), 1.0);
+  EXPECT_DOUBLE_EQ(KendallTauB({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0);
+  // One swap of four: 5 concordant, 1 discordant of 6 pairs: 4/6.
+  EXPECT_NEAR(KendallTauB({1, 2, 3, 4}, {1, 3, 2, 4}), 4.0 / 6.0, 1e-15);
+  // A tie in y: pairs (0,1) tied in y only; the other 5 concordant:
+  // 5 / sqrt(6 x 5).
+  EXPECT_NEAR(KendallTauB({1, 2, 3, 4}, {1, 1, 3, 4}), 5.0 / std::sqrt(30.0), 1e-15);
+  // A pair tied on both sides counts in neither: x ties (0,1), y ties (0,1):
+  // 5 concordant / sqrt(5 x 5) = 1.
+  EXPECT_DOUBLE_EQ(KendallTauB({1, 1, 3, 4}, {2, 2, 3, 4}), 1.0);
+  EXPECT_TRUE(std::isnan(KendallTauB({1}, {1})));
+  EXPECT_TRUE(std::isnan(KendallTauB({1, 1, 1}, {1, 2, 3})));
+}
+
+TEST(Ranking, StabilityBetweenEvenAndOddInstances) {
+  // Three rows over four instances: on the even ones a > b > c, on the odd
+  // ones a > c > b: 2 of 3 pairs concordant, tau 1/3; rounding to 0.1 ties
+  // rows closer than that.
+  J r;
+  r["jobs"] = J::array();
+  auto add = [&](const std::string& e, int instance, double score) {
+    r["jobs"].push_back({{"dataset", fmt::format("x#{}", instance)}, {"instance_of", "x"}, {"instance", instance}, {"force", "ukf"},
+                         {"estimator", e}, {"wheel", "fl"}, {"score", score}});
+  };
+  for (int k = 0; k < 4; ++k) {
+    add("a", k, 90);
+    add("b", k, k % 2 ? 40 : 60);
+    add("c", k, k % 2 ? 50 : 45);
+  }
+  const SplitHalfStability st = StabilityOf(r);
+  EXPECT_EQ(st.rows, 3u);
+  EXPECT_NEAR(st.tau_all, 1.0 / 3.0, 1e-15);
+  EXPECT_NEAR(st.tau.at(ForceTable::kProduction), 1.0 / 3.0, 1e-15);
+  // b and c 0.04 apart on the odd instances: a tie at the leaderboard's precision.
+  for (auto& j : r["jobs"])
+    if (j["instance"].get<int>() % 2 && j["estimator"] == "c") j["score"] = 40.04;
+  EXPECT_NEAR(StabilityOf(r).tau_all, 2.0 / std::sqrt(6.0), 1e-15);  // 2 concordant, 1 tied in one half: 2 / sqrt(3 x 2)
+  // Without instances there is nothing to split.
+  J none;
+  none["jobs"] = J::array({{{"dataset", "d"}, {"force", "ukf"}, {"estimator", "a"}, {"wheel", "fl"}, {"score", 1.0}}});
+  EXPECT_EQ(StabilityOf(none).rows, 0u);
+  EXPECT_TRUE(std::isnan(StabilityOf(none).tau_all));
+}
+
+TEST(Ranking, PerDatasetRankingUsesItsOwnJobs) {
+  // Two entries: a wins on the first, b on the second.
+  std::vector<std::tuple<std::string, std::string, std::string, double>> jobs;
+  for (int i = 0; i < 3; ++i) {
+    jobs.push_back({"a", fmt::format("one#{}", i), "fl", 80.0});
+    jobs.push_back({"b", fmt::format("one#{}", i), "fl", 70.0});
+    jobs.push_back({"a", fmt::format("two#{}", i), "fl", 10.0});
+    jobs.push_back({"b", fmt::format("two#{}", i), "fl", 20.0});
+  }
+  J r = Results(jobs);
+  for (auto& j : r["jobs"]) j["instance_of"] = j["dataset"].get<std::string>().substr(0, 3);
+  const auto one = Rank(r, [](const J& j) { return EntryOf(j) == "one"; });
+  const auto two = Rank(r, [](const J& j) { return EntryOf(j) == "two"; });
+  ASSERT_EQ(one.size(), 2u);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(one[0].estimator, "a");
+  EXPECT_EQ(two[0].estimator, "b");
+  EXPECT_EQ(one[0].n_jobs, 3u);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "benchmarks/harness/runner.h"
 #include "benchmarks/harness/suite.h"
 #include "core/error.h"
 
@@ -76,6 +77,105 @@ TEST(SuiteInstances, ErrorsNameTheKey) {
   EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2.5}\n").find("key 'instances'"), std::string::npos);
   EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2}\n  - {label: 'c#1', scenario: chicane}\n").find("used twice"),
             std::string::npos);
+}
+
+TEST(SuiteInstances, TireShapeWithinItsFamilysRanges) {
+  // Each family's shape keys around the tire as named (docs/tires.md,
+  // "Instances"); Dugoff has none.
+  const Suite s = Parse(
+      "  - {label: mf, scenario: chicane, roads: [dry], seed: 5, instances: 6}\n"
+      "  - {label: peaky, scenario: chicane, roads: [dry], seed: 5, tire: mf_peaky, instances: 6}\n"
+      "  - {label: tm, scenario: chicane, roads: [dry], seed: 5, tire: tmeasy_car, instances: 6}\n"
+      "  - {label: br, scenario: chicane, roads: [dry], seed: 5, tire: brush, instances: 6}\n"
+      "  - {label: du, scenario: chicane, roads: [dry], seed: 5, tire: dugoff, instances: 6}\n");
+  for (const auto& d : s.datasets) {
+    if (d.instance == 0) {
+      EXPECT_TRUE(d.tire_params.empty()) << d.label;
+      continue;
+    }
+    const std::string of = d.instance_of;
+    if (of == "mf") {
+      ASSERT_EQ(d.tire_params.size(), 4u);
+      EXPECT_NEAR(d.tire_params.at("mf_shape_lateral"), 1.3, 0.1 + 1e-12);
+      EXPECT_NEAR(d.tire_params.at("mf_curvature_lateral"), -0.5, 0.3 + 1e-12);
+      EXPECT_NEAR(d.tire_params.at("mf_shape_longitudinal"), 1.65, 0.1 + 1e-12);
+    } else if (of == "peaky") {
+      EXPECT_NEAR(d.tire_params.at("mf_shape_lateral"), 1.7, 0.1 + 1e-12);  // around the preset, not the default
+      EXPECT_NEAR(d.tire_params.at("mf_curvature_lateral"), -2.0, 0.3 + 1e-12);
+    } else if (of == "tm") {
+      ASSERT_EQ(d.tire_params.size(), 6u);
+      EXPECT_NEAR(d.tire_params.at("tm_peak_slip_lateral"), 0.20, 0.03 + 1e-12);
+      EXPECT_NEAR(d.tire_params.at("tm_sliding_ratio_lateral"), 0.95, 0.03 + 1e-12);
+      EXPECT_GT(d.tire_params.at("tm_sliding_slip_lateral"), d.tire_params.at("tm_peak_slip_lateral"));
+    } else if (of == "br") {
+      ASSERT_EQ(d.tire_params.size(), 1u);
+      EXPECT_GE(d.tire_params.at("sliding_friction_ratio"), 0.95);
+      EXPECT_LE(d.tire_params.at("sliding_friction_ratio"), 1.0);
+    } else if (of == "du") {
+      EXPECT_TRUE(d.tire_params.empty());
+    }
+  }
+  // Instances differ from each other.
+  EXPECT_NE(s.datasets[1].tire_params.at("mf_shape_lateral"), s.datasets[2].tire_params.at("mf_shape_lateral"));
+}
+
+TEST(SuiteInstances, AxesAreChosenAndOneAxisOffLeavesTheOthers) {
+  const Suite all = Parse("  - {label: c, scenario: chicane, roads: [dry, ice], mode: concat, seed: 4, instances: 3}\n");
+  const Suite some = Parse("  - {label: c, scenario: chicane, roads: [dry, ice], mode: concat, seed: 4, instances: 3, instance_axes: [road_mu, vehicle]}\n");
+  for (std::size_t k = 1; k < 3; ++k) {
+    const SuiteDataset& a = all.datasets[k];
+    const SuiteDataset& b = some.datasets[k];
+    // The vehicle axis is off unless asked for.
+    EXPECT_TRUE(a.vehicle_mismatch.empty());
+    ASSERT_EQ(b.vehicle_mismatch.size(), 3u);
+    EXPECT_LE(std::abs(b.vehicle_mismatch.at("mass")), 0.05);
+    EXPECT_LE(std::abs(b.vehicle_mismatch.at("cornering_stiffness")), 0.10);
+    EXPECT_LE(std::abs(b.vehicle_mismatch.at("cg_position")), 0.05);
+    // Off: the entry's noise seed, speed and tire; on: the same draws as with every axis.
+    EXPECT_EQ(b.seed, 4u);
+    EXPECT_TRUE(b.params.empty());
+    EXPECT_TRUE(b.tire_params.empty());
+    ASSERT_EQ(b.road_mu.size(), 2u);
+    EXPECT_EQ(b.road_mu, a.road_mu);
+  }
+}
+
+TEST(SuiteInstances, AxesErrorsNameTheKey) {
+  auto message = [](const std::string& ds) {
+    try {
+      Parse(ds);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2, instance_axes: [wind]}\n").find("key 'instance_axes': unknown axis 'wind'"),
+            std::string::npos);
+  EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2, instance_axes: [tire, tire]}\n").find("given twice"), std::string::npos);
+  EXPECT_NE(message("  - {label: c, scenario: chicane, instance_axes: [tire]}\n").find("needs 'instances'"), std::string::npos);
+  EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2, instance_axes: tire}\n").find("expected a list"), std::string::npos);
+  EXPECT_NE(message("  - {label: f, file: logs/x, instance_axes: [tire]}\n").find("exclude each other"), std::string::npos);
+}
+
+TEST(SuiteInstances, TheSimulationUsesWhatTheInstanceDrew) {
+  const Suite s = Parse("  - {label: c, scenario: chicane, roads: [wet], seed: 4, tire: mf_peaky, instances: 2, "
+                        "instance_axes: [road_mu, tire, vehicle], params: {duration_s: 2}}\n");
+  const SuiteDataset& d = s.datasets[1];
+  const Dataset ds = BuildSuiteDataset(d);
+  const auto& src = ds.meta.source;
+  ASSERT_TRUE(src.contains("tire_params"));
+  for (const auto& [k, v] : d.tire_params) EXPECT_DOUBLE_EQ(src["tire_params"][k].get<double>(), v) << k;
+  // No longer the preset as named: the dataset names the family.
+  EXPECT_FALSE(src.contains("tire_preset"));
+  EXPECT_EQ(src["tire_model"], "magic_formula");
+  ASSERT_TRUE(src.contains("vehicle_mismatch"));
+  EXPECT_DOUBLE_EQ(src["vehicle_mismatch"]["mass"].get<double>(), d.vehicle_mismatch.at("mass"));
+  ASSERT_FALSE(ds.meta.segments.empty());
+  EXPECT_DOUBLE_EQ(ds.meta.segments[0].mu, d.road_mu[0]);
+  // Instance 0 is the preset as written.
+  const Dataset d0 = BuildSuiteDataset(s.datasets[0]);
+  EXPECT_EQ(d0.meta.source["tire_preset"], "mf_peaky");
+  EXPECT_FALSE(d0.meta.source.contains("vehicle_mismatch"));
 }
 
 }  // namespace

@@ -15,6 +15,13 @@ TEST(TextEscape, MarkdownCellStaysOneCell) {
   EXPECT_EQ(MdCell("a|b\nc<d>"), "a\\|b c&lt;d&gt;");
 }
 
+TEST(TextEscape, TerminalTextCannotDriveTheTerminal) {
+  EXPECT_EQ(TerminalText("lm"), "lm");
+  EXPECT_EQ(TerminalText("a\x1b[2Jb"), "a\\x1b[2Jb");
+  EXPECT_EQ(TerminalText("x\ny\rz\x7f"), "x\\x0ay\\x0dz\\x7f");
+  EXPECT_EQ(TerminalText("<script>,../x"), "<script>,../x");  // printable text stays as it is
+}
+
 TEST(TextEscape, CsvFieldIsQuotedOnlyWhenItMustBe) {
   EXPECT_EQ(CsvField("plain"), "plain");
   EXPECT_EQ(CsvField("a,b"), "\"a,b\"");

@@ -75,7 +75,7 @@ std::vector<double> HolmAdjust(const std::vector<double>& p) {
   return out;
 }
 
-std::vector<std::string> CompactLetters(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& different) {
+std::vector<std::vector<std::size_t>> CompactLetterGroups(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& different) {
   if (n == 0) return {};
   // Each column: the set of items that share its letter.
   std::vector<std::vector<bool>> cols = {std::vector<bool>(n, true)};
@@ -116,13 +116,25 @@ std::vector<std::string> CompactLetters(std::size_t n, const std::vector<std::pa
     return n;
   };
   std::stable_sort(cols.begin(), cols.end(), [&](const auto& a, const auto& b) { return first(a) < first(b); });
-  std::vector<std::string> out(n);
-  for (std::size_t c = 0; c < cols.size(); ++c) {
-    // Beyond 26 groups: a, ..., z, then aa, ab, ... (never in practice).
-    const std::string letter = c < 26 ? std::string(1, static_cast<char>('a' + c))
-                                      : std::string(1, static_cast<char>('a' + c / 26 - 1)) + static_cast<char>('a' + c % 26);
+  std::vector<std::vector<std::size_t>> out(n);
+  for (std::size_t c = 0; c < cols.size(); ++c)
     for (std::size_t k = 0; k < n; ++k)
-      if (cols[c][k]) out[k] += letter;
+      if (cols[c][k]) out[k].push_back(c);
+  return out;
+}
+
+std::string GroupName(std::size_t c) {
+  if (c < 26) return std::string(1, static_cast<char>('a' + c));
+  if (c < 52) return std::string(1, static_cast<char>('A' + (c - 26)));
+  return "{" + std::to_string(c + 1) + "}";
+}
+
+std::vector<std::string> CompactLetters(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& different) {
+  std::vector<std::string> out;
+  for (const auto& groups : CompactLetterGroups(n, different)) {
+    std::string s;
+    for (std::size_t c : groups) s += GroupName(c);
+    out.push_back(s);
   }
   return out;
 }
@@ -154,6 +166,22 @@ std::pair<double, double> HierarchicalBootstrapCi(const std::vector<NestedValue>
     means.push_back(sum / static_cast<double>(count));
   }
   return {Quantile(means, 0.025), Quantile(means, 0.975)};
+}
+
+double KendallTauB(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = std::min(x.size(), y.size());
+  double concordant = 0, discordant = 0, tied_x = 0, tied_y = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const int a = (x[i] > x[j]) - (x[i] < x[j]), b = (y[i] > y[j]) - (y[i] < y[j]);
+      if (a == 0 && b == 0) continue;  // tied in both: in neither count's denominator term
+      if (a == 0) tied_x += 1;
+      else if (b == 0) tied_y += 1;
+      else if (a == b) concordant += 1;
+      else discordant += 1;
+    }
+  const double den = std::sqrt((concordant + discordant + tied_x) * (concordant + discordant + tied_y));
+  return n < 2 || den == 0 ? NAN : (concordant - discordant) / den;
 }
 
 }  // namespace mubench

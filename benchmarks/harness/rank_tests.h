@@ -1,8 +1,8 @@
 #pragma once
 // The statistics behind a leaderboard's evidence (docs/metrics.md, "Rank
 // groups"): the paired Wilcoxon signed-rank test, Holm's correction, the
-// compact letter display of rows no test could separate, and a hierarchical
-// bootstrap interval of a mean over nested blocks.
+// compact letter display of rows no test could separate, a hierarchical
+// bootstrap interval of a mean over nested blocks, and Kendall's tau-b.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -26,6 +26,18 @@ std::vector<double> HolmAdjust(const std::vector<double>& p);
 /// share a letter were not separated. Letters are given in order of each
 /// group's best item ("a" holds item 0); an item may carry several ("ab").
 std::vector<std::string> CompactLetters(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& different);
+/// The same as group numbers: item k's groups (0 is "a"), ascending.
+std::vector<std::vector<std::size_t>> CompactLetterGroups(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& different);
+/// Group c's name: a-z, then A-Z, then {53}, {54}... (a table of many rows
+/// that tests separate finely has more than 26 groups), so that a string of
+/// names reads back unambiguously.
+std::string GroupName(std::size_t c);
+
+/// Kendall's tau-b between two rankings given as scores (higher is better):
+/// (concordant - discordant) / sqrt((n0 - ties in x)(n0 - ties in y)) over
+/// the n0 pairs; a pair tied in x or in y counts as a tie. NaN for fewer than
+/// two items or when either side is all ties.
+double KendallTauB(const std::vector<double>& x, const std::vector<double>& y);
 
 /// One observation of a nested design: its value and its place (the
 /// outer block, e.g. a dataset; the middle, an instance; the inner, a wheel).

@@ -37,6 +37,12 @@ std::optional<double> RankRow::coverage() const {
   return static_cast<double>(covered) / static_cast<double>(windows);
 }
 
+bool RankRow::SharesGroupWith(const RankRow& o) const {
+  for (std::size_t c : groups)
+    if (std::find(o.groups.begin(), o.groups.end(), c) != o.groups.end()) return true;
+  return false;
+}
+
 std::pair<double, double> RankRow::coverage_interval() const { return WilsonInterval(covered, windows); }
 
 namespace {
@@ -86,11 +92,23 @@ std::string AnswersHash(const std::vector<SampleRecord>& samples) {
   return fmt::format("{:016x}", h);
 }
 
-std::vector<RankRow> Rank(const nlohmann::ordered_json& results) {
+std::string EntryOf(const J& job) {
+  const std::string of = StringAt(job, "instance_of", "");
+  return of.empty() ? StringAt(job, key::kDataset, "?") : of;
+}
+
+const char* ForceTableKey(ForceTable t) {
+  return t == ForceTable::kProduction ? "production" : t == ForceTable::kMeasured ? "measured" : "truth";
+}
+
+std::vector<RankRow> Rank(const nlohmann::ordered_json& results) { return Rank(results, nullptr); }
+
+std::vector<RankRow> Rank(const nlohmann::ordered_json& results, const JobFilter& keep) {
   std::map<std::pair<std::string, std::string>, RankRow> rows;
   std::map<std::pair<std::string, std::string>, RowData> data;
   if (results.is_object() && results.contains(key::kJobs) && results[key::kJobs].is_array())
     for (const auto& j : results[key::kJobs]) {
+      if (keep && !keep(j)) continue;
       const JobMetrics m = ReadJobMetrics(j);
       RankRow& r = rows[{m.estimator, m.force}];
       RowData& d = data[{m.estimator, m.force}];
@@ -189,12 +207,14 @@ std::vector<RankRow> Rank(const nlohmann::ordered_json& results) {
     std::vector<std::pair<std::size_t, std::size_t>> different;
     for (std::size_t t = 0; t < pairs.size(); ++t)
       if (adj[t] < kRankAlpha) different.push_back(pairs[t]);
-    const std::vector<std::string> letters = CompactLetters(keys.size(), different);
+    const std::vector<std::vector<std::size_t>> groups = CompactLetterGroups(keys.size(), different);
     for (std::size_t i = 0; i < keys.size(); ++i) {
       RankRow r = rows[keys[i]];
       const RowData& d = data[keys[i]];
       r.rank = static_cast<int>(i) + 1;
-      r.rank_group = letters[i];
+      r.groups = groups[i];
+      r.rank_group.clear();
+      for (std::size_t c : groups[i]) r.rank_group += GroupName(c);
       if (!d.ranks.empty()) r.median_rank = Quantile(d.ranks, 0.5);
       std::vector<NestedValue> nested;
       for (const auto& [b, v] : d.score) nested.push_back({d.block.at(b).dataset, d.block.at(b).instance, d.block.at(b).wheel, v});
@@ -226,7 +246,7 @@ J RowsJson(const std::vector<RankRow>& rows) {
     J o;
     o["estimator"] = r.estimator;
     o["forces"] = r.force;
-    o["table"] = r.table == ForceTable::kProduction ? "production" : r.table == ForceTable::kMeasured ? "measured" : "truth";
+    o["table"] = ForceTableKey(r.table);
     o["rank"] = r.rank;
     o["n_jobs"] = r.n_jobs;
     o["score"] = r.score.value() ? J(*r.score.value()) : J(nullptr);
@@ -237,6 +257,57 @@ J RowsJson(const std::vector<RankRow>& rows) {
     a.push_back(std::move(o));
   }
   return a;
+}
+
+SplitHalfStability StabilityOf(const J& results) {
+  // Per row: the sum and count of its scores on each half (JobMetrics alone:
+  // no bootstrap or tests are needed for a mean).
+  struct Halves {
+    double sum[2] = {0, 0};
+    std::size_t n[2] = {0, 0};
+  };
+  std::map<std::pair<std::string, std::string>, Halves> by_row;
+  if (results.is_object() && results.contains(key::kJobs) && results[key::kJobs].is_array())
+    for (const auto& j : results[key::kJobs]) {
+      const JobMetrics m = ReadJobMetrics(j);
+      if (!std::isfinite(m.score)) continue;
+      const int half = static_cast<int>(static_cast<long long>(NumberAt(j, "instance").value_or(0)) % 2);
+      Halves& h = by_row[{m.estimator, m.force}];
+      h.sum[half] += m.score;
+      ++h.n[half];
+    }
+  SplitHalfStability out;
+  std::vector<double> all_a, all_b;
+  std::map<ForceTable, std::pair<std::vector<double>, std::vector<double>>> per_table;
+  auto rounded = [](double v) { return std::round(v * 10.0) / 10.0; };
+  for (const auto& [k, h] : by_row) {
+    if (!h.n[0] || !h.n[1]) continue;
+    const double a = rounded(h.sum[0] / static_cast<double>(h.n[0])), b = rounded(h.sum[1] / static_cast<double>(h.n[1]));
+    all_a.push_back(a);
+    all_b.push_back(b);
+    auto& t = per_table[ForceTableOf(k.second)];
+    t.first.push_back(a);
+    t.second.push_back(b);
+  }
+  out.rows = all_a.size();
+  if (out.rows >= 2) out.tau_all = KendallTauB(all_a, all_b);
+  for (const auto& [t, v] : per_table) {
+    out.table_rows[t] = v.first.size();
+    if (v.first.size() >= 2) out.tau[t] = KendallTauB(v.first, v.second);
+  }
+  return out;
+}
+
+J StabilityJson(const SplitHalfStability& s) {
+  J o;
+  auto num = [](double v) { return std::isfinite(v) ? J(v) : J(nullptr); };
+  o["split"] = "even and odd instances";
+  o["rows"] = s.rows;
+  o["kendall_tau_b"] = num(s.tau_all);
+  J t = J::object();
+  for (const auto& [table, tau] : s.tau) t[ForceTableKey(table)] = {{"rows", s.table_rows.at(table)}, {"kendall_tau_b", num(tau)}};
+  o["by_table"] = t;
+  return o;
 }
 
 }  // namespace mubench

@@ -9,6 +9,8 @@
 // own as the oracle reference.
 #include <cmath>
 #include <cstddef>
+#include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +46,9 @@ struct RankRow {
   std::pair<double, double> score_ci95{NAN, NAN};  ///< hierarchical bootstrap interval of the mean score
   double median_rank = NAN;  ///< median over its jobs of its rank among the table's rows that ran the job
   std::string rank_group;    ///< compact letter display: rows sharing a letter were not separated
+  std::vector<std::size_t> groups;  ///< the same as group numbers (rank_tests.h GroupName)
+  /// The two rows share a group: no test separated them.
+  bool SharesGroupWith(const RankRow& o) const;
   std::string same_answers_as;  ///< the row above with the same answers at every sample of every job ("" none)
   RowMean score, interval_score, is_width, is_below, is_above, mae, availability, bound_above_truth, pinball_lower, road_class_rps,
       interval_width;
@@ -64,6 +69,30 @@ struct RankRow {
 /// corrected over the table's pairs at alpha = kRankAlpha. Rows come table by
 /// table (kForceTables order), each in rank order.
 std::vector<RankRow> Rank(const nlohmann::ordered_json& results);
+/// The same over the jobs `keep` accepts (e.g. one dataset's).
+using JobFilter = std::function<bool(const nlohmann::ordered_json& job)>;
+std::vector<RankRow> Rank(const nlohmann::ordered_json& results, const JobFilter& keep);
+
+/// A job's dataset entry: the entry it is an instance of, else its dataset.
+std::string EntryOf(const nlohmann::ordered_json& job);
+
+/// How far a ranking holds on other data: Kendall's tau-b between the
+/// ranking of the rows on the even instances (0, 2, 4...) and on the odd
+/// ones (1, 3, 5...), each row's mean score rounded to 0.1 (the
+/// leaderboard's precision: rows that differ by less are tied), over the
+/// rows with scored jobs in both halves: over all of them (`tau_all`) and
+/// within each table (`tau`, tables of 2 rows or more). NaN where no row has
+/// both halves (a suite without instances).
+struct SplitHalfStability {
+  std::size_t rows = 0;
+  double tau_all = NAN;
+  std::map<ForceTable, double> tau;
+  std::map<ForceTable, std::size_t> table_rows;
+};
+SplitHalfStability StabilityOf(const nlohmann::ordered_json& results);
+nlohmann::ordered_json StabilityJson(const SplitHalfStability& s);
+/// "production", "measured" or "truth".
+const char* ForceTableKey(ForceTable t);
 
 inline constexpr double kRankAlpha = 0.05;
 

@@ -324,6 +324,7 @@ J BuildResults(const Suite& suite, J jobs, int shard_index, int shard_count) {
   r["jobs"] = std::move(jobs);
   r["timing"] = pools.Rows();
   r["rows"] = RowsJson(Rank(r));
+  r["stability"] = StabilityJson(StabilityOf(r));
   return r;
 }
 
@@ -371,6 +372,13 @@ J ResultsHeader(const Suite& suite, int shard_index, int shard_count, int repeat
       J params = J::object();
       for (const auto& [k, v] : d.params) params[k] = v;
       o["params"] = params;
+      J tire = J::object();
+      for (const auto& [k, v] : d.tire_params) tire[k] = v;
+      o["tire_params"] = tire;
+      J mismatch = J::object();
+      for (const auto& [k, v] : d.vehicle_mismatch) mismatch[k] = v;
+      o["vehicle_mismatch"] = mismatch;
+      o["instance_axes"] = d.instance_axes;
     }
     datasets.push_back(o);
   }
@@ -582,6 +590,7 @@ J MergeResults(const std::vector<J>& shards) {
   }
   out["provenance"]["shard"] = "merged";
   out["rows"] = RowsJson(Rank(out));
+  out["stability"] = StabilityJson(StabilityOf(out));
   return out;
 }
 
@@ -734,6 +743,85 @@ std::string NotRunTable(const J& results) {
   return md;
 }
 
+namespace {
+
+std::string ScoreWithInterval(const RankRow& r) {
+  if (!r.score.value()) return "-";
+  if (!std::isfinite(r.score_ci95.first)) return fmt::format("{:.1f}", *r.score.value());
+  return fmt::format("{:.1f} [{:.1f}, {:.1f}]", *r.score.value(), r.score_ci95.first, r.score_ci95.second);
+}
+
+std::string StabilityMarkdown(const SplitHalfStability& st) {
+  if (st.rows < 2) return "";
+  std::string md = "\n## Stability of the ranking\n\nKendall's tau-b between the rows' ranking on the even instances (0, 2, 4...) and on the "
+                   "odd ones, each row's mean score rounded to 0.1 (closer rows are tied; docs/metrics.md, \"Rank groups\"): ";
+  md += fmt::format("{:.3f} over all {} rows", st.tau_all, st.rows);
+  for (const ForceTable t : kForceTables)
+    if (st.tau.count(t)) md += fmt::format("; {} {:.3f} ({} rows)", ForceTableKey(t), st.tau.at(t), st.table_rows.at(t));
+  return md + ". 1: the two halves rank the rows alike; 0: no relation.\n";
+}
+
+// One table per dataset entry (its instances pooled), beside the pooled one:
+// rank, group, score and interval, median rank within the entry's jobs.
+std::string PerDatasetMarkdown(const J& results) {
+  std::vector<std::string> entries;
+  std::map<std::string, std::size_t> instances;
+  if (results.contains("datasets") && results["datasets"].is_array())
+    for (const auto& d : results["datasets"]) {
+      const std::string e = d.contains("instance_of") && d["instance_of"].is_string() ? d["instance_of"].get<std::string>()
+                                                                                     : d.value("label", std::string("?"));
+      if (!instances.count(e)) entries.push_back(e);
+      ++instances[e];
+    }
+  if (entries.size() < 2) return "";  // the pooled table is the one dataset's
+  std::string md = "\n## Per dataset (each entry's instances pooled; rank, group, interval and median rank over its jobs alone)\n";
+  for (const auto& e : entries) {
+    const std::vector<RankRow> rows = Rank(results, [&](const J& j) { return EntryOf(j) == e; });
+    if (rows.empty()) continue;
+    md += fmt::format("\n### {} ({} instance{})\n\n", MdCell(e), instances[e], instances[e] == 1 ? "" : "s");
+    md += "| table | rank | group | estimator | forces | n | score [95 % CI] | median rank | same answers as |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& r : rows)
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ForceTableKey(r.table), r.rank, r.rank_group, MdCell(r.estimator),
+                        MdCell(r.force), r.n_jobs, ScoreWithInterval(r), std::isfinite(r.median_rank) ? fmt::format("{:g}", r.median_rank) : "-",
+                        r.same_answers_as.empty() ? "-" : MdCell(r.same_answers_as));
+  }
+  return md;
+}
+
+}  // namespace
+
+std::string TerminalSummary(const J& results, const std::string& folder, std::size_t top) {
+  const std::vector<RankRow> v = Rank(results);
+  std::size_t jobs = results.contains("jobs") && results["jobs"].is_array() ? results["jobs"].size() : 0;
+  std::string out = fmt::format("suite {}: {} jobs, {} rows, score version {} (higher is better; 100 the truth, 0 the prior)\n",
+                                TerminalText(results.value("suite", std::string("?"))), jobs, v.size(), TerminalText(results.value("score_version", std::string("?"))));
+  for (const ForceTable t : kForceTables) {
+    std::vector<const RankRow*> rows;
+    for (const auto& r : v)
+      if (r.table == t) rows.push_back(&r);
+    if (rows.empty()) continue;
+    const std::size_t shown = std::min(top, rows.size());
+    std::size_t wg = 5, we = 9, wf = 6;
+    for (std::size_t i = 0; i < shown; ++i) {
+      wg = std::max(wg, rows[i]->rank_group.size());
+      we = std::max(we, TerminalText(rows[i]->estimator).size());
+      wf = std::max(wf, TerminalText(rows[i]->force).size());
+    }
+    out += fmt::format("\n{} (top {} of {})\n", ForceTableTitle(t), shown, rows.size());
+    out += fmt::format("  {:>4}  {:<{}}  {:<{}}  {:<{}}  {:>4}  {}\n", "rank", "group", wg, "estimator", we, "forces", wf, "n", "score [95 % CI]");
+    for (std::size_t i = 0; i < shown; ++i) {
+      const RankRow& r = *rows[i];
+      out += fmt::format("  {:>4}  {:<{}}  {:<{}}  {:<{}}  {:>4}  {}{}\n", r.rank, r.rank_group, wg, TerminalText(r.estimator), we, TerminalText(r.force), wf,
+                         r.n_jobs, ScoreWithInterval(r), r.same_answers_as.empty() ? "" : "  (same answers as " + TerminalText(r.same_answers_as) + ")");
+    }
+  }
+  const SplitHalfStability st = StabilityOf(results);
+  if (st.rows >= 2) out += fmt::format("\nranking stability (Kendall tau-b, even vs odd instances): {:.2f} over {} rows\n", st.tau_all, st.rows);
+  const std::string f = TerminalText(folder);
+  out += fmt::format("\nfull tables: {}/leaderboard.md; per job: {}/leaderboard.csv; results: {}/results.json; plots: {}/plots/\n", f, f, f, f);
+  return out;
+}
+
 std::string LeaderboardMarkdown(const J& results) { return LeaderboardMarkdown(results, SeriesSource(results)); }
 
 std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_source) {
@@ -786,10 +874,7 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
                                  : "-";
       const std::string solve = tcell(r, "solve_p99_ns", 1000.0, "{:.1f}");
       const std::string solves = tcell(r, "solves", 1.0, "{:.0f}");
-      const std::string score = r.score.value() ? (std::isfinite(r.score_ci95.first)
-                                                       ? fmt::format("{:.1f} [{:.1f}, {:.1f}]", *r.score.value(), r.score_ci95.first, r.score_ci95.second)
-                                                       : fmt::format("{:.1f}", *r.score.value()))
-                                                : "-";
+      const std::string score = ScoreWithInterval(r);
       md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.rank, r.rank_group,
                         MdCell(r.estimator), MdCell(r.force), r.n_jobs, score,
                         std::isfinite(r.median_rank) ? fmt::format("{:g}", r.median_rank) : "-",
@@ -799,6 +884,8 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
                         solve == "-" ? "-" : fmt::format("{} ({})", solve, solves));
     }
   }
+  md += StabilityMarkdown(StabilityOf(results));
+  md += PerDatasetMarkdown(results);
   if (!timing.empty()) {
     md += "\n## Timing (pooled per estimator and force source; medians over the repetitions)\n\n";
     md += "Estimator: the estimator's own updates per sample; observer: the force source's Update calls per sample, on samples built "
@@ -1015,12 +1102,13 @@ J RunWriter::Finish() {
     J jobs_only;
     jobs_only["jobs"] = st.jobs;
     after["rows"] = RowsJson(Rank(jobs_only));
+    after["stability"] = StabilityJson(StabilityOf(jobs_only));
   }
   st.out.Append("results.json", ResultsJsonTail(after));
   st.FlushGroup();
   J results = st.head;
   results["jobs"] = std::move(st.jobs);
-  for (const char* k : {"timing", "not_run", "reference_workload_ns", "reference_workload_cpu_ns", "reference_workload_passes", "rows"})
+  for (const char* k : {"timing", "not_run", "reference_workload_ns", "reference_workload_cpu_ns", "reference_workload_passes", "rows", "stability"})
     results[k] = after[k];
   st.kept.resize(results["jobs"].size());
   const SeriesSource series(results, &st.kept);

@@ -65,6 +65,10 @@ void ValidateResults(const nlohmann::ordered_json& r, const std::string& where, 
 nlohmann::ordered_json MergeResults(const std::vector<nlohmann::ordered_json>& shards);
 /// The leaderboard as markdown (what `mubench run` prints).
 std::string LeaderboardMarkdown(const nlohmann::ordered_json& results);
+/// What `run` and `merge` print: each table's top `top` rows (rank, group,
+/// estimator, forces, n, score and interval), the ranking's stability and
+/// where the full tables are (`folder`); labels made safe for a terminal.
+std::string TerminalSummary(const nlohmann::ordered_json& results, const std::string& folder, std::size_t top = 5);
 std::string LeaderboardMarkdown(const nlohmann::ordered_json& results, const SeriesSource& series);
 /// Writes results.json, leaderboard.md, leaderboard.csv and plots/ into the
 /// output folder and swaps it into place (core/output.h: the folder is checked

@@ -26,13 +26,15 @@
 
 namespace mubench {
 
-namespace {
-
-Dataset Build(const SuiteDataset& d) {
+Dataset BuildSuiteDataset(const SuiteDataset& d) {
   if (!d.file.empty()) return ReadDataset(d.file);
   SimulationConfig cfg;
   if (!d.vehicle.empty()) SelectVehicle(cfg, d.vehicle, "suite dataset " + d.label);
   if (!d.tire.empty()) SelectTire(cfg, d.tire, "suite dataset " + d.label);
+  // An instance's own tire shape (suite.h, InstanceOf): no longer the preset
+  // as named, so the dataset names the family and lists the values.
+  for (const auto& [k, v] : d.tire_params) cfg.tire.Set(k, v, "suite dataset " + d.label);
+  if (!d.tire_params.empty()) cfg.tire_preset.clear();
   cfg.scenario = d.scenario;
   cfg.scenario_params = d.params;
   cfg.roads.clear();
@@ -55,6 +57,8 @@ Dataset Build(const SuiteDataset& d) {
   cfg.name = d.label;
   return Simulate(cfg);
 }
+
+namespace {
 
 // Instantaneous true combined utilisation (empty where the dataset has no true forces).
 std::vector<double> InstantUtilisation(const Dataset& ds, int w) {
@@ -124,7 +128,7 @@ std::shared_ptr<const Prepared> Acquire(DatasetSlot& slot, const SuiteDataset& d
   std::lock_guard<std::mutex> lock(slot.mu);
   if (!slot.data) {
     auto p = std::make_shared<Prepared>();
-    p->ds = Build(d);
+    p->ds = BuildSuiteDataset(d);
     // The samples are built once (data loading, not observing) and every
     // observer runs over them; its share times its Update calls alone.
     p->sensors = SensorSamples(p->ds);

@@ -66,6 +66,11 @@ struct RunOptions {
   int repeat_updates = 1;
 };
 
+/// A suite dataset entry's data: its file read, or its simulation (with an
+/// instance's own noise seed, speed, path, roads' mu, tire shape and vehicle
+/// description, suite.h InstanceOf).
+Dataset BuildSuiteDataset(const SuiteDataset& d);
+
 /// Runs the suite's jobs (of this shard) and hands each finished one to
 /// `sink` with its index in the shard's job order; the sink runs on the worker
 /// threads, for different indices concurrently. Returns the number of jobs.

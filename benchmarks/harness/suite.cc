@@ -1,5 +1,6 @@
 #include "benchmarks/harness/suite.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -27,9 +28,9 @@ namespace mubench {
 namespace {
 
 const char* kPaper = R"(name: paper
-description: the seed's protocol (Ghandour et al. 2010) - the 60 km/h chicane on dry, wet, snow and ice, simulated apart and concatenated, windows of 2000 samples at 426 Hz, LM from 0.01, every estimator, forces from truth, the linear_kf baseline, ekf and ukf; instance 0 is the seed's run, 9 more perturb noise, speed, path and each road's mu; front-left and rear-left wheels
+description: the seed's protocol (Ghandour et al. 2010) - the 60 km/h chicane on dry, wet, snow and ice, simulated apart and concatenated, windows of 2000 samples at 426 Hz, LM from 0.01, every estimator, forces from truth, the linear_kf baseline, ekf and ukf; instance 0 is the seed's run, 39 more perturb the sensor noise, speed, path, each road's mu and the truth tire's shape; front-left and rear-left wheels
 datasets:
-  - {label: paper-chicane, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 1, instances: 10}
+  - {label: paper-chicane, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 1, instances: 40}
 forces: [truth, linear_kf, ekf, ukf]
 wheels: [fl, rl]
 estimators:
@@ -50,25 +51,25 @@ estimators:
 )";
 
 const char* kFamilies = R"(name: families
-description: estimator families beyond Dugoff - the seed's chicane (about 4 m/s^2) on dry, wet, snow and ice and mild traction ramps (0.1, 0.2, 0.3 g), braking at 0.2 g, an ABS stop and brake-in-turn, on the Magic Formula, TMeasy, brush and Dugoff tires, and the ramps on tires whose slip stiffness falls on slippery roads (mf_slip_slope, tmeasy_slip_slope, 16 mu^0.5 per unit slip), truth, measured (hub forces, moments, slip) and ekf forces, front-left; lm, lm_joint and brush_lm against trail (from mz, from the steering column, and trail-mf with the Magic Formula shape and load sensitivity of the default tire, calibrated beforehand) and slip_slope (the peak rule, and slip_slope-map with the 16 mu^0.5 tires' slope-to-mu map) (docs/estimators.md)
+description: estimator families beyond Dugoff - the seed's chicane (about 4 m/s^2) on dry, wet, snow and ice and mild traction ramps (0.1, 0.2, 0.3 g), braking at 0.2 g, an ABS stop and brake-in-turn, on the Magic Formula, TMeasy, brush and Dugoff tires, and the ramps on tires whose slip stiffness falls on slippery roads (mf_slip_slope, tmeasy_slip_slope, 16 mu^0.5 per unit slip), truth, measured (hub forces, moments, slip) and ekf forces, front-left; lm, lm_joint and brush_lm against trail (from mz, from the steering column, and trail-mf with the Magic Formula shape and load sensitivity of the default tire, calibrated beforehand) and slip_slope (the peak rule, and slip_slope-map with the 16 mu^0.5 tires' slope-to-mu map); two instances of each (docs/estimators.md)
 datasets:
-  - {label: chicane-mf, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: mf_default}
-  - {label: chicane-tmeasy, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: tmeasy_car}
-  - {label: chicane-brush, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: brush}
-  - {label: chicane-dugoff, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: dugoff}
-  - {label: traction-0.1g-mf, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: mf_default, params: {level_g: 0.1}}
-  - {label: traction-0.2g-mf, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: mf_default, params: {level_g: 0.2}}
-  - {label: traction-0.3g-mf, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: mf_default, params: {level_g: 0.3}}
-  - {label: traction-0.2g-tmeasy, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: tmeasy_car, params: {level_g: 0.2}}
-  - {label: traction-0.2g-brush, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: brush, params: {level_g: 0.2}}
-  - {label: braking-0.2g-mf, scenario: braking_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 23, tire: mf_default, params: {level_g: 0.2}}
-  - {label: abs-stop-mf, scenario: abs_stop, roads: [dry, wet, snow, ice], mode: concat, seed: 24, tire: mf_default}
-  - {label: brake-in-turn-mf, scenario: brake_in_turn, roads: [dry, wet, snow, ice], mode: concat, seed: 25, tire: mf_default}
-  - {label: traction-0.1g-mf_slip_slope, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 26, tire: mf_slip_slope, params: {level_g: 0.1}}
-  - {label: traction-0.2g-mf_slip_slope, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 26, tire: mf_slip_slope, params: {level_g: 0.2}}
-  - {label: traction-0.3g-mf_slip_slope, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 26, tire: mf_slip_slope, params: {level_g: 0.3}}
-  - {label: braking-0.2g-mf_slip_slope, scenario: braking_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 27, tire: mf_slip_slope, params: {level_g: 0.2}}
-  - {label: traction-0.2g-tmeasy_slip_slope, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 26, tire: tmeasy_slip_slope, params: {level_g: 0.2}}
+  - {label: chicane-mf, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: mf_default, instances: 2}
+  - {label: chicane-tmeasy, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: tmeasy_car, instances: 2}
+  - {label: chicane-brush, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: brush, instances: 2}
+  - {label: chicane-dugoff, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 21, tire: dugoff, instances: 2}
+  - {label: traction-0.1g-mf, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: mf_default, params: {level_g: 0.1}, instances: 2}
+  - {label: traction-0.2g-mf, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: mf_default, params: {level_g: 0.2}, instances: 2}
+  - {label: traction-0.3g-mf, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: mf_default, params: {level_g: 0.3}, instances: 2}
+  - {label: traction-0.2g-tmeasy, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: tmeasy_car, params: {level_g: 0.2}, instances: 2}
+  - {label: traction-0.2g-brush, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 22, tire: brush, params: {level_g: 0.2}, instances: 2}
+  - {label: braking-0.2g-mf, scenario: braking_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 23, tire: mf_default, params: {level_g: 0.2}, instances: 2}
+  - {label: abs-stop-mf, scenario: abs_stop, roads: [dry, wet, snow, ice], mode: concat, seed: 24, tire: mf_default, instances: 2}
+  - {label: brake-in-turn-mf, scenario: brake_in_turn, roads: [dry, wet, snow, ice], mode: concat, seed: 25, tire: mf_default, instances: 2}
+  - {label: traction-0.1g-mf_slip_slope, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 26, tire: mf_slip_slope, params: {level_g: 0.1}, instances: 2}
+  - {label: traction-0.2g-mf_slip_slope, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 26, tire: mf_slip_slope, params: {level_g: 0.2}, instances: 2}
+  - {label: traction-0.3g-mf_slip_slope, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 26, tire: mf_slip_slope, params: {level_g: 0.3}, instances: 2}
+  - {label: braking-0.2g-mf_slip_slope, scenario: braking_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 27, tire: mf_slip_slope, params: {level_g: 0.2}, instances: 2}
+  - {label: traction-0.2g-tmeasy_slip_slope, scenario: traction_ramp, roads: [dry, wet, snow, ice], mode: concat, seed: 26, tire: tmeasy_slip_slope, params: {level_g: 0.2}, instances: 2}
 forces: [truth, measured, ekf]
 wheels: [fl]
 estimators:
@@ -83,11 +84,11 @@ estimators:
 )";
 
 const char* kQuick = R"(name: quick
-description: the CI subset - the seed's chicane on the four roads (also stitched at 60/60/40/30 km/h with drifting sensor biases) and a circle to the limit on a wet road, two instances of each, truth, linear_kf and ukf forces, four estimators
+description: the CI subset - the seed's chicane on the four roads (also stitched at 60/60/40/30 km/h with drifting sensor biases) and a circle to the limit on a wet road, eight instances of each, truth, linear_kf and ukf forces, four estimators
 datasets:
-  - {label: chicane-4roads, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 1, instances: 2}
-  - {label: chicane-stitched, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 3, noise: realistic, params: {speed_kmh: [60, 60, 40, 30]}, instances: 2}
-  - {label: circle-wet, scenario: circle, roads: [wet], mode: single, seed: 2, params: {duration_s: 30}, instances: 2}
+  - {label: chicane-4roads, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 1, instances: 8}
+  - {label: chicane-stitched, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 3, noise: realistic, params: {speed_kmh: [60, 60, 40, 30]}, instances: 8}
+  - {label: circle-wet, scenario: circle, roads: [wet], mode: single, seed: 2, params: {duration_s: 30}, instances: 8}
 forces: [truth, linear_kf, ukf]
 wheels: [fl, rl]
 estimators:
@@ -98,40 +99,40 @@ estimators:
 )";
 
 const char* kTires = R"(name: tires
-description: cross-tire conformance - every tire family and preset x two vehicles (midsize, suv) x {the chicane on a dry road at about 4 m/s^2, a circle ramp to the limit on a wet road}, truth and measured forces, every estimator, front-left and rear-left (docs/estimators.md, the cross-tire table)
+description: cross-tire conformance - every tire family and preset x two vehicles (midsize, suv) x {the chicane on a dry road at about 4 m/s^2, a circle ramp to the limit on a wet road}, truth and measured forces, every estimator, front-left and rear-left; two instances of each (the second perturbs noise, speed, path, road mu and the tire's shape around the preset) (docs/estimators.md, the cross-tire table)
 datasets:
-  - {label: mf_default-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_default, vehicle: midsize}
-  - {label: mf_default-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_default, vehicle: midsize, params: {duration_s: 30}}
-  - {label: mf_default-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_default, vehicle: suv}
-  - {label: mf_default-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_default, vehicle: suv, params: {duration_s: 30}}
-  - {label: mf_early_bend-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_early_bend, vehicle: midsize}
-  - {label: mf_early_bend-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_early_bend, vehicle: midsize, params: {duration_s: 30}}
-  - {label: mf_early_bend-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_early_bend, vehicle: suv}
-  - {label: mf_early_bend-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_early_bend, vehicle: suv, params: {duration_s: 30}}
-  - {label: mf_peaky-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_peaky, vehicle: midsize}
-  - {label: mf_peaky-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_peaky, vehicle: midsize, params: {duration_s: 30}}
-  - {label: mf_peaky-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_peaky, vehicle: suv}
-  - {label: mf_peaky-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_peaky, vehicle: suv, params: {duration_s: 30}}
-  - {label: mf_load_sensitive-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_load_sensitive, vehicle: midsize}
-  - {label: mf_load_sensitive-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_load_sensitive, vehicle: midsize, params: {duration_s: 30}}
-  - {label: mf_load_sensitive-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_load_sensitive, vehicle: suv}
-  - {label: mf_load_sensitive-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_load_sensitive, vehicle: suv, params: {duration_s: 30}}
-  - {label: tmeasy_car-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: tmeasy_car, vehicle: midsize}
-  - {label: tmeasy_car-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: tmeasy_car, vehicle: midsize, params: {duration_s: 30}}
-  - {label: tmeasy_car-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: tmeasy_car, vehicle: suv}
-  - {label: tmeasy_car-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: tmeasy_car, vehicle: suv, params: {duration_s: 30}}
-  - {label: brush_static_sliding-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: brush_static_sliding, vehicle: midsize}
-  - {label: brush_static_sliding-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: brush_static_sliding, vehicle: midsize, params: {duration_s: 30}}
-  - {label: brush_static_sliding-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: brush_static_sliding, vehicle: suv}
-  - {label: brush_static_sliding-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: brush_static_sliding, vehicle: suv, params: {duration_s: 30}}
-  - {label: brush-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: brush, vehicle: midsize}
-  - {label: brush-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: brush, vehicle: midsize, params: {duration_s: 30}}
-  - {label: brush-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: brush, vehicle: suv}
-  - {label: brush-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: brush, vehicle: suv, params: {duration_s: 30}}
-  - {label: dugoff-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: dugoff, vehicle: midsize}
-  - {label: dugoff-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: dugoff, vehicle: midsize, params: {duration_s: 30}}
-  - {label: dugoff-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: dugoff, vehicle: suv}
-  - {label: dugoff-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: dugoff, vehicle: suv, params: {duration_s: 30}}
+  - {label: mf_default-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_default, vehicle: midsize, instances: 2}
+  - {label: mf_default-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_default, vehicle: midsize, params: {duration_s: 30}, instances: 2}
+  - {label: mf_default-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_default, vehicle: suv, instances: 2}
+  - {label: mf_default-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_default, vehicle: suv, params: {duration_s: 30}, instances: 2}
+  - {label: mf_early_bend-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_early_bend, vehicle: midsize, instances: 2}
+  - {label: mf_early_bend-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_early_bend, vehicle: midsize, params: {duration_s: 30}, instances: 2}
+  - {label: mf_early_bend-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_early_bend, vehicle: suv, instances: 2}
+  - {label: mf_early_bend-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_early_bend, vehicle: suv, params: {duration_s: 30}, instances: 2}
+  - {label: mf_peaky-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_peaky, vehicle: midsize, instances: 2}
+  - {label: mf_peaky-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_peaky, vehicle: midsize, params: {duration_s: 30}, instances: 2}
+  - {label: mf_peaky-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_peaky, vehicle: suv, instances: 2}
+  - {label: mf_peaky-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_peaky, vehicle: suv, params: {duration_s: 30}, instances: 2}
+  - {label: mf_load_sensitive-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_load_sensitive, vehicle: midsize, instances: 2}
+  - {label: mf_load_sensitive-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_load_sensitive, vehicle: midsize, params: {duration_s: 30}, instances: 2}
+  - {label: mf_load_sensitive-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: mf_load_sensitive, vehicle: suv, instances: 2}
+  - {label: mf_load_sensitive-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: mf_load_sensitive, vehicle: suv, params: {duration_s: 30}, instances: 2}
+  - {label: tmeasy_car-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: tmeasy_car, vehicle: midsize, instances: 2}
+  - {label: tmeasy_car-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: tmeasy_car, vehicle: midsize, params: {duration_s: 30}, instances: 2}
+  - {label: tmeasy_car-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: tmeasy_car, vehicle: suv, instances: 2}
+  - {label: tmeasy_car-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: tmeasy_car, vehicle: suv, params: {duration_s: 30}, instances: 2}
+  - {label: brush_static_sliding-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: brush_static_sliding, vehicle: midsize, instances: 2}
+  - {label: brush_static_sliding-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: brush_static_sliding, vehicle: midsize, params: {duration_s: 30}, instances: 2}
+  - {label: brush_static_sliding-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: brush_static_sliding, vehicle: suv, instances: 2}
+  - {label: brush_static_sliding-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: brush_static_sliding, vehicle: suv, params: {duration_s: 30}, instances: 2}
+  - {label: brush-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: brush, vehicle: midsize, instances: 2}
+  - {label: brush-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: brush, vehicle: midsize, params: {duration_s: 30}, instances: 2}
+  - {label: brush-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: brush, vehicle: suv, instances: 2}
+  - {label: brush-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: brush, vehicle: suv, params: {duration_s: 30}, instances: 2}
+  - {label: dugoff-midsize-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: dugoff, vehicle: midsize, instances: 2}
+  - {label: dugoff-midsize-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: dugoff, vehicle: midsize, params: {duration_s: 30}, instances: 2}
+  - {label: dugoff-suv-chicane, scenario: chicane, roads: [dry], mode: single, seed: 11, tire: dugoff, vehicle: suv, instances: 2}
+  - {label: dugoff-suv-circle, scenario: circle, roads: [wet], mode: single, seed: 12, tire: dugoff, vehicle: suv, params: {duration_s: 30}, instances: 2}
 forces: [truth, measured]
 wheels: [fl, rl]
 estimators:
@@ -169,17 +170,17 @@ estimators:
 )";
 
 const char* kRoads = R"(name: roads
-description: road-change detection - continuous drives whose road changes under the car at given distances (dry to ice, ice to dry, wet to snow, snow to wet, ice and snow patches of 20 to 200 m, a mu-split stretch, a five-minute country road with many changes) and uniform country roads of 150 s for false-change rates, truth, linear_kf and ukf forces, seven estimators, front-left and rear-left
+description: road-change detection - continuous drives whose road changes under the car at given distances (dry to ice, ice to dry, wet to snow, snow to wet, ice and snow patches of 20 to 200 m, a mu-split stretch, a five-minute country road with many changes) and uniform country roads of 150 s for false-change rates, truth, linear_kf and ukf forces, nine estimators, front-left and rear-left; two instances of each (the second perturbs noise, speed, path, each road's mu within its class and the tire's shape)
 datasets:
   # One change each, 2 chicane runs (313 m, 18.8 s) before and after. At the
   # default 4 m/s^2 dry is unobservable (45 % of the grip), wet observable,
   # snow and ice saturate; the `-hard` chicane (amplitude 2 m, 6 m/s^2) makes dry observable.
-  - {label: dry-ice, scenario: chicane, stretches: [{road: dry}, {at_m: 313, road: ice}], distance_m: 626, seed: 21}
-  - {label: ice-dry, scenario: chicane, stretches: [{road: ice}, {at_m: 313, road: dry}], distance_m: 626, seed: 22}
-  - {label: ice-dry-hard, scenario: chicane, params: {amplitude_m: 2.0}, stretches: [{road: ice}, {at_m: 313, road: dry}], distance_m: 626, seed: 23}
-  - {label: dry-wet-hard, scenario: chicane, params: {amplitude_m: 2.0}, stretches: [{road: dry}, {at_m: 313, road: wet}], distance_m: 626, seed: 24}
-  - {label: wet-snow, scenario: chicane, stretches: [{road: wet}, {at_m: 313, road: snow}], distance_m: 626, seed: 25}
-  - {label: snow-wet, scenario: chicane, stretches: [{road: snow}, {at_m: 313, road: wet}], distance_m: 626, seed: 26}
+  - {label: dry-ice, scenario: chicane, stretches: [{road: dry}, {at_m: 313, road: ice}], distance_m: 626, seed: 21, instances: 2}
+  - {label: ice-dry, scenario: chicane, stretches: [{road: ice}, {at_m: 313, road: dry}], distance_m: 626, seed: 22, instances: 2}
+  - {label: ice-dry-hard, scenario: chicane, params: {amplitude_m: 2.0}, stretches: [{road: ice}, {at_m: 313, road: dry}], distance_m: 626, seed: 23, instances: 2}
+  - {label: dry-wet-hard, scenario: chicane, params: {amplitude_m: 2.0}, stretches: [{road: dry}, {at_m: 313, road: wet}], distance_m: 626, seed: 24, instances: 2}
+  - {label: wet-snow, scenario: chicane, stretches: [{road: wet}, {at_m: 313, road: snow}], distance_m: 626, seed: 25, instances: 2}
+  - {label: snow-wet, scenario: chicane, stretches: [{road: snow}, {at_m: 313, road: wet}], distance_m: 626, seed: 26, instances: 2}
   # Patches of 20, 50, 100 and 200 m, each 20 m into a chicane run (in its
   # first bend), 313 m apart.
   - label: ice-patches-on-dry
@@ -188,14 +189,16 @@ datasets:
                 {at_m: 959, road: ice}, {at_m: 1059, road: dry}, {at_m: 1272, road: ice}, {at_m: 1472, road: dry}]
     distance_m: 1800
     seed: 27
+    instances: 2
   - label: snow-patches-on-wet
     scenario: chicane
     stretches: [{road: wet}, {at_m: 333, road: snow}, {at_m: 353, road: wet}, {at_m: 646, road: snow}, {at_m: 696, road: wet},
                 {at_m: 959, road: snow}, {at_m: 1059, road: wet}, {at_m: 1272, road: snow}, {at_m: 1472, road: wet}]
     distance_m: 1800
     seed: 28
+    instances: 2
   # mu-split: left wheels on dry, right wheels on ice for 313 m, then uniform dry.
-  - {label: mu-split-dry-ice, scenario: chicane, stretches: [{road: dry}, {at_m: 313, road: dry, mu_right: 0.05}, {at_m: 626, road: dry}], distance_m: 939, seed: 29}
+  - {label: mu-split-dry-ice, scenario: chicane, stretches: [{road: dry}, {at_m: 313, road: dry, mu_right: 0.05}, {at_m: 626, road: dry}], distance_m: 939, seed: 29, instances: 2}
   # Five minutes of country road (70 km/h) with twelve changes.
   - label: mixed-country-road
     scenario: country_road
@@ -204,11 +207,12 @@ datasets:
                 {at_m: 4000, road: wet}, {at_m: 4600, road: dry}, {at_m: 5200, road: ice}, {at_m: 5250, road: dry}]
     distance_m: 5800
     seed: 30
+    instances: 2
   # Uniform roads (no change) at speeds a driver would choose on them.
-  - {label: uniform-dry, scenario: country_road, roads: [dry], mode: single, seed: 31, params: {duration_s: 150}}
-  - {label: uniform-wet, scenario: country_road, roads: [wet], mode: single, seed: 32, params: {duration_s: 150}}
-  - {label: uniform-snow, scenario: country_road, roads: [snow], mode: single, seed: 33, params: {duration_s: 150, speed_kmh: 50}}
-  - {label: uniform-ice, scenario: country_road, roads: [ice], mode: single, seed: 34, params: {duration_s: 150, speed_kmh: 25, speed_swing_kmh: 5}}
+  - {label: uniform-dry, scenario: country_road, roads: [dry], mode: single, seed: 31, params: {duration_s: 150}, instances: 2}
+  - {label: uniform-wet, scenario: country_road, roads: [wet], mode: single, seed: 32, params: {duration_s: 150}, instances: 2}
+  - {label: uniform-snow, scenario: country_road, roads: [snow], mode: single, seed: 33, params: {duration_s: 150, speed_kmh: 50}, instances: 2}
+  - {label: uniform-ice, scenario: country_road, roads: [ice], mode: single, seed: 34, params: {duration_s: 150, speed_kmh: 25, speed_swing_kmh: 5}, instances: 2}
 forces: [truth, linear_kf, ukf]
 wheels: [fl, rl]
 estimators:
@@ -354,6 +358,17 @@ Suite Parse(const std::string& text, const std::string& path) {
             if (ec != std::errc() || ptr != t.data() + t.size() || n < 1 || n > 1000)
               Fail(x, path, fmt::format("key 'instances': expected a whole number from 1 to 1000, found '{}'", t));
             instances = n;
+          } else if (k == "instance_axes") {
+            if (!x.IsSequence()) Fail(x, path, "key 'instance_axes': expected a list, e.g. [noise, speed, path, road_mu, tire, vehicle]");
+            ds.instance_axes.clear();
+            for (const auto& a : x) {
+              const std::string axis = Scalar(a, path, k);
+              if (std::find_if(std::begin(kInstanceAxes), std::end(kInstanceAxes), [&](const char* n) { return axis == n; }) == std::end(kInstanceAxes))
+                Fail(a, path, fmt::format("key 'instance_axes': unknown axis '{}'; valid: noise, speed, path, road_mu, tire, vehicle", axis));
+              if (std::find(ds.instance_axes.begin(), ds.instance_axes.end(), axis) != ds.instance_axes.end())
+                Fail(a, path, fmt::format("key 'instance_axes': axis '{}' given twice", axis));
+              ds.instance_axes.push_back(axis);
+            }
           } else if (k == "seed") {
             const std::string t = Scalar(x, path, k);
             try {
@@ -433,11 +448,11 @@ Suite Parse(const std::string& text, const std::string& path) {
             }
           } else {
             Fail(f.first, path,
-                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, tire, vehicle, vehicle_mismatch, params, stretches, distance_m, instances", k));
+                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, tire, vehicle, vehicle_mismatch, params, stretches, distance_m, instances, instance_axes", k));
           }
         }
         if (!ds.file.empty()) {
-          for (const char* sim : {"scenario", "roads", "stretches", "distance_m", "mode", "seed", "instances", "noise", "tire", "vehicle", "vehicle_mismatch", "params"})
+          for (const char* sim : {"scenario", "roads", "stretches", "distance_m", "mode", "seed", "instances", "instance_axes", "noise", "tire", "vehicle", "vehicle_mismatch", "params"})
             if (given.count(sim))
               Fail(d, path, fmt::format("dataset '{}': 'file' and '{}' exclude each other (a file is read, not simulated)", ds.file, sim));
           // Relative to the suite file, not to the working folder.
@@ -476,6 +491,8 @@ Suite Parse(const std::string& text, const std::string& path) {
         }
         if (ds.label.empty()) ds.label = ds.file.empty() ? ds.scenario : ds.file;
         if (!labels.insert(ds.label).second) Fail(d, path, fmt::format("dataset label '{}' is used twice; labels must be unique", ds.label));
+        if (given.count("instance_axes") && instances == 1)
+          Fail(d["instance_axes"], path, "key 'instance_axes': needs 'instances' of 2 or more (instance 0 is the entry as written)");
         if (instances == 1) {
           s.datasets.push_back(ds);
         } else {
@@ -554,18 +571,34 @@ Suite LoadSuite(const std::string& name_or_file) {
   return Parse(ss.str(), name_or_file);
 }
 
+namespace {
+
+bool HasAxis(const SuiteDataset& d, const char* axis) {
+  return std::find(d.instance_axes.begin(), d.instance_axes.end(), axis) != d.instance_axes.end();
+}
+
+// A generator of its own per (seed, k, stream): instance k draws the same
+// whatever N is, and one axis's draws do not move another's.
+Rng InstanceRng(std::uint64_t seed, int k, std::uint64_t stream) {
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(k) * 0xBF58476D1CE4E5B9ull + stream * 0xD6E8FEB86659FD93ull;
+  z = (z ^ (z >> 31)) * 0x94D049BB133111EBull;
+  return Rng(z ^ (z >> 29));
+}
+
+}  // namespace
+
 SuiteDataset InstanceOf(const SuiteDataset& entry, int k) {
   SuiteDataset d = entry;
   d.instance = k;
   if (d.instance_of.empty()) d.instance_of = entry.label;
   if (k == 0) return d;
   d.label = fmt::format("{}#{}", entry.label, k);
-  // One generator per (seed, k): instance k draws the same whatever N is.
-  std::uint64_t z = entry.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(k) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 31)) * 0x94D049BB133111EBull;
-  Rng rng(z ^ (z >> 29));
-  auto around = [&](double share) { return 1.0 + share * (2.0 * rng.Uniform() - 1.0); };
-  d.seed = static_cast<std::uint64_t>(rng.Uniform() * 0x1.0p53);  // the sensor noise's seed
+  // Stream 0 draws in a fixed order whatever the axes: noise seed, speed,
+  // amplitude, each road's mu.
+  Rng rng = InstanceRng(entry.seed, k, 0);
+  auto around = [](Rng& g, double share) { return 1.0 + share * (2.0 * g.Uniform() - 1.0); };
+  const auto noise_seed = static_cast<std::uint64_t>(rng.Uniform() * 0x1.0p53);
+  if (HasAxis(entry, "noise")) d.seed = noise_seed;
   const ScenarioInfo* info = FindScenario(d.scenario);
   auto scale = [&](const char* key, double factor) {
     if (!info) return;
@@ -580,17 +613,39 @@ SuiteDataset InstanceOf(const SuiteDataset& entry, int k) {
       if (rt != entry.road_params[r].end()) d.road_params[r][key] = rt->second * factor;
     }
   };
-  const double speed = around(kInstanceSpeed), amplitude = around(kInstanceAmplitude);
-  scale("speed_kmh", speed);
-  scale("amplitude_m", amplitude);
-  scale("offset_m", amplitude);
+  const double speed = around(rng, kInstanceSpeed), amplitude = around(rng, kInstanceAmplitude);
+  if (HasAxis(entry, "speed")) scale("speed_kmh", speed);
+  if (HasAxis(entry, "path")) {
+    scale("amplitude_m", amplitude);
+    scale("offset_m", amplitude);
+  }
   d.road_mu.clear();
   for (const auto& road : d.roads) {
     const double u = rng.Uniform();
     double mu = NAN;
     for (const auto& r : kInstanceMu)
       if (road == r.road) mu = r.lo + u * (r.hi - r.lo);
-    d.road_mu.push_back(mu);  // NaN: a road given as a number keeps it
+    d.road_mu.push_back(HasAxis(entry, "road_mu") ? mu : NAN);  // NaN: the road keeps its mu
+  }
+  if (HasAxis(entry, "tire")) {
+    // The shape of the tire as named (its preset, or the default truth).
+    std::string family = "magic_formula";
+    TireParams tire;
+    if (!entry.tire.empty()) (void)ApplyTireChoice(entry.tire, &family, &tire, "suite dataset " + entry.label);
+    Rng g = InstanceRng(entry.seed, k, 1);
+    for (const auto& r : kInstanceTireShape) {
+      if (family != r.family) continue;
+      const double u = 2.0 * g.Uniform() - 1.0;
+      double base = NAN;
+      for (const auto& key : TireParams::Keys())
+        if (std::string(key.name) == r.key) base = tire.*(key.member);
+      const double v = r.relative ? base * (1.0 + r.spread * u) : base + r.spread * u;
+      d.tire_params[r.key] = std::clamp(v, r.lo, r.hi);
+    }
+  }
+  if (HasAxis(entry, "vehicle")) {
+    Rng g = InstanceRng(entry.seed, k, 2);
+    for (const auto& r : kInstanceVehicleMismatch) d.vehicle_mismatch[r.key] += r.spread * (2.0 * g.Uniform() - 1.0);
   }
   return d;
 }

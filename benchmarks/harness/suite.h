@@ -36,6 +36,12 @@ struct SuiteDataset {
   int instance = 0;
   std::string instance_of;
   std::vector<double> road_mu;
+  /// The truth tire's shape keys an instance drew (TireParams::Keys names),
+  /// set after `tire`; empty: the tire as named.
+  std::map<std::string, double> tire_params;
+  /// What an instance k > 0 perturbs (suite key `instance_axes`), a subset
+  /// of kInstanceAxes; `vehicle` only where a suite asks for it.
+  std::vector<std::string> instance_axes = {"noise", "speed", "path", "road_mu", "tire"};
 };
 
 /// The ranges an instance k > 0 draws from (docs/metrics.md, "Instances"),
@@ -47,9 +53,45 @@ struct MuRange {
   double lo, hi;
 };
 inline constexpr MuRange kInstanceMu[] = {{"dry", 0.8, 1.1}, {"wet", 0.45, 0.7}, {"snow", 0.15, 0.3}, {"ice", 0.03, 0.1}};
+/// The truth tire's shape parameters an instance draws, per family
+/// (docs/tires.md, "Instances"): `key` of a tire of `family` becomes its
+/// value as named + spread x U(-1, 1) (`relative`: value x (1 + spread x
+/// U(-1, 1))), clamped to [lo, hi]. Dugoff (the seed's model) has no shape
+/// parameter.
+struct TireShapeRange {
+  const char* family;
+  const char* key;
+  double spread;
+  bool relative;
+  double lo, hi;
+};
+inline constexpr TireShapeRange kInstanceTireShape[] = {
+    {"magic_formula", "mf_shape_lateral", 0.10, false, 1.05, 1.95},
+    {"magic_formula", "mf_curvature_lateral", 0.30, false, -3.0, 0.9},
+    {"magic_formula", "mf_shape_longitudinal", 0.10, false, 1.05, 1.95},
+    {"magic_formula", "mf_curvature_longitudinal", 0.30, false, -3.0, 0.9},
+    {"tmeasy", "tm_peak_slip_lateral", 0.15, true, 0.05, 1.0},
+    {"tmeasy", "tm_sliding_slip_lateral", 0.15, true, 0.2, 3.0},
+    {"tmeasy", "tm_sliding_ratio_lateral", 0.03, false, 0.5, 1.0},
+    {"tmeasy", "tm_peak_slip_longitudinal", 0.15, true, 0.03, 1.0},
+    {"tmeasy", "tm_sliding_slip_longitudinal", 0.15, true, 0.1, 3.0},
+    {"tmeasy", "tm_sliding_ratio_longitudinal", 0.03, false, 0.5, 1.0},
+    {"brush", "sliding_friction_ratio", 0.05, false, 0.5, 1.0},
+};
+/// The written vehicle's relative errors the `vehicle` axis draws
+/// (VehicleMismatch keys), added to the entry's own `vehicle_mismatch`.
+struct MismatchRange {
+  const char* key;
+  double spread;
+};
+inline constexpr MismatchRange kInstanceVehicleMismatch[] = {{"mass", 0.05}, {"cornering_stiffness", 0.10}, {"cg_position", 0.05}};
+/// Every axis an instance can perturb (suite key `instance_axes`).
+inline constexpr const char* kInstanceAxes[] = {"noise", "speed", "path", "road_mu", "tire", "vehicle"};
 /// Instance k of `entry` (k = 0: the entry as written): its sensor-noise seed
 /// from (entry's seed, k), speed, path amplitude and roads' mu drawn from
-/// the same, so instance k is the same whatever the number of instances.
+/// the same, so instance k is the same whatever the number of instances;
+/// the truth tire's shape and the written vehicle from streams of their own,
+/// so switching one axis off leaves the others' draws as they were.
 SuiteDataset InstanceOf(const SuiteDataset& entry, int k);
 
 struct SuiteEstimator {
