@@ -1,6 +1,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <mutex>
 #include <fstream>
@@ -41,9 +42,11 @@ Action AddRun(CLI::App& app) {
     long long progress_every = 100;
     int repeat_updates = 1;
     std::string print = "summary";
+    std::string split = "dev";
+    std::string split_seed;
   };
   auto a = std::make_shared<Args>();
-  app.add_option("--suite", a->suite, "paper, quick, tires, tires-quick, roads, families, full or a suite FILE.yaml")->required();
+  app.add_option("--suite", a->suite, "paper, quick, tires, tires-quick, roads, families, ablation, full or a suite FILE.yaml")->required();
   app.add_option("--jobs", a->jobs, "Worker threads")->capture_default_str();
   app.add_option("--repetitions", a->repetitions,
                  "Times each job's estimator is timed (the first run gives the results; the gate needs 5 to test a slowdown)")
@@ -57,11 +60,25 @@ Action AddRun(CLI::App& app) {
   app.add_option("--print", a->print, "summary: each table's top rows and where the files are; full: the whole leaderboard.md")
       ->check(CLI::IsMember({"summary", "full"}))
       ->capture_default_str();
+  app.add_option("--split", a->split, "dev: the suite as written (committed results, the gate); test: the held-out split, drawn from --split-seed")
+      ->check(CLI::IsMember({"dev", "test"}))
+      ->capture_default_str();
+  app.add_option("--split-seed", a->split_seed, "With --split test: the seed of its instances (keep it private; results record only its hash)");
   // A test of the timing gate (scripts/gate-under-load.sh), not for results:
   // hidden from --help, recorded in results.json (docs/metrics.md, "Timing").
   app.add_option("--test-repeat-updates", a->repeat_updates)->group("");
   return [a] {
-    const Suite suite = LoadSuite(a->suite);
+    Suite suite = LoadSuite(a->suite);
+    if (a->split == "test") {
+      if (a->split_seed.empty()) throw InputError("--split test: needs --split-seed N (a whole number given at run time, never committed)");
+      std::uint64_t seed = 0;
+      const auto [ptr, ec] = std::from_chars(a->split_seed.data(), a->split_seed.data() + a->split_seed.size(), seed);
+      if (ec != std::errc() || ptr != a->split_seed.data() + a->split_seed.size())
+        throw InputError(fmt::format("--split-seed: expected a non-negative whole number, found '{}'", a->split_seed));
+      suite = TestSplitOf(suite, seed);
+    } else if (!a->split_seed.empty()) {
+      throw InputError("--split-seed: only with --split test");
+    }
     RunOptions ro;
     if (a->jobs < 1 || a->jobs > 1024) throw InputError(fmt::format("--jobs: expected 1 to 1024 threads, found {}", a->jobs));
     ro.jobs = a->jobs;

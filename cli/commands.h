@@ -20,6 +20,7 @@ Action AddObserve(CLI::App& app);
 Action AddRun(CLI::App& app);
 Action AddMerge(CLI::App& app);
 Action AddGate(CLI::App& app);
+Action AddCompare(CLI::App& app);
 Action AddTires(CLI::App& app);
 Action AddHistory(CLI::App& app);
 Action AddReport(CLI::App& app);

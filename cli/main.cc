@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
   add("run", "Run a suite and write results.json, leaderboards and plots", cli::AddRun);
   add("merge", "Merge the results of shards into one results folder", cli::AddMerge);
   add("gate", "Compare a run with a baseline; exit 1 on a regression", cli::AddGate);
+  add("compare", "Compare a run's rows: win rates, Friedman and Nemenyi's critical difference, tests against a control", cli::AddCompare);
   add("history", "Store runs in a history database; show metrics over commits; check for step changes", cli::AddHistory);
   add("report", "Write a run's dashboard: one static HTML page (leaderboard, plots, trends)", cli::AddReport);
   add("import", "Turn a CSV log (CarMaker export, a vehicle logger...) into a dataset through a column map", cli::AddImport);

@@ -15,7 +15,7 @@ case "$commit" in
   *-dirty|unknown) echo "update-results: warning: the build is of commit '$commit'; commit first so the results name a commit" >&2 ;;
 esac
 rows=""
-for suite in paper quick tires roads families; do
+for suite in paper quick tires roads families ablation; do
   start=$(date +%s.%N)
   "$mb" run --suite "$suite" --jobs 2 --out "results/$suite" >/dev/null
   secs=$(python3 -c "print($(date +%s.%N) - $start)")
@@ -48,4 +48,4 @@ rm -rf "$dash"
   echo
   echo "The paper run's dashboard (\`mubench report --html\`): $dash_line"
 } >docs/suite-runs.md
-echo "updated results/paper, results/quick, results/tires, results/roads, results/families, results/baseline.json and docs/suite-runs.md"
+echo "updated results/paper, results/quick, results/tires, results/roads, results/families, results/ablation, results/baseline.json and docs/suite-runs.md"

@@ -143,7 +143,7 @@ if ls -a "$TMP" | grep -q "res.mubench-tmp"; then echo "FAIL: stale temporary ke
 ( "$MUBENCH" run --suite quick --jobs 1 --out "$TMP/res" >/dev/null 2>&1 & pid=$!; sleep 1; kill -TERM $pid; wait $pid; exit 0 )
 if [ -e "$TMP/res/results.json" ] && ! ls -a "$TMP" | grep -q "res.mubench-tmp"; then passes=$((passes + 1)); else echo "FAIL: interrupted run lost the old results or left a temporary"; ls -a "$TMP"; fails=$((fails + 1)); fi
 # Two runs into one folder: the second is refused while the first holds the lock.
-"$MUBENCH" run --suite quick --jobs 1 --out "$TMP/busy" >/dev/null 2>&1 &
+"$MUBENCH" run --suite quick --jobs 1 --repetitions 1 --out "$TMP/busy" >/dev/null 2>&1 &
 busy=$!
 # Wait for the first run to take its lock (a fixed sleep flakes on a busy machine).
 for _ in $(seq 100); do [ -e "$TMP/.busy.mubench-lock" ] && break; sleep 0.1; done
@@ -243,7 +243,7 @@ expect 2 "no jobs" -- "$MUBENCH" gate --baseline "$TMP/empty.json" --current "$T
 echo '[1, 2]' >"$TMP/list.json"
 expect 2 "expected a results object" -- "$MUBENCH" gate --baseline "$TMP/res/results.json" --current "$TMP/list.json"
 expect 2 "expected a results object" -- "$MUBENCH" gate --update-baseline --baseline "$TMP/base.json" --current "$TMP/list.json"
-expect 0 "" -- "$MUBENCH" run --suite quick --shard 0/2 --out "$TMP/sh0"
+expect 0 "" -- "$MUBENCH" run --suite quick --shard 0/2 --repetitions 1 --out "$TMP/sh0"
 expect 2 "merge the shards first" -- "$MUBENCH" gate --baseline "$TMP/sh0/results.json" --current "$TMP/sh0/results.json"
 expect 2 "shard 1/2 is missing" -- "$MUBENCH" merge "$TMP/sh0" --out "$TMP/merged"
 expect 2 "given twice" -- "$MUBENCH" merge "$TMP/sh0" "$TMP/sh0" --out "$TMP/merged"
@@ -324,6 +324,21 @@ expect 0 "rank  group  estimator" -- "$MUBENCH" merge "$TMP/s0" "$TMP/s1" --out 
 # Separately timed runs (sanitizers, a busy machine): accuracy is compared, timing only loosely
 # (timing regressions are tested in test_timing_gate.cc with controlled inputs).
 expect 0 "gate: pass" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/merged/results.json" --per-sample-ratio 1000 --solve-ratio 1000
+# mubench compare and the held-out split
+expect 0 "wrote $TMP/run/compare/compare.md" -- "$MUBENCH" compare "$TMP/run"
+expect 0 "truth: 2 rows over 1 common jobs\|truth: 2 row" -- "$MUBENCH" compare "$TMP/run/results.json" --out "$TMP/cmp" --control lm
+expect 2 "--control: no row is labelled 'nope'" -- "$MUBENCH" compare "$TMP/run" --out "$TMP/cmp2" --control nope
+expect 2 "expected RESULTS" -- "$MUBENCH" compare
+expect 2 "cannot open file" -- "$MUBENCH" compare "$TMP/none"
+expect 2 "needs --split-seed" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --split test --out "$TMP/x"
+expect 2 "only with --split test" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --split-seed 4 --out "$TMP/x"
+expect 2 "--split-seed: expected a non-negative whole number" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --split test --split-seed -4 --out "$TMP/x"
+expect 2 "--split" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --split train --out "$TMP/x"
+expect 0 "" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --split test --split-seed 31337 --out "$TMP/test-split"
+if grep -q '"split_seed_hash"' "$TMP/test-split/results.json" && ! grep -qw 31337 "$TMP/test-split/results.json"; then passes=$((passes + 1)); else echo "FAIL: the test split's seed is written or its hash is not"; fails=$((fails + 1)); fi
+expect 0 "rows in both runs" -- "$MUBENCH" compare --dev "$TMP/run" --test "$TMP/test-split"
+expect 2 "expects a run with --split test" -- "$MUBENCH" compare --dev "$TMP/run" --test "$TMP/run" --out "$TMP/gap2"
+expect 2 "splits differ" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/test-split/results.json"
 expect 2 "--repetitions" -- "$MUBENCH" run --suite "$TMP/suite.yaml" --repetitions 0 --out "$TMP/x"
 expect 2 "merge the shards first" -- "$MUBENCH" gate --baseline "$TMP/run/results.json" --current "$TMP/s0/results.json"
 expect 2 "cannot open file" -- "$MUBENCH" gate --baseline "$TMP/none.json" --current "$TMP/run/results.json"

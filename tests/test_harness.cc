@@ -161,22 +161,25 @@ TEST(Harness, GatePassesOnAnIdenticalRun) {
 }
 
 TEST(Harness, GateFailsOnAnAccuracyRegression) {
-  J worse = TinyResults();
-  for (auto& j : worse["jobs"])
+  // Every job of a row worse (the gate judges rows on evidence,
+  // tests/test_accuracy_gate.cc): the tiny suite's rls row 5 points lower.
+  J lower = TinyResults();
+  for (auto& j : lower["jobs"])
+    if (j["estimator"] == "rls" && j["score"].is_number()) j["score"] = j["score"].get<double>() - 5.0;
+  GateResult g = Gate(TinyResults(), lower);
+  // Four jobs per row: one-sided p >= 1/16, never below 0.01; the gate says so.
+  EXPECT_EQ(g.exit_code, 0) << g.table;
+  EXPECT_NE(g.table.find("rows have too few jobs for the paired test"), std::string::npos) << g.table;
+  // One job per row cannot be significant: only a job that breaks fails alone.
+  J broke = TinyResults();
+  for (auto& j : broke["jobs"])
     if (j["estimator"] == "rls" && !j["mae"].is_null()) {
-      j["mae"] = j["mae"].get<double>() + 0.05;
+      j["mae"] = j["mae"].get<double>() + 0.5;
       break;
     }
-  const GateResult g = Gate(TinyResults(), worse);
+  g = Gate(TinyResults(), broke);
   EXPECT_EQ(g.exit_code, 1);
   EXPECT_NE(g.table.find("REGRESSION"), std::string::npos);
-  // Claims above the truth for 2 % more of the time: a regression of its own.
-  J less_honest = TinyResults();
-  less_honest["jobs"][0]["bound_above_truth"] = less_honest["jobs"][0]["bound_above_truth"].get<double>() + 0.02;
-  EXPECT_EQ(Gate(TinyResults(), less_honest).exit_code, 1);
-  J lower = TinyResults();
-  lower["jobs"][0]["score"] = lower["jobs"][0]["score"].get<double>() - 2.5;
-  EXPECT_EQ(Gate(TinyResults(), lower).exit_code, 1);
 }
 
 TEST(Harness, GateFailsClosedOnMissingEntries) {

@@ -2,6 +2,7 @@
 // expands an entry into N datasets whose perturbations depend on (seed, k)
 // only; instance 0 is the entry as written.
 #include <cmath>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -176,6 +177,36 @@ TEST(SuiteInstances, TheSimulationUsesWhatTheInstanceDrew) {
   const Dataset d0 = BuildSuiteDataset(s.datasets[0]);
   EXPECT_EQ(d0.meta.source["tire_preset"], "mf_peaky");
   EXPECT_FALSE(d0.meta.source.contains("vehicle_mismatch"));
+}
+
+TEST(SuiteInstances, TheTestSplitDrawsEveryInstanceAndHoldsOutKinds) {
+  const Suite dev = LoadSuite("paper");
+  const Suite a = TestSplitOf(dev, 7), b = TestSplitOf(dev, 7), c = TestSplitOf(dev, 8);
+  ASSERT_EQ(a.datasets.size(), dev.datasets.size());  // as many instances as dev
+  EXPECT_EQ(a.split, "test");
+  EXPECT_EQ(a.split_seed_hash, SplitSeedHash(7));
+  EXPECT_NE(SplitSeedHash(7), SplitSeedHash(8));
+  std::set<std::string> scenarios, tires;
+  for (std::size_t k = 0; k < a.datasets.size(); ++k) {
+    const SuiteDataset& d = a.datasets[k];
+    EXPECT_EQ(d.label, "paper-chicane@test#" + std::to_string(k));
+    EXPECT_EQ(d.instance_of, "paper-chicane@test");
+    EXPECT_EQ(static_cast<std::size_t>(d.instance), k);
+    // Another seed than any dev instance's, the same for the same split seed, another for another.
+    for (const auto& x : dev.datasets) EXPECT_NE(d.seed, x.seed);
+    EXPECT_EQ(d.seed, b.datasets[k].seed);
+    EXPECT_NE(d.seed, c.datasets[k].seed);
+    scenarios.insert(d.scenario);
+    tires.insert(d.tire);
+  }
+  // The chicane, the four held-out manoeuvres, and the held-out tires' families.
+  for (const char* s : {"chicane", "double_lane_change", "slalom", "sine_steer", "step_steer"}) EXPECT_TRUE(scenarios.count(s)) << s;
+  for (const char* t : {"magic_formula", "tmeasy", "brush"}) EXPECT_TRUE(tires.count(t)) << t;
+  // A held-out tire keeps its shape as the base of the instance's draw.
+  const SuiteDataset& soft = a.datasets[6];
+  EXPECT_EQ(soft.tire, "tmeasy");
+  EXPECT_NEAR(soft.tire_params.at("tm_peak_slip_lateral"), 0.26, 0.26 * 0.15 + 1e-12);
+  EXPECT_NEAR(soft.tire_params.at("tm_sliding_ratio_lateral"), 0.88, 0.03 + 1e-12);
 }
 
 }  // namespace

@@ -2,11 +2,15 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "benchmarks/harness/mann_whitney.h"
+#include "benchmarks/harness/rank_tests.h"
+#include "benchmarks/harness/results_schema.h"
+#include "core/friction_range.h"
 #include "benchmarks/harness/report.h"
 #include "core/quantile.h"
 
@@ -106,6 +110,92 @@ TimingVerdicts CompareTiming(const J& base, const J& cur, const GateTolerances& 
   return v;
 }
 
+// Accuracy and honesty on evidence, per row (estimator, force source).
+struct AccuracyVerdicts {
+  std::string rows;
+  int regressions = 0, changes = 0, rows_compared = 0;
+  int rows_untestable = 0;  ///< too few jobs for the one-sided exact test to reach accuracy_alpha at all
+};
+
+AccuracyVerdicts CompareAccuracy(const std::map<std::string, const J*>& b, const std::map<std::string, const J*>& c, const GateTolerances& tol) {
+  AccuracyVerdicts v;
+  struct Metric {
+    const char* key;
+    bool higher_is_better;
+    double threshold;
+  };
+  const Metric metrics[] = {{key::kScore, true, tol.score},
+                            {key::kBoundAboveTruth, false, tol.bound_above_truth},
+                            {key::kMae, false, tol.mae},
+                            {key::kAvailability, true, tol.availability}};
+  auto at = [](const J& j, const char* k) -> std::optional<double> {
+    if (!j.contains(k) || !j[k].is_number()) return std::nullopt;
+    return j[k].get<double>();
+  };
+  // Row -> the jobs' (baseline, current) pairs, in key order.
+  std::map<std::string, std::vector<std::pair<const J*, const J*>>> by_row;
+  for (const auto& [k, jb] : b) by_row[jb->value("estimator", "?") + " | " + jb->value("force", "?")].push_back({jb, c.at(k)});
+  v.rows_compared = static_cast<int>(by_row.size());
+  for (const auto& [row, pairs] : by_row) v.rows_untestable += std::ldexp(1.0, -static_cast<int>(std::min<std::size_t>(pairs.size(), 60))) >= tol.accuracy_alpha;
+  struct Test {
+    std::string row;
+    const Metric* m;
+    double base_mean, cur_mean, worse_mean, p;
+    std::size_t n;
+  };
+  std::vector<Test> tests;
+  for (const auto& [row, pairs] : by_row)
+    for (const Metric& m : metrics) {
+      // d > 0: worse. An estimate that disappears is the worst MAE there is
+      // (the friction range); one that appears, the best.
+      std::vector<double> d;
+      double sb = 0, sc = 0;
+      std::size_t nb = 0, nc = 0;
+      for (const auto& [x, y] : pairs) {
+        const auto vb = at(*x, m.key), vc = at(*y, m.key);
+        if (vb) sb += *vb, ++nb;
+        if (vc) sc += *vc, ++nc;
+        if (vb && vc) d.push_back(m.higher_is_better ? *vb - *vc : *vc - *vb);
+        else if (vb && !vc && std::string(m.key) == key::kMae) d.push_back(kMuMax);
+        else if (!vb && vc && std::string(m.key) == key::kMae) d.push_back(-kMuMax);
+      }
+      if (d.empty()) continue;
+      double sum = 0;
+      for (double x : d) sum += x;
+      const double worse_mean = sum / static_cast<double>(d.size());
+      // One-sided: half the two-sided p where the row moved the worse way.
+      const double p2 = WilcoxonSignedRankP(d);
+      tests.push_back({row, &m, nb ? sb / static_cast<double>(nb) : NAN, nc ? sc / static_cast<double>(nc) : NAN, worse_mean,
+                       worse_mean > 0 ? p2 / 2 : 1.0, d.size()});
+    }
+  std::vector<double> p;
+  for (const auto& t : tests) p.push_back(t.p);
+  const auto adj = HolmAdjust(p);
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    const Test& t = tests[i];
+    if (t.worse_mean == 0.0) continue;
+    const bool worse = adj[i] < tol.accuracy_alpha && t.worse_mean > t.m->threshold;
+    ++v.changes;
+    v.regressions += worse;
+    v.rows += fmt::format("| {} | {} | {:.4g} | {:.4g} | {:+.4g} ({}) | {:.3g}, {:.3g} | {} |\n", t.row, t.m->key, t.base_mean, t.cur_mean,
+                          t.m->higher_is_better ? -t.worse_mean : t.worse_mean, t.n, t.p, adj[i], worse ? "REGRESSION" : "ok");
+  }
+  // A job that breaks fails by itself.
+  for (const auto& [k, jb] : b) {
+    const J& x = *jb;
+    const J& y = *c.at(k);
+    const auto sb = at(x, key::kScore), sc = at(y, key::kScore), mb = at(x, key::kMae), mc = at(y, key::kMae);
+    std::string why;
+    if (sb && (!sc || *sc < *sb - tol.gross_score)) why = fmt::format("score {:.4g} -> {}", *sb, sc ? fmt::format("{:.4g}", *sc) : "-");
+    else if (mb && !mc) why = fmt::format("mae {:.4g} -> - (the estimate disappeared)", *mb);
+    else if (mb && mc && *mc > *mb + tol.gross_mae) why = fmt::format("mae {:.4g} -> {:.4g}", *mb, *mc);
+    if (why.empty()) continue;
+    ++v.regressions;
+    v.rows += fmt::format("| {} | {} | | | | | REGRESSION (one job broke) |\n", k, why);
+  }
+  return v;
+}
+
 GateResult Gate(const J& base, const J& cur, const GateTolerances& tol, const std::vector<J>& reruns) {
   GateResult g;
   auto mismatch = [&](const std::string& why) {
@@ -120,6 +210,12 @@ GateResult Gate(const J& base, const J& cur, const GateTolerances& tol, const st
   if (VersionMajor(vb).empty() || VersionMajor(vb) != VersionMajor(vc))
     return mismatch(fmt::format("score versions differ: baseline '{}', current '{}'; scores of different majors mean different things "
                                 "(regenerate the baseline with --update-baseline)", vb, vc));
+  auto split = [](const J& r) {
+    return r.contains("provenance") && r["provenance"].is_object() ? r["provenance"].value("split", std::string("dev")) : std::string("dev");
+  };
+  if (split(base) != split(cur))
+    return mismatch(fmt::format("splits differ: baseline '{}', current '{}'; the gate compares dev runs (docs/metrics.md, \"Held-out split\")",
+                                split(base), split(cur)));
   if (base["suite"] != cur["suite"])
     return mismatch(fmt::format("suites differ: baseline '{}', current '{}'", base["suite"].get<std::string>(), cur["suite"].get<std::string>()));
   std::map<std::string, const J*> b, c;
@@ -132,30 +228,10 @@ GateResult Gate(const J& base, const J& cur, const GateTolerances& tol, const st
     if (!b.count(k)) missing += (missing.empty() ? "" : "; ") + std::string("missing in baseline: ") + k;
   if (!missing.empty()) return mismatch("the runs do not have the same jobs: " + missing);
   const double ref_b = base["reference_workload_ns"].get<double>(), ref_c = cur["reference_workload_ns"].get<double>();
-  std::string rows;
-  int regressions = 0, changes = 0;
-  auto row = [&](const std::string& key, const char* metric, const J& vb, const J& vc, bool worse) {
-    const std::string sb = vb.is_null() ? "-" : fmt::format("{:.4g}", vb.get<double>());
-    const std::string sc = vc.is_null() ? "-" : fmt::format("{:.4g}", vc.get<double>());
-    if (!worse && sb == sc) return;
-    ++changes;
-    regressions += worse;
-    rows += fmt::format("| {} | {} | {} | {} | {} |\n", key, metric, sb, sc, worse ? "REGRESSION" : "ok");
-  };
-  for (const auto& [k, jb] : b) {
-    const J& x = *jb;
-    const J& y = *c[k];
-    auto num = [](const J& v, double dflt) { return v.is_null() ? dflt : v.get<double>(); };
-    auto at = [](const J& j, const char* k) { return j.contains(k) ? j[k] : J(); };
-    // An estimate that disappears counts as infinitely worse accuracy.
-    row(k, key::kMae, at(x, key::kMae), at(y, key::kMae),
-        !at(x, key::kMae).is_null() && (at(y, key::kMae).is_null() || num(y[key::kMae], 0) > num(x[key::kMae], 0) + tol.mae));
-    row(k, key::kBoundAboveTruth, at(x, key::kBoundAboveTruth), at(y, key::kBoundAboveTruth),
-        num(at(y, key::kBoundAboveTruth), 0) > num(at(x, key::kBoundAboveTruth), 0) + tol.bound_above_truth);
-    row(k, key::kAvailability, at(x, key::kAvailability), at(y, key::kAvailability),
-        num(at(y, key::kAvailability), 0) < num(at(x, key::kAvailability), 0) - tol.availability);
-    row(k, key::kScore, at(x, key::kScore), at(y, key::kScore), num(at(y, key::kScore), 0) < num(at(x, key::kScore), 0) - tol.score);
-  }
+  const AccuracyVerdicts av = CompareAccuracy(b, c, tol);
+  const std::string& rows = av.rows;
+  int regressions = av.regressions;
+  const int changes = av.changes;
   // Timing: a slowdown counts only when every rerun shows it too, so one
   // disturbed run (a busy neighbour on a shared machine) does not fail the gate.
   const TimingVerdicts tv = CompareTiming(base, cur, tol);
@@ -193,10 +269,19 @@ GateResult Gate(const J& base, const J& cur, const GateTolerances& tol, const st
   }
   const int timing_compared = tv.compared, timing_skipped = tv.skipped;
   regressions += timing_regressions;
-  g.table = fmt::format("| job (estimator, forces, dataset, wheel) | metric | baseline | current | verdict |\n|---|---|---|---|---|\n{}", rows);
-  g.table += fmt::format("\n{} jobs compared, {} values changed, {} regressions (reference workload, wall clock: baseline {:.0f} ns, current {:.0f} ns; "
-                         "CPU clock: baseline {:.0f} ns, current {:.0f} ns)\n",
-                         b.size(), changes, regressions - timing_regressions, ref_b, ref_c, base.value("reference_workload_cpu_ns", 0.0),
+  g.table = fmt::format("| row or job (estimator, forces[, dataset, wheel]) | metric | baseline | current | change (n jobs) | one-sided p, Holm | verdict |\n"
+                        "|---|---|---|---|---|---|---|\n{}", rows);
+  if (av.rows_untestable)
+    g.table += fmt::format("\n{} of {} rows have too few jobs for the paired test to reach p < {} (at least {} are needed): only the gross "
+                           "rules for single jobs apply to them\n",
+                           av.rows_untestable, av.rows_compared, tol.accuracy_alpha,
+                           static_cast<int>(std::floor(std::log2(1.0 / tol.accuracy_alpha))) + 1);
+  g.table += fmt::format("\n{} jobs compared in {} rows, {} row metrics changed, {} regressions (a row's change counts when its Holm-corrected "
+                         "p < {} and its mean moves past the threshold: score -{}, bound_above_truth +{}, mae +{}, availability -{}; a job by "
+                         "itself when its score drops by more than {}, its MAE rises by more than {} or its estimate disappears) (reference "
+                         "workload, wall clock: baseline {:.0f} ns, current {:.0f} ns; CPU clock: baseline {:.0f} ns, current {:.0f} ns)\n",
+                         b.size(), av.rows_compared, changes, regressions - timing_regressions, tol.accuracy_alpha, tol.score, tol.bound_above_truth,
+                         tol.mae, tol.availability, tol.gross_score, tol.gross_mae, ref_b, ref_c, base.value("reference_workload_cpu_ns", 0.0),
                          cur.value("reference_workload_cpu_ns", 0.0));
   if (!timing_rows.empty())
     g.table += fmt::format("\n| pool (estimator, forces) | timing | baseline (median) | current (median) | effect | verdict |\n|---|---|---|---|---|---|\n{}",

@@ -351,6 +351,9 @@ J ResultsHeader(const Suite& suite, int shard_index, int shard_count, int repeat
                      {"seeds", seeds}, {"shard", fmt::format("{}/{}", shard_index, shard_count)}};
   // A run slowed on purpose to test the gate is marked as such (schema 3.4).
   if (repeat_updates > 1) r["provenance"]["test_repeat_updates"] = repeat_updates;
+  // The split (schema 4.3): dev as written, or the held-out test split with a hash of its seed.
+  r["provenance"]["split"] = suite.split;
+  if (suite.split != "dev") r["provenance"]["split_seed_hash"] = suite.split_seed_hash;
   // What each dataset is (for tables by tire family and vehicle).
   J datasets = J::array();
   for (const auto& d : suite.datasets) {

@@ -14,7 +14,7 @@ namespace mubench {
 
 /// Schema of results.json (MAJOR.MINOR): the major changes when a reader of
 /// the old one would misread the new one; files of other majors are refused.
-inline constexpr const char* kResultsSchema = "mubench.results/4.2";
+inline constexpr const char* kResultsSchema = "mubench.results/4.3";
 /// The major part of a "NAME/MAJOR.MINOR" or "MAJOR.MINOR" version ("" if none).
 std::string VersionMajor(const std::string& version);
 

@@ -83,6 +83,22 @@ estimators:
   - {name: slip_slope, label: slip_slope-map, options: {slope_map: "3.58:0.05,5.06:0.1,7.16:0.2,10.12:0.4,12.39:0.6,15.18:0.9,17.53:1.2"}}
 )";
 
+const char* kAblation = R"(name: ablation
+description: the ablation of the seed's method - the seed's LM (no excitation test, no change detection), with change detection alone, with the excitation test alone, and with both (lm) x the Magic Formula, brush, Dugoff and TMeasy truths x truth, linear_kf, ekf and ukf forces, on the paper's four-road chicane, ten instances each, front-left and rear-left (docs/estimators.md, "Ablation")
+datasets:
+  - {label: chicane-mf, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 41, tire: mf_default, instances: 10}
+  - {label: chicane-brush, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 42, tire: brush, instances: 10}
+  - {label: chicane-dugoff, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 43, tire: dugoff, instances: 10}
+  - {label: chicane-tmeasy, scenario: chicane, roads: [dry, wet, snow, ice], mode: concat, seed: 44, tire: tmeasy_car, instances: 10}
+forces: [truth, linear_kf, ekf, ukf]
+wheels: [fl, rl]
+estimators:
+  - {name: lm, label: lm-seed, options: {excitation: "false", change_detection: "false"}}
+  - {name: lm, label: lm-detection, options: {excitation: "false", change_detection: "true"}}
+  - {name: lm, label: lm-excitation, options: {excitation: "true", change_detection: "false"}}
+  - {name: lm, label: lm-both}
+)";
+
 const char* kQuick = R"(name: quick
 description: the CI subset - the seed's chicane on the four roads (also stitched at 60/60/40/30 km/h with drifting sensor biases) and a circle to the limit on a wet road, eight instances of each, truth, linear_kf and ukf forces, four estimators
 datasets:
@@ -549,7 +565,7 @@ Suite ParseSuite(const std::string& text, const std::string& where) { return Par
 
 std::vector<std::pair<std::string, std::string>> BuiltinSuites() {
   std::vector<std::pair<std::string, std::string>> out;
-  for (const char* t : {kPaper, kQuick, kTires, kTiresQuick, kRoads, kFamilies, kFull}) {
+  for (const char* t : {kPaper, kQuick, kTires, kTiresQuick, kRoads, kFamilies, kAblation, kFull}) {
     const Suite s = Parse(t, "built-in");
     out.push_back({s.name, s.description});
   }
@@ -564,8 +580,9 @@ Suite LoadSuite(const std::string& name_or_file) {
   if (name_or_file == "tires-quick") return Parse(kTiresQuick, "built-in suite 'tires-quick'");
   if (name_or_file == "roads") return Parse(kRoads, "built-in suite 'roads'");
   if (name_or_file == "families") return Parse(kFamilies, "built-in suite 'families'");
+  if (name_or_file == "ablation") return Parse(kAblation, "built-in suite 'ablation'");
   std::ifstream in(name_or_file);
-  if (!in) throw InputError(fmt::format("{}: cannot open file (built-in suites: paper, quick, tires, tires-quick, roads, families, full)", name_or_file));
+  if (!in) throw InputError(fmt::format("{}: cannot open file (built-in suites: paper, quick, tires, tires-quick, roads, families, ablation, full)", name_or_file));
   std::stringstream ss;
   ss << in.rdbuf();
   return Parse(ss.str(), name_or_file);
@@ -632,6 +649,7 @@ SuiteDataset InstanceOf(const SuiteDataset& entry, int k) {
     std::string family = "magic_formula";
     TireParams tire;
     if (!entry.tire.empty()) (void)ApplyTireChoice(entry.tire, &family, &tire, "suite dataset " + entry.label);
+    for (const auto& [key, value] : entry.tire_params) tire.Set(key, value, "suite dataset " + entry.label);
     Rng g = InstanceRng(entry.seed, k, 1);
     for (const auto& r : kInstanceTireShape) {
       if (family != r.family) continue;
@@ -648,6 +666,84 @@ SuiteDataset InstanceOf(const SuiteDataset& entry, int k) {
     for (const auto& r : kInstanceVehicleMismatch) d.vehicle_mismatch[r.key] += r.spread * (2.0 * g.Uniform() - 1.0);
   }
   return d;
+}
+
+std::string SplitSeedHash(std::uint64_t split_seed) {
+  const std::string text = std::to_string(split_seed);
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return fmt::format("{:016x}", h);
+}
+
+Suite TestSplitOf(const Suite& dev, std::uint64_t split_seed) {
+  Suite t = dev;
+  t.datasets.clear();
+  // Entries in order, each once (an entry with instances appears N times in dev).
+  std::vector<std::pair<SuiteDataset, int>> entries;
+  for (const auto& d : dev.datasets) {
+    if (!d.file.empty()) {
+      t.datasets.push_back(d);
+      continue;
+    }
+    if (d.instance > 0) {
+      ++entries.back().second;
+      continue;
+    }
+    SuiteDataset e = d;
+    e.label = d.instance_of.empty() ? d.label : d.instance_of;
+    entries.push_back({e, 1});
+  }
+  for (auto& [entry, n] : entries) {
+    const bool lateral = entry.scenario == "chicane" || entry.scenario == "circle" || entry.scenario == "country_road";
+    // The variants instance k cycles through.
+    struct Variant {
+      std::string scenario, tire;
+      std::map<std::string, double> tire_params;
+    };
+    std::vector<Variant> variants = {{entry.scenario, entry.tire, entry.tire_params}};
+    if (lateral)
+      for (const char* sc : kHeldOutScenarios) variants.push_back({sc, entry.tire, entry.tire_params});
+    for (const auto& ht : kHeldOutTires) {
+      Variant v{entry.scenario, ht.family, {}};
+      for (const auto& [k, x] : ht.params) v.tire_params[k] = x;
+      variants.push_back(v);
+    }
+    SuiteDataset base = entry;
+    std::uint64_t z = entry.seed ^ (split_seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull);
+    z = (z ^ (z >> 31)) * 0x94D049BB133111EBull;
+    base.seed = z ^ (z >> 29);
+    base.instance_of = entry.label + "@test";
+    if (base.instance_axes.empty()) base.instance_axes = {"noise", "speed", "path", "road_mu", "tire"};
+    for (int k = 0; k < n; ++k) {
+      const Variant& v = variants[static_cast<std::size_t>(k) % variants.size()];
+      SuiteDataset e = base;
+      if (v.scenario != entry.scenario) {
+        // Another manoeuvre: the entry's parameters that it does not have are dropped.
+        e.scenario = v.scenario;
+        const ScenarioInfo* info = FindScenario(v.scenario);
+        auto keep = [&](std::map<std::string, double>& m) {
+          for (auto it = m.begin(); it != m.end();) {
+            bool known = false;
+            for (const auto& p : info->params) known = known || p.key == it->first;
+            it = known ? std::next(it) : m.erase(it);
+          }
+        };
+        keep(e.params);
+        for (auto& m : e.road_params) keep(m);
+      }
+      e.tire = v.tire;
+      e.tire_params = v.tire_params;
+      SuiteDataset inst = InstanceOf(e, k + 1);  // never instance 0: every one is drawn
+      inst.instance = k;
+      inst.label = fmt::format("{}@test#{}", entry.label, k);
+      inst.instance_of = entry.label + "@test";
+      t.datasets.push_back(std::move(inst));
+    }
+  }
+  t.source_text = dev.source_text + "\n# split: test\n";
+  t.split = "test";
+  t.split_seed_hash = SplitSeedHash(split_seed);
+  return t;
 }
 
 }  // namespace mubench

@@ -5,6 +5,7 @@
 // at given distances, uniform roads), `full` (every scenario x road x noise x
 // seeds, concatenated and continuous).
 #include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <string>
 #include <vector>
@@ -107,7 +108,38 @@ struct Suite {
   std::vector<SuiteEstimator> estimators;
   std::vector<std::string> wheels = {"fl"};
   std::string source_text;  ///< the YAML it came from (hashed into the provenance)
+  std::string split = "dev";     ///< dev (as written) or test (TestSplitOf)
+  std::string split_seed_hash;   ///< test: SplitSeedHash of the run's seed (the seed itself is never written)
 };
+
+/// The held-out split (`run --split test --split-seed S`, docs/metrics.md,
+/// "Held-out split"): what the dev split (every committed suite and the gate)
+/// never uses. Scenarios: lateral manoeuvres that take the place of a
+/// lateral entry's own (chicane, circle, country_road) in some instances.
+inline constexpr const char* kHeldOutScenarios[] = {"double_lane_change", "slalom", "sine_steer", "step_steer"};
+/// Tire shapes no preset has: a family and its shape keys.
+struct HeldOutTire {
+  const char* name;
+  const char* family;
+  std::initializer_list<std::pair<const char*, double>> params;
+};
+inline const HeldOutTire kHeldOutTires[] = {
+    {"heldout-mf-flat", "magic_formula", {{"mf_shape_lateral", 1.5}, {"mf_curvature_lateral", 0.3}, {"mf_shape_longitudinal", 1.5}, {"mf_curvature_longitudinal", 0.2}}},
+    {"heldout-tmeasy-soft", "tmeasy", {{"tm_peak_slip_lateral", 0.26}, {"tm_sliding_slip_lateral", 0.9}, {"tm_sliding_ratio_lateral", 0.88}}},
+    {"heldout-brush-sliding", "brush", {{"sliding_friction_ratio", 0.9}}},
+};
+/// The test split of `dev`: every simulated entry becomes as many instances
+/// as it had (at least one), all drawn (none is the entry as written) from
+/// (the entry's seed, `split_seed`), labelled LABEL@test#k; instance k takes,
+/// in turn, the entry's own scenario and tire, each held-out scenario (lateral
+/// entries only) and each held-out tire. File entries stay as they are.
+Suite TestSplitOf(const Suite& dev, std::uint64_t split_seed);
+/// Each row's dev-test gap (`compare --dev DEV --test TEST`): flagged when the
+/// gap (dev score - test score) exceeds both kSplitGapPoints and its 95 %
+/// interval's half width (the two rows' bootstrap half widths combined).
+inline constexpr double kSplitGapPoints = 10.0;
+/// FNV-1a of the seed's decimal text (what results record instead of the seed).
+std::string SplitSeedHash(std::uint64_t split_seed);
 
 /// A built-in suite by name, or a YAML file. Errors name the file, line and column.
 Suite LoadSuite(const std::string& name_or_file);
