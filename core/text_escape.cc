@@ -31,6 +31,8 @@ const char* Markup(char c) {
 
 std::string Xml(const std::string& text) {
   return Escape(text, [](char c) -> const char* {
+    // XML 1.0 forbids most control characters: a space keeps the file well formed.
+    if ((static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) return " ";
     if (c == '\'') return "&apos;";
     if (c == '"') return "&quot;";
     return Markup(c);

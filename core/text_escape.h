@@ -6,7 +6,8 @@
 
 namespace mubench {
 
-/// XML text or attribute value: < > & ' " as entities.
+/// XML text or attribute value: < > & ' " as entities; control characters
+/// XML cannot hold (all below 0x20 but tab, LF, CR; DEL) as spaces.
 std::string Xml(const std::string& text);
 /// A markdown table cell: '|' escaped, < > & as entities, control characters
 /// (line breaks included) as spaces.

@@ -59,8 +59,8 @@ TEST(AccuracyGate, EveryJobThreePointsWorseFails) {
     if (j["estimator"] == "rls" && j["force"] == "ukf") j["score"] = j["score"].get<double>() - 3.0;
   const GateResult h = Gate(Results(b), Results(one));
   EXPECT_EQ(h.exit_code, 1) << h.table;
-  EXPECT_NE(h.table.find("| rls | ukf | score |"), std::string::npos) << h.table;
-  EXPECT_EQ(h.table.find("| lm | ukf | score |"), std::string::npos) << h.table;
+  EXPECT_NE(h.table.find("| rls \\| ukf | score |"), std::string::npos) << h.table;
+  EXPECT_EQ(h.table.find("| lm \\| ukf | score |"), std::string::npos) << h.table;
   // Significant but below the practical threshold (1 point): not a regression.
   J small = b;
   for (auto& j : small) j["score"] = j["score"].get<double>() - 1.0;
@@ -115,6 +115,31 @@ TEST(AccuracyGate, AJobThatBreaksFailsByItself) {
   J one = b;
   one[5]["score"] = one[5]["score"].get<double>() - 10.0;
   EXPECT_EQ(Gate(Results(b), Results(one)).exit_code, 0);
+}
+
+TEST(AccuracyGate, TheDirectionIsTheTestsNotTheMeans) {
+  // One row: 40 jobs 1 point better, 8 jobs 20 points worse. The mean is 2.5
+  // worse (past the threshold), but the signed ranks lean to the better side
+  // (the 40 small gains outrank in number): the one-sided test of "worse" does
+  // not reject, so no regression.
+  const J b = Baseline(5);
+  J c = b;
+  int k = 0;
+  for (auto& j : c)
+    if (j["estimator"] == "lm" && j["force"] == "ukf") j["score"] = j["score"].get<double>() + (k++ < 40 ? 1.0 : -20.0);
+  const GateResult g = Gate(Results(b), Results(c));
+  EXPECT_EQ(g.exit_code, 0) << g.table;
+  EXPECT_NE(g.table.find("| lm \\| ukf | score |"), std::string::npos) << g.table;  // listed as a change
+}
+
+TEST(AccuracyGate, RunsOfAnotherSplitOrSplitSeedAreAMismatch) {
+  const J b = Baseline(6);
+  J test = Results(b), other = Results(b);
+  test["provenance"] = {{"split", "test"}, {"split_seed_hash", "aaaa"}};
+  other["provenance"] = {{"split", "test"}, {"split_seed_hash", "bbbb"}};
+  EXPECT_EQ(Gate(Results(b), test).exit_code, 2);
+  EXPECT_EQ(Gate(test, other).exit_code, 2);
+  EXPECT_EQ(Gate(test, test).exit_code, 0);
 }
 
 }  // namespace

@@ -147,6 +147,13 @@ TEST(Harness, ShardsMergeIntoTheSingleRun) {
   EXPECT_EQ(Accuracy(MergeResults(shards))["jobs"].dump(), single["jobs"].dump());
   EXPECT_EQ(Accuracy(MergeResults({shards[2], shards[0], shards[1]}))["jobs"].dump(), single["jobs"].dump());
   EXPECT_THROW(MergeResults({shards[0], shards[0]}), InputError);  // a job twice
+  {
+    // Shards of different held-out splits (or split seeds) do not merge.
+    J other = shards[1];
+    other["provenance"]["split"] = "test";
+    other["provenance"]["split_seed_hash"] = "abcd";
+    EXPECT_THROW(MergeResults({shards[0], other, shards[2]}), InputError);
+  }
   // A shard label that is not I/N with 0 <= I < N (the fuzzer's "0/interval_width1" read as 0 shards).
   for (const char* bad : {"0/interval_width1", "0/0", "3/3", "-1/3", "a/3", "0/"}) {
     J s = shards[0];

@@ -206,6 +206,11 @@ TEST(Ranking, StabilityBetweenEvenAndOddInstances) {
   for (auto& j : r["jobs"])
     if (j["instance"].get<int>() % 2 && j["estimator"] == "c") j["score"] = 40.04;
   EXPECT_NEAR(StabilityOf(r).tau_all, 2.0 / std::sqrt(6.0), 1e-15);  // 2 concordant, 1 tied in one half: 2 / sqrt(3 x 2)
+  // An instance that is not a whole number from 0 is skipped, not indexed.
+  J odd = r;
+  odd["jobs"].push_back({{"dataset", "x#bad"}, {"instance_of", "x"}, {"instance", -3}, {"force", "ukf"}, {"estimator", "a"}, {"wheel", "fl"}, {"score", 1.0}});
+  odd["jobs"].push_back({{"dataset", "x#big"}, {"instance_of", "x"}, {"instance", 1e30}, {"force", "ukf"}, {"estimator", "a"}, {"wheel", "fl"}, {"score", 1.0}});
+  EXPECT_EQ(StabilityOf(odd).rows, 3u);
   // Without instances there is nothing to split.
   J none;
   none["jobs"] = J::array({{{"dataset", "d"}, {"force", "ukf"}, {"estimator", "a"}, {"wheel", "fl"}, {"score", 1.0}}});

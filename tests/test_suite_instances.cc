@@ -155,6 +155,7 @@ TEST(SuiteInstances, AxesErrorsNameTheKey) {
   EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2, instance_axes: [tire, tire]}\n").find("given twice"), std::string::npos);
   EXPECT_NE(message("  - {label: c, scenario: chicane, instance_axes: [tire]}\n").find("needs 'instances'"), std::string::npos);
   EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2, instance_axes: tire}\n").find("expected a list"), std::string::npos);
+  EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2, instance_axes: []}\n").find("expected at least one axis"), std::string::npos);
   EXPECT_NE(message("  - {label: f, file: logs/x, instance_axes: [tire]}\n").find("exclude each other"), std::string::npos);
 }
 
@@ -203,10 +204,26 @@ TEST(SuiteInstances, TheTestSplitDrawsEveryInstanceAndHoldsOutKinds) {
   for (const char* s : {"chicane", "double_lane_change", "slalom", "sine_steer", "step_steer"}) EXPECT_TRUE(scenarios.count(s)) << s;
   for (const char* t : {"magic_formula", "tmeasy", "brush"}) EXPECT_TRUE(tires.count(t)) << t;
   // A held-out tire keeps its shape as the base of the instance's draw.
-  const SuiteDataset& soft = a.datasets[6];
-  EXPECT_EQ(soft.tire, "tmeasy");
+  const SuiteDataset* found = nullptr;
+  for (const auto& d : a.datasets)
+    if (d.tire == "tmeasy") found = &d;
+  ASSERT_TRUE(found);
+  const SuiteDataset& soft = *found;
   EXPECT_NEAR(soft.tire_params.at("tm_peak_slip_lateral"), 0.26, 0.26 * 0.15 + 1e-12);
   EXPECT_NEAR(soft.tire_params.at("tm_sliding_ratio_lateral"), 0.88, 0.03 + 1e-12);
+}
+
+TEST(SuiteInstances, AFewInstancesPerEntryStillMeetTheHeldOutKinds) {
+  // tires: 32 entries of 2 instances; each entry starts elsewhere in the cycle.
+  const Suite t = TestSplitOf(LoadSuite("tires"), 11);
+  std::set<std::string> scenarios;
+  std::size_t held_out_tires = 0;
+  for (const auto& d : t.datasets) {
+    scenarios.insert(d.scenario);
+    held_out_tires += d.tire == "magic_formula" || d.tire == "tmeasy" || d.tire == "brush";
+  }
+  EXPECT_GE(scenarios.size(), 4u);
+  EXPECT_GE(held_out_tires, 4u);
 }
 
 }  // namespace

@@ -15,6 +15,11 @@ TEST(TextEscape, MarkdownCellStaysOneCell) {
   EXPECT_EQ(MdCell("a|b\nc<d>"), "a\\|b c&lt;d&gt;");
 }
 
+TEST(TextEscape, XmlDropsTheControlCharactersXmlCannotHold) {
+  EXPECT_EQ(Xml(std::string("a\x01") + "b\x1b" + "c"), "a b c");
+  EXPECT_EQ(Xml("tab\tline\n"), "tab\tline\n");
+}
+
 TEST(TextEscape, TerminalTextCannotDriveTheTerminal) {
   EXPECT_EQ(TerminalText("lm"), "lm");
   EXPECT_EQ(TerminalText("a\x1b[2Jb"), "a\\x1b[2Jb");

@@ -355,20 +355,23 @@ std::string CriticalDifferenceSvg(const std::vector<ForceComparison>& all) {
 }
 
 SplitGap CompareSplits(const J& dev, const J& test, const std::string& dev_name, const std::string& test_name) {
-  auto split = [](const J& r) {
-    return r.contains("provenance") && r["provenance"].is_object() ? r["provenance"].value("split", std::string("dev")) : std::string("dev");
+  auto prov = [](const J& r, const char* k, const char* dflt) {
+    return r.contains("provenance") && r["provenance"].is_object() && r["provenance"].contains(k) && r["provenance"][k].is_string()
+               ? r["provenance"][k].get<std::string>()
+               : std::string(dflt);
   };
+  auto split = [&](const J& r) { return prov(r, "split", "dev"); };
   if (split(dev) != "dev") throw InputError(fmt::format("{}: --dev expects a dev-split run, found split '{}'", dev_name, split(dev)));
   if (split(test) != "test") throw InputError(fmt::format("{}: --test expects a run with --split test, found split '{}'", test_name, split(test)));
-  if (dev.value("suite", "") != test.value("suite", ""))
-    throw InputError(fmt::format("{}: suite '{}' is not the dev run's '{}'", test_name, test.value("suite", ""), dev.value("suite", "")));
+  if (StringAt(dev, "suite", "") != StringAt(test, "suite", ""))
+    throw InputError(fmt::format("{}: suite '{}' is not the dev run's '{}'", test_name, StringAt(test, "suite", ""), StringAt(dev, "suite", "")));
   const auto d = Rank(dev), t = Rank(test);
   SplitGap out;
   std::string md = fmt::format("# Dev-test gap: suite `{}`\n\nDev: `{}`; test: `{}` (split seed hash {}). Gap = dev score - test score; its "
                                "half width combines the two rows' 95 % bootstrap half widths; flagged (`!`) when the gap exceeds both {:g} "
                                "points and that half width (docs/metrics.md, \"Held-out split\").\n\n",
-                               MdCell(dev.value("suite", "")), MdCell(dev_name), MdCell(test_name),
-                               MdCell(test["provenance"].value("split_seed_hash", std::string("?"))), kSplitGapPoints);
+                               MdCell(StringAt(dev, "suite", "")), MdCell(dev_name), MdCell(test_name),
+                               MdCell(prov(test, "split_seed_hash", "?")), kSplitGapPoints);
   md += "| estimator | forces | dev n | dev score [95 % CI] | test n | test score [95 % CI] | gap +- half width | flag |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : d) {
     const RankRow* o = nullptr;

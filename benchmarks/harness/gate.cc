@@ -1,5 +1,6 @@
 #include "benchmarks/harness/gate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -11,6 +12,7 @@
 #include "benchmarks/harness/rank_tests.h"
 #include "benchmarks/harness/results_schema.h"
 #include "core/friction_range.h"
+#include "core/text_escape.h"
 #include "benchmarks/harness/report.h"
 #include "core/quantile.h"
 
@@ -114,8 +116,27 @@ TimingVerdicts CompareTiming(const J& base, const J& cur, const GateTolerances& 
 struct AccuracyVerdicts {
   std::string rows;
   int regressions = 0, changes = 0, rows_compared = 0;
-  int rows_untestable = 0;  ///< too few jobs for the one-sided exact test to reach accuracy_alpha at all
+  int rows_untestable = 0;  ///< too few jobs for the one-sided test to reach accuracy_alpha after the correction
+  int jobs_needed = 0;      ///< the fewest jobs that can
 };
+
+// Whether the signed ranks of d (zeros dropped, mid-ranks for ties) sum
+// higher on the positive side: the direction the Wilcoxon statistic leans.
+bool RanksLeanPositive(const std::vector<double>& d_in) {
+  std::vector<double> d;
+  for (double x : d_in)
+    if (std::isfinite(x) && std::abs(x) > 1e-9) d.push_back(x);
+  std::sort(d.begin(), d.end(), [](double a, double b) { return std::abs(a) < std::abs(b); });
+  double pos = 0, neg = 0;
+  for (std::size_t i = 0; i < d.size();) {
+    std::size_t j = i;
+    while (j + 1 < d.size() && std::abs(std::abs(d[j + 1]) - std::abs(d[i])) <= 1e-9) ++j;
+    const double rank = 0.5 * static_cast<double>(i + j) + 1.0;
+    for (std::size_t k = i; k <= j; ++k) (d[k] > 0 ? pos : neg) += rank;
+    i = j + 1;
+  }
+  return pos > neg;
+}
 
 AccuracyVerdicts CompareAccuracy(const std::map<std::string, const J*>& b, const std::map<std::string, const J*>& c, const GateTolerances& tol) {
   AccuracyVerdicts v;
@@ -136,7 +157,6 @@ AccuracyVerdicts CompareAccuracy(const std::map<std::string, const J*>& b, const
   std::map<std::string, std::vector<std::pair<const J*, const J*>>> by_row;
   for (const auto& [k, jb] : b) by_row[jb->value("estimator", "?") + " | " + jb->value("force", "?")].push_back({jb, c.at(k)});
   v.rows_compared = static_cast<int>(by_row.size());
-  for (const auto& [row, pairs] : by_row) v.rows_untestable += std::ldexp(1.0, -static_cast<int>(std::min<std::size_t>(pairs.size(), 60))) >= tol.accuracy_alpha;
   struct Test {
     std::string row;
     const Metric* m;
@@ -163,21 +183,28 @@ AccuracyVerdicts CompareAccuracy(const std::map<std::string, const J*>& b, const
       double sum = 0;
       for (double x : d) sum += x;
       const double worse_mean = sum / static_cast<double>(d.size());
-      // One-sided: half the two-sided p where the row moved the worse way.
+      // One-sided: half the two-sided p where the signed ranks lean the
+      // worse way (the test's own direction, not the mean's), else 1.
       const double p2 = WilcoxonSignedRankP(d);
       tests.push_back({row, &m, nb ? sb / static_cast<double>(nb) : NAN, nc ? sc / static_cast<double>(nc) : NAN, worse_mean,
-                       worse_mean > 0 ? p2 / 2 : 1.0, d.size()});
+                       RanksLeanPositive(d) ? p2 / 2 : 1.0, d.size()});
     }
   std::vector<double> p;
   for (const auto& t : tests) p.push_back(t.p);
   const auto adj = HolmAdjust(p);
+  // A row whose smallest possible one-sided p (2^-n) times the family's size
+  // cannot go below alpha is never flagged on evidence: say so.
+  const double family = std::max<double>(1.0, static_cast<double>(tests.size()));
+  v.jobs_needed = static_cast<int>(std::ceil(std::log2(family / tol.accuracy_alpha) - 1e-12));
+  for (const auto& [row, pairs] : by_row)
+    v.rows_untestable += static_cast<int>(pairs.size()) < v.jobs_needed;
   for (std::size_t i = 0; i < tests.size(); ++i) {
     const Test& t = tests[i];
     if (t.worse_mean == 0.0) continue;
     const bool worse = adj[i] < tol.accuracy_alpha && t.worse_mean > t.m->threshold;
     ++v.changes;
     v.regressions += worse;
-    v.rows += fmt::format("| {} | {} | {:.4g} | {:.4g} | {:+.4g} ({}) | {:.3g}, {:.3g} | {} |\n", t.row, t.m->key, t.base_mean, t.cur_mean,
+    v.rows += fmt::format("| {} | {} | {:.4g} | {:.4g} | {:+.4g} ({}) | {:.3g}, {:.3g} | {} |\n", MdCell(t.row), t.m->key, t.base_mean, t.cur_mean,
                           t.m->higher_is_better ? -t.worse_mean : t.worse_mean, t.n, t.p, adj[i], worse ? "REGRESSION" : "ok");
   }
   // A job that breaks fails by itself.
@@ -191,7 +218,7 @@ AccuracyVerdicts CompareAccuracy(const std::map<std::string, const J*>& b, const
     else if (mb && mc && *mc > *mb + tol.gross_mae) why = fmt::format("mae {:.4g} -> {:.4g}", *mb, *mc);
     if (why.empty()) continue;
     ++v.regressions;
-    v.rows += fmt::format("| {} | {} | | | | | REGRESSION (one job broke) |\n", k, why);
+    v.rows += fmt::format("| {} | {} | | | | | REGRESSION (one job broke) |\n", MdCell(k), why);
   }
   return v;
 }
@@ -210,12 +237,16 @@ GateResult Gate(const J& base, const J& cur, const GateTolerances& tol, const st
   if (VersionMajor(vb).empty() || VersionMajor(vb) != VersionMajor(vc))
     return mismatch(fmt::format("score versions differ: baseline '{}', current '{}'; scores of different majors mean different things "
                                 "(regenerate the baseline with --update-baseline)", vb, vc));
-  auto split = [](const J& r) {
-    return r.contains("provenance") && r["provenance"].is_object() ? r["provenance"].value("split", std::string("dev")) : std::string("dev");
+  auto prov = [](const J& r, const char* k, const char* dflt) {
+    return r.contains("provenance") && r["provenance"].is_object() && r["provenance"].contains(k) && r["provenance"][k].is_string()
+               ? r["provenance"][k].get<std::string>()
+               : std::string(dflt);
   };
-  if (split(base) != split(cur))
-    return mismatch(fmt::format("splits differ: baseline '{}', current '{}'; the gate compares dev runs (docs/metrics.md, \"Held-out split\")",
-                                split(base), split(cur)));
+  if (prov(base, "split", "dev") != prov(cur, "split", "dev") || prov(base, "split_seed_hash", "") != prov(cur, "split_seed_hash", ""))
+    return mismatch(fmt::format("splits differ: baseline '{}' ({}), current '{}' ({}); the gate compares runs of one split, the dev split in CI "
+                                "(docs/metrics.md, \"Held-out split\")",
+                                prov(base, "split", "dev"), prov(base, "split_seed_hash", "no seed"), prov(cur, "split", "dev"),
+                                prov(cur, "split_seed_hash", "no seed")));
   if (base["suite"] != cur["suite"])
     return mismatch(fmt::format("suites differ: baseline '{}', current '{}'", base["suite"].get<std::string>(), cur["suite"].get<std::string>()));
   std::map<std::string, const J*> b, c;
@@ -272,10 +303,9 @@ GateResult Gate(const J& base, const J& cur, const GateTolerances& tol, const st
   g.table = fmt::format("| row or job (estimator, forces[, dataset, wheel]) | metric | baseline | current | change (n jobs) | one-sided p, Holm | verdict |\n"
                         "|---|---|---|---|---|---|---|\n{}", rows);
   if (av.rows_untestable)
-    g.table += fmt::format("\n{} of {} rows have too few jobs for the paired test to reach p < {} (at least {} are needed): only the gross "
-                           "rules for single jobs apply to them\n",
-                           av.rows_untestable, av.rows_compared, tol.accuracy_alpha,
-                           static_cast<int>(std::floor(std::log2(1.0 / tol.accuracy_alpha))) + 1);
+    g.table += fmt::format("\n{} of {} rows have too few jobs for the paired test to reach p < {} after the correction (at least {} are "
+                           "needed): only the gross rules for single jobs apply to them\n",
+                           av.rows_untestable, av.rows_compared, tol.accuracy_alpha, av.jobs_needed);
   g.table += fmt::format("\n{} jobs compared in {} rows, {} row metrics changed, {} regressions (a row's change counts when its Holm-corrected "
                          "p < {} and its mean moves past the threshold: score -{}, bound_above_truth +{}, mae +{}, availability -{}; a job by "
                          "itself when its score drops by more than {}, its MAE rises by more than {} or its estimate disappears) (reference "

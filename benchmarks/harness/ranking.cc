@@ -271,7 +271,10 @@ SplitHalfStability StabilityOf(const J& results) {
     for (const auto& j : results[key::kJobs]) {
       const JobMetrics m = ReadJobMetrics(j);
       if (!std::isfinite(m.score)) continue;
-      const int half = static_cast<int>(static_cast<long long>(NumberAt(j, "instance").value_or(0)) % 2);
+      // An instance is a whole number from 0 (a results file may hold anything: skip what is not).
+      const double inst = NumberAt(j, "instance").value_or(0);
+      if (!(inst >= 0 && inst < 1e9) || inst != std::floor(inst)) continue;
+      const int half = static_cast<int>(static_cast<long long>(inst) % 2);
       Halves& h = by_row[{m.estimator, m.force}];
       h.sum[half] += m.score;
       ++h.n[half];

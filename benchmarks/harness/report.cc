@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -530,6 +531,14 @@ J MergeResults(const std::vector<J>& shards) {
     if (count < 0) count = n;
     if (n != count) throw InputError(fmt::format("merge: shards of different splits ({} and /{})", sh, count));
     if (!seen.insert(i).second) throw InputError(fmt::format("merge: shard {} given twice", sh));
+    for (const char* k : {"split", "split_seed_hash"}) {
+      auto text = [&](const J& r) {
+        const J& pv = r["provenance"];
+        return pv.contains(k) && pv[k].is_string() ? pv[k].get<std::string>() : std::string(std::strcmp(k, "split") == 0 ? "dev" : "");
+      };
+      if (text(s) != text(shards.front()))
+        throw InputError(fmt::format("merge: shards of different held-out splits (provenance.{} '{}' and '{}')", k, text(s), text(shards.front())));
+    }
     if (s["provenance"].value("git_commit", "") != shards.front()["provenance"].value("git_commit", ""))
       throw InputError(fmt::format("merge: shards of different commits ({} and {}): a merged run must come from one build",
                                    s["provenance"].value("git_commit", "none"), shards.front()["provenance"].value("git_commit", "none")));
@@ -771,8 +780,10 @@ std::string PerDatasetMarkdown(const J& results) {
   std::map<std::string, std::size_t> instances;
   if (results.contains("datasets") && results["datasets"].is_array())
     for (const auto& d : results["datasets"]) {
+      if (!d.is_object()) continue;
       const std::string e = d.contains("instance_of") && d["instance_of"].is_string() ? d["instance_of"].get<std::string>()
-                                                                                     : d.value("label", std::string("?"));
+                            : d.contains("label") && d["label"].is_string()          ? d["label"].get<std::string>()
+                                                                                     : std::string("?");
       if (!instances.count(e)) entries.push_back(e);
       ++instances[e];
     }

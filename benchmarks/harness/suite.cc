@@ -385,6 +385,8 @@ Suite Parse(const std::string& text, const std::string& path) {
                 Fail(a, path, fmt::format("key 'instance_axes': axis '{}' given twice", axis));
               ds.instance_axes.push_back(axis);
             }
+            if (ds.instance_axes.empty())
+              Fail(x, path, "key 'instance_axes': expected at least one axis (with none, every instance would be instance 0 again)");
           } else if (k == "seed") {
             const std::string t = Scalar(x, path, k);
             try {
@@ -715,7 +717,11 @@ Suite TestSplitOf(const Suite& dev, std::uint64_t split_seed) {
     base.instance_of = entry.label + "@test";
     if (base.instance_axes.empty()) base.instance_axes = {"noise", "speed", "path", "road_mu", "tire"};
     for (int k = 0; k < n; ++k) {
-      const Variant& v = variants[static_cast<std::size_t>(k) % variants.size()];
+      // Where an entry starts in the cycle: from the split seed and its label,
+      // so that suites of few instances per entry still meet the held-out kinds.
+      std::uint64_t o = split_seed * 0xD6E8FEB86659FD93ull;
+      for (unsigned char ch : entry.label) o = (o ^ ch) * 1099511628211ull;
+      const Variant& v = variants[(static_cast<std::size_t>(k) + static_cast<std::size_t>(o % variants.size())) % variants.size()];
       SuiteDataset e = base;
       if (v.scenario != entry.scenario) {
         // Another manoeuvre: the entry's parameters that it does not have are dropped.
