@@ -142,8 +142,11 @@ if ls -a "$TMP" | grep -q "res.mubench-tmp"; then echo "FAIL: stale temporary ke
 # SIGTERM during a run leaves the old results and no temporary.
 ( "$MUBENCH" run --suite quick --jobs 1 --out "$TMP/res" >/dev/null 2>&1 & pid=$!; sleep 1; kill -TERM $pid; wait $pid; exit 0 )
 if [ -e "$TMP/res/results.json" ] && ! ls -a "$TMP" | grep -q "res.mubench-tmp"; then passes=$((passes + 1)); else echo "FAIL: interrupted run lost the old results or left a temporary"; ls -a "$TMP"; fails=$((fails + 1)); fi
+# A suite of a few seconds (quick itself takes minutes under the sanitizers).
+MEDIUM="$TMP/medium.yaml"
+printf 'name: medium\ndatasets:\n  - {label: m, scenario: chicane, roads: [wet, snow], mode: concat, seed: 5, instances: 4, params: {duration_s: 6}}\nforces: [truth, linear_kf]\nwheels: [fl, rl]\nestimators:\n  - {name: lm}\n  - {name: rls}\n' >"$MEDIUM"
 # Two runs into one folder: the second is refused while the first holds the lock.
-"$MUBENCH" run --suite quick --jobs 1 --repetitions 1 --out "$TMP/busy" >/dev/null 2>&1 &
+"$MUBENCH" run --suite "$MEDIUM" --jobs 1 --out "$TMP/busy" >/dev/null 2>&1 &
 busy=$!
 # Wait for the first run to take its lock (a fixed sleep flakes on a busy machine).
 for _ in $(seq 100); do [ -e "$TMP/.busy.mubench-lock" ] && break; sleep 0.1; done
@@ -243,7 +246,7 @@ expect 2 "no jobs" -- "$MUBENCH" gate --baseline "$TMP/empty.json" --current "$T
 echo '[1, 2]' >"$TMP/list.json"
 expect 2 "expected a results object" -- "$MUBENCH" gate --baseline "$TMP/res/results.json" --current "$TMP/list.json"
 expect 2 "expected a results object" -- "$MUBENCH" gate --update-baseline --baseline "$TMP/base.json" --current "$TMP/list.json"
-expect 0 "" -- "$MUBENCH" run --suite quick --shard 0/2 --repetitions 1 --out "$TMP/sh0"
+expect 0 "" -- "$MUBENCH" run --suite "$MEDIUM" --shard 0/2 --repetitions 1 --out "$TMP/sh0"
 expect 2 "merge the shards first" -- "$MUBENCH" gate --baseline "$TMP/sh0/results.json" --current "$TMP/sh0/results.json"
 expect 2 "shard 1/2 is missing" -- "$MUBENCH" merge "$TMP/sh0" --out "$TMP/merged"
 expect 2 "given twice" -- "$MUBENCH" merge "$TMP/sh0" "$TMP/sh0" --out "$TMP/merged"
