@@ -18,6 +18,16 @@ Suite Parse(const std::string& datasets) {
   return ParseSuite("name: t\ndescription: t\nforces: [truth]\nestimators:\n  - {name: lm}\ndatasets:\n" + datasets, "test.yaml");
 }
 
+// The error a suite with these dataset entries gives ("no error" when none).
+std::string ErrorOf(const std::string& datasets) {
+  try {
+    Parse(datasets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST(SuiteInstances, ExpandInstanceZeroAsWritten) {
   const Suite s = Parse("  - {label: c, scenario: chicane, roads: [dry, wet, 0.3], mode: concat, seed: 5, instances: 3, params: {speed_kmh: 50}}\n");
   ASSERT_EQ(s.datasets.size(), 3u);
@@ -64,19 +74,11 @@ TEST(SuiteInstances, InstanceKIsTheSameWhateverN) {
 }
 
 TEST(SuiteInstances, ErrorsNameTheKey) {
-  auto message = [](const std::string& ds) {
-    try {
-      Parse(ds);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_NE(message("  - {label: f, file: logs/x, instances: 2}\n").find("'file' and 'instances' exclude each other"), std::string::npos);
-  EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 0}\n").find("key 'instances': expected a whole number from 1 to 1000"),
+  EXPECT_NE(ErrorOf("  - {label: f, file: logs/x, instances: 2}\n").find("'file' and 'instances' exclude each other"), std::string::npos);
+  EXPECT_NE(ErrorOf("  - {label: c, scenario: chicane, instances: 0}\n").find("key 'instances': expected a whole number from 1 to 1000"),
             std::string::npos);
-  EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2.5}\n").find("key 'instances'"), std::string::npos);
-  EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2}\n  - {label: 'c#1', scenario: chicane}\n").find("used twice"),
+  EXPECT_NE(ErrorOf("  - {label: c, scenario: chicane, instances: 2.5}\n").find("key 'instances'"), std::string::npos);
+  EXPECT_NE(ErrorOf("  - {label: c, scenario: chicane, instances: 2}\n  - {label: 'c#1', scenario: chicane}\n").find("used twice"),
             std::string::npos);
 }
 
@@ -142,21 +144,13 @@ TEST(SuiteInstances, AxesAreChosenAndOneAxisOffLeavesTheOthers) {
 }
 
 TEST(SuiteInstances, AxesErrorsNameTheKey) {
-  auto message = [](const std::string& ds) {
-    try {
-      Parse(ds);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2, instance_axes: [wind]}\n").find("key 'instance_axes': unknown axis 'wind'"),
+  EXPECT_NE(ErrorOf("  - {label: c, scenario: chicane, instances: 2, instance_axes: [wind]}\n").find("key 'instance_axes': unknown axis 'wind'"),
             std::string::npos);
-  EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2, instance_axes: [tire, tire]}\n").find("given twice"), std::string::npos);
-  EXPECT_NE(message("  - {label: c, scenario: chicane, instance_axes: [tire]}\n").find("needs 'instances'"), std::string::npos);
-  EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2, instance_axes: tire}\n").find("expected a list"), std::string::npos);
-  EXPECT_NE(message("  - {label: c, scenario: chicane, instances: 2, instance_axes: []}\n").find("expected at least one axis"), std::string::npos);
-  EXPECT_NE(message("  - {label: f, file: logs/x, instance_axes: [tire]}\n").find("exclude each other"), std::string::npos);
+  EXPECT_NE(ErrorOf("  - {label: c, scenario: chicane, instances: 2, instance_axes: [tire, tire]}\n").find("given twice"), std::string::npos);
+  EXPECT_NE(ErrorOf("  - {label: c, scenario: chicane, instance_axes: [tire]}\n").find("needs 'instances'"), std::string::npos);
+  EXPECT_NE(ErrorOf("  - {label: c, scenario: chicane, instances: 2, instance_axes: tire}\n").find("expected a list"), std::string::npos);
+  EXPECT_NE(ErrorOf("  - {label: c, scenario: chicane, instances: 2, instance_axes: []}\n").find("expected at least one axis"), std::string::npos);
+  EXPECT_NE(ErrorOf("  - {label: f, file: logs/x, instance_axes: [tire]}\n").find("exclude each other"), std::string::npos);
 }
 
 TEST(SuiteInstances, TheSimulationUsesWhatTheInstanceDrew) {
