@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(mubench VERSION 0.2.0 LANGUAGES CXX)
+project(mubench VERSION 0.3.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -154,7 +154,7 @@ set(MUBENCH_PUBLIC_HEADERS
   core/dataset.h core/error.h core/friction_range.h core/mu_estimator.h core/observer.h core/options.h core/provenance.h core/quantile.h core/stopwatch.h
   core/sensor_sample.h core/vehicle_params.h core/wheels.h
   estimators/dugoff_window.h estimators/excitation.h estimators/plugin.h estimators/registry.h
-  estimators/claim_memory.h estimators/sliding_window.h estimators/window_solver.h estimators/observers/observer_registry.h)
+  estimators/claim_guard.h estimators/claim_memory.h estimators/sliding_window.h estimators/window_solver.h estimators/observers/observer_registry.h)
 foreach(h ${MUBENCH_PUBLIC_HEADERS})
   get_filename_component(dir ${h} DIRECTORY)
   install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mubench/${dir})

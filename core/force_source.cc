@@ -133,6 +133,9 @@ std::vector<TireSample> TireSamplesFromStates(const Dataset& ds, const std::vect
     o.fx_n = std::isfinite(s.fx_n) ? s.fx_n : 0.0;
     o.mz_nm = s.mz_nm;
     o.kappa = s.kappa;
+    o.var_fy_n2 = s.var_fy;
+    o.var_fz_n2 = s.var_fz;
+    o.var_alpha_rad2 = s.var_alpha;
     if (IsFront(wheel) && std::isfinite(states[i].steer_torque)) {
       const TireState& p = states[i].tires[wheel == kFL ? kFR : kFL];
       o.axle_mz_nm = AxleAligningMoment(v, states[i].steer_torque, s.fy_n + p.fy_n);

@@ -51,6 +51,11 @@ struct TireSample {
   /// else its wheel speeds x R); NaN where not. Claims are held for a
   /// distance driven, not a time (estimators/claim_memory.h).
   double speed_mps = NAN;
+  /// The source's variances of Fy, Fz (N^2) and alpha (rad^2) where it gives
+  /// them (the observers' `var_fy`, `var_fz`, `var_alpha`); 0 for the truth;
+  /// NaN where unknown (a hub's measured forces). They set the noise the
+  /// model-free bound allows for (estimators/claim_guard.h).
+  double var_fy_n2 = NAN, var_fz_n2 = NAN, var_alpha_rad2 = NAN;
 };
 
 enum class MuStatus {
@@ -73,6 +78,15 @@ inline constexpr std::array<double, kRoadClasses> kRoadClassLower = {0.75, 0.4, 
 inline constexpr std::array<double, kRoadClasses> kRoadClassUpper = {1e9, 0.75, 0.4, 0.12};
 /// Index of mu's class in kRoadClassNames (0 dry ... 3 ice).
 int RoadClassIndex(double mu);
+
+/// What the claim guard (estimators/claim_guard.h) did to an answer.
+enum class ClaimCheck : unsigned char {
+  kKept,          ///< the answer kept the invariants as given
+  kRaisedToBound, ///< a converged interval reaching below its span's model-free bound: it starts there, and so does mu
+  kBelowBound,    ///< a converged interval wholly below that bound: now a `lower_bound` at it
+  kTooWide,       ///< a converged interval wider than kMaxConvergedWidth: now an interval without a point
+  kUpperDropped,  ///< a bound's upper end below what the data shows: dropped
+};
 
 struct MuEstimate {
   std::optional<double> mu;        ///< present exactly when status is kConverged
@@ -107,7 +121,20 @@ struct MuEstimate {
   /// driven, estimators/claim_memory.h) and was replaced by what the samples
   /// since then show alone.
   bool claim_expired = false;
+  /// The evidence span: the first and last sample time (s) the claim rests
+  /// on (a window's first and last usable sample; an online estimator's
+  /// memory). Empty where the estimator gives none: the claim guard then
+  /// takes the claim memory's span (docs/estimators.md, "Claims and their
+  /// evidence").
+  std::optional<double> evidence_from_s, evidence_to_s;
+  ClaimCheck claim_check = ClaimCheck::kKept;
 };
+
+/// The widest interval reported as `converged` (mu_upper - mu_lower): a claim
+/// whose nominal 90 % interval spans more (two road classes and more) is an
+/// interval without a point, reported as `lower_bound` with its `mu_upper`
+/// (docs/estimators.md, "Claims and their evidence").
+inline constexpr double kMaxConvergedWidth = 0.2;
 
 /// The road state an estimate reports (docs/metrics.md, "Road state"): when
 /// converged, the most probable class where the estimator gives

@@ -34,6 +34,7 @@ void ClaimMemory::Reset() {
   last_t_ = 0.0;
   started_ = false;
   window_.clear();
+  stamps_.clear();
 }
 
 MuEstimate ClaimMemory::Apply(const TireSample& s, MuEstimate e) {
@@ -56,6 +57,12 @@ MuEstimate ClaimMemory::Apply(const TireSample& s, MuEstimate e) {
     window_.push_back({odometer_, use});
   }
   while (!window_.empty() && window_.front().at_m < odometer_ - o_.memory_m) window_.pop_front();
+  if (std::isfinite(s.t_s) && s.t_s >= last_t_) stamps_.push_back({odometer_, s.t_s});
+  while (stamps_.size() > 1 && stamps_.front().at_m < odometer_ - o_.memory_m) stamps_.pop_front();
+  if (!e.evidence_from_s && !stamps_.empty()) {
+    e.evidence_from_s = SpanStart();
+    e.evidence_to_s = last_t_;
+  }
   const double shown = RecentUse();
   // The claim's level and whether the memory holds evidence for it.
   bool supported = true;
@@ -87,6 +94,10 @@ MuEstimate ClaimMemory::Apply(const TireSample& s, MuEstimate e) {
     for (std::size_t k = 0; k < e.road_p->size(); ++k) (*e.road_p)[k] = kRoadClassUpper[k] > bound ? 1.0 / n : 0.0;
   }
   e.claim_expired = true;
+  if (!stamps_.empty()) {
+    e.evidence_from_s = SpanStart();
+    e.evidence_to_s = last_t_;
+  }
   return e;
 }
 

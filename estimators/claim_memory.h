@@ -47,7 +47,8 @@ class ClaimMemory {
  public:
   explicit ClaimMemory(ClaimMemoryOptions o = {}) : o_(o) {}
   void Reset();
-  /// Takes the sample and the estimator's answer to it; returns the answer,
+  /// Takes the sample and the estimator's answer to it; returns the answer
+  /// (with the memory's span as its evidence span where it gives none),
   /// or, where its claim has no evidence within the memory, what the
   /// samples of the memory show alone (a `lower_bound` of their largest
   /// |F| / Fz, capped at the claim's lower end; `no_data` without one; road_p,
@@ -55,6 +56,9 @@ class ClaimMemory {
   MuEstimate Apply(const TireSample& s, MuEstimate e);
   /// The largest |F| / Fz of the usable samples within the memory (0: none).
   double RecentUse() const { return window_.empty() ? 0.0 : window_.front().use; }
+  /// Time of the oldest sample within the memory (NaN: none): the evidence
+  /// span an estimator without a span of its own reports, [this, now].
+  double SpanStart() const { return stamps_.empty() ? NAN : stamps_.front().t; }
   /// Distance driven since Reset or the last discontinuity (m).
   double Odometer() const { return odometer_; }
   const ClaimMemoryOptions& options() const { return o_; }
@@ -63,10 +67,14 @@ class ClaimMemory {
   struct Entry {
     double at_m, use;
   };
+  struct Stamp {
+    double at_m, t;
+  };
   ClaimMemoryOptions o_;
   double odometer_ = 0.0, last_t_ = 0.0;
   bool started_ = false;
   std::deque<Entry> window_;  ///< decreasing use: the front is the largest within the memory
+  std::deque<Stamp> stamps_;  ///< every sample's time within the memory: the front is the memory's span start
 };
 
 }  // namespace mubench

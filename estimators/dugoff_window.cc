@@ -11,7 +11,7 @@ DugoffTerm DugoffWindow::TermOf(const TireSample& s) {
   const double y = t > 0 ? -s.fy_n : s.fy_n, fx = std::abs(s.fx_n);
   // hypot(y, 0) is |y| exactly; most sources have no Fx, and hypot is slow.
   const double f = fx == 0.0 ? std::abs(y) : std::hypot(y, fx);
-  return {s.fz_n, s.fz_n * s.fz_n / (4.0 * lin), y, lin, 2.0 * lin / s.fz_n, fx, f, lin / s.fz_n, f / s.fz_n};
+  return {s.fz_n, s.fz_n * s.fz_n / (4.0 * lin), y, lin, 2.0 * lin / s.fz_n, fx, f, lin / s.fz_n, f / s.fz_n, s.t_s};
 }
 
 void DugoffWindow::Add(const TireSample& s) { terms_.push_back(TermOf(s)); }

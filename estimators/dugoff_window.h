@@ -27,6 +27,7 @@ struct DugoffTerm {
   double f = 0.0;        ///< |F| = hypot(y, fx) (N): the combined force
   double x = 0.0;        ///< lin / Fz: the linear tire's force ratio (slip demand)
   double f_ratio = 0.0;  ///< |F| / Fz: the combined force ratio
+  double t = 0.0;        ///< the sample's time (s): a window's evidence span
 };
 
 class DugoffWindow {

@@ -37,6 +37,7 @@ void FilterMuEstimator::Reset(const VehicleParams& vehicle) {
   filter_->Reset(vehicle);
   for (auto& e : excitation_) e->Reset();
   for (auto& m : memory_) m.Reset();
+  for (auto& g : guard_) g.Reset();
   skipped_ = 0;
 }
 
@@ -102,7 +103,12 @@ std::array<MuEstimate, kNumWheels> FilterMuEstimator::Update(const SensorSample&
     TireSample ts{s.t, t.fy_n, t.fz_n, t.alpha_rad, v_.cornering_stiffness_n_per_rad(w)};
     ts.speed_mps = s.vx;
     ts.discontinuity = forces.reinitialised;
-    out[w] = memory_[w].Apply(ts, out[w]);
+    ts.var_fy_n2 = t.var_fy;
+    ts.var_fz_n2 = t.var_fz;
+    ts.var_alpha_rad2 = t.var_alpha;
+    // The claim guard on the filter's own tire samples, as for the tire-level
+    // estimators (estimators/claim_guard.h).
+    out[w] = guard_[w].Apply(ts, memory_[w].Apply(ts, out[w]));
   }
   return out;
 }

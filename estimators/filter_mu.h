@@ -17,6 +17,7 @@
 #include "core/mu_estimator.h"
 #include "core/observer.h"
 #include "estimators/excitation.h"
+#include "estimators/claim_guard.h"
 #include "estimators/claim_memory.h"
 #include "estimators/observers/filter_observer.h"
 
@@ -46,6 +47,7 @@ class FilterMuEstimator {
   std::array<std::unique_ptr<OnlineExcitation>, kNumWheels> excitation_;
   VehicleParams v_;
   std::size_t skipped_ = 0;
+  std::array<ClaimGuard, kNumWheels> guard_;
   std::array<ClaimMemory, kNumWheels> memory_{ClaimMemory(o_.claim), ClaimMemory(o_.claim), ClaimMemory(o_.claim), ClaimMemory(o_.claim)};
 };
 

@@ -425,23 +425,39 @@ MuEstimate ImmEstimator::Finish(MuEstimate e, long long i) {
     e.status = MuStatus::kLowerBound;
     return e;
   }
-  // Combination: the mixture's mean and variance; each mode's variance is
-  // inflated by correlation_samples (the EKF took correlated residuals as
-  // independent ones, which shrinks it too fast).
-  double mean = 0, var = 0;
-  for (int j = 0; j < kModes; ++j) mean += prob_[static_cast<std::size_t>(j)] * m_[static_cast<std::size_t>(j)].mu;
+  // The interval: the 5 % and 95 % quantiles of the mixture of the modes'
+  // normals, each mode's variance inflated by correlation_samples (the EKF
+  // took correlated residuals as independent ones, which shrinks it too
+  // fast). A runner-up of a few per cent moves the quantiles a little, where
+  // the mixture's mean and variance would widen the interval by its whole
+  // distance.
+  std::array<double, kModes> sd{};
+  double x_lo = 1e300, x_hi = -1e300;
   for (int j = 0; j < kModes; ++j) {
     const auto u = static_cast<std::size_t>(j);
-    const double d = m_[u].mu - mean;
-    var += prob_[u] * (o_.correlation_samples * m_[u].pmm + d * d);
+    sd[u] = std::sqrt(std::max(o_.correlation_samples * m_[u].pmm, 1e-12));
+    x_lo = std::min(x_lo, m_[u].mu - 8 * sd[u]);
+    x_hi = std::max(x_hi, m_[u].mu + 8 * sd[u]);
   }
-  const double sd = std::sqrt(var);
+  auto quantile = [&](double q) {
+    double a = x_lo, b = x_hi;
+    for (int it = 0; it < 40 && b - a > 1e-5; ++it) {
+      const double x = 0.5 * (a + b);
+      double cdf = 0;
+      for (int j = 0; j < kModes; ++j) {
+        const auto u = static_cast<std::size_t>(j);
+        cdf += prob_[u] * 0.5 * std::erfc((m_[u].mu - x) / (sd[u] * std::sqrt(2.0)));
+      }
+      (cdf < q ? a : b) = x;
+    }
+    return 0.5 * (a + b);
+  };
   // The reported mu is the most probable mode's (in its class, so that its
   // class and the most probable mode agree; the mixture mean would be pulled
   // across a class limit by a runner-up); the interval holds it and the bound.
   const double mu = std::clamp(m_[ut].mu, lo_[ut], std::nextafter(hi_[ut], 0.0));
-  double lo = std::max(mean - 1.645 * sd, bound_);
-  double hi = mean + 1.645 * sd;
+  double lo = std::max(quantile(0.05), bound_);
+  double hi = quantile(0.95);
   lo = std::min(lo, mu);
   hi = std::max(hi, mu);
   e.status = MuStatus::kConverged;

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "estimators/brush_lm.h"
 #include "estimators/ceres_lm.h"
+#include "estimators/claim_guard.h"
 #include "estimators/exact.h"
 #include "estimators/exact_incremental.h"
 #include "estimators/gradient_descent.h"
@@ -160,7 +161,9 @@ std::unique_ptr<MuEstimator> CreateEstimator(const std::string& name, const Opti
   }
   if (!info->create)
     throw InputError(fmt::format("estimator '{}' reads the vehicle's sensors, not tire samples", name));
-  return info->create(options);
+  // Every answer passes the claim guard (estimators/claim_guard.h): one
+  // definition of a claim's evidence for the built-in estimators and plugins.
+  return std::make_unique<GuardedEstimator>(info->create(options));
 }
 
 std::unique_ptr<FilterMuEstimator> CreateVehicleEstimator(const std::string& name, const OptionMap& options) {

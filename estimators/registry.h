@@ -50,7 +50,8 @@ const std::vector<EstimatorInfo>& Estimators();
 /// functions do not match. Not thread-safe: register before running anything.
 void RegisterEstimator(EstimatorInfo info);
 const EstimatorInfo* FindEstimator(const std::string& name);
-/// Creates by name; an unknown name or option is an InputError listing what is valid.
+/// Creates by name, its answers through the claim guard (estimators/claim_guard.h);
+/// an unknown name or option is an InputError listing what is valid.
 std::unique_ptr<MuEstimator> CreateEstimator(const std::string& name, const OptionMap& options = {});
 /// Creates a vehicle-level estimator (ekf_mu, ukf_mu) by name.
 std::unique_ptr<FilterMuEstimator> CreateVehicleEstimator(const std::string& name, const OptionMap& options = {});

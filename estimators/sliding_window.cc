@@ -186,6 +186,8 @@ MuEstimate SlidingWindowEstimator::PartialBound() {
   }
   e.status = MuStatus::kLowerBound;
   e.mu_lower = LowerBoundOf(window_.terms().data(), window_.size(), eo_.bound_quantile, WarmUpNoise(window_), ws_);
+  e.evidence_from_s = window_.terms().front().t;
+  e.evidence_to_s = window_.terms().back().t;
   return e;
 }
 
@@ -334,6 +336,10 @@ MuEstimate SlidingWindowEstimator::FitWindow() {
   e.fresh = true;
   e.samples_used = n;
   e.samples_skipped = skipped_;
+  if (n > 0) {
+    e.evidence_from_s = terms[0].t;
+    e.evidence_to_s = terms[n - 1].t;
+  }
   if (n < static_cast<std::size_t>(wo_.min_samples)) {
     last_fit_ = WindowFit{};  // no fit: nothing for the change test to refer to
     if (n > 0) e.mu_lower = LowerBoundOf(terms, n, eo_.bound_quantile, 0.0, ws_);

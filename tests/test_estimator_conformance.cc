@@ -78,7 +78,18 @@ TEST_P(Conformance, RecoversMuFromExcitedDugoffData) {
       e = est->Update(s);
       CheckSane(e);
     }
-    ASSERT_EQ(e.status, MuStatus::kConverged) << GetParam() << " mu " << mu;
+    if (e.claim_check == ClaimCheck::kTooWide) {
+      // An estimator whose own interval is wider than a claim may be (imm's
+      // model error on the plateau: 0.22 at mu 0.9, 0.31 at 1.2) reports it
+      // as an interval without a point; it must hold the truth.
+      ASSERT_EQ(e.status, MuStatus::kLowerBound) << GetParam();
+      ASSERT_TRUE(e.mu_lower && e.mu_upper) << GetParam();
+      EXPECT_GT(*e.mu_upper - *e.mu_lower, kMaxConvergedWidth) << GetParam();
+      EXPECT_LE(*e.mu_lower, mu + 1e-9) << GetParam();
+      EXPECT_GE(*e.mu_upper, mu - 1e-9) << GetParam();
+      continue;
+    }
+    ASSERT_EQ(e.status, MuStatus::kConverged) << GetParam() << " mu " << mu << " check " << int(e.claim_check);
     EXPECT_NEAR(*e.mu, mu, online() ? 1e-2 : 1e-3) << GetParam();
     ASSERT_TRUE(e.mu_lower);
     EXPECT_LE(*e.mu_lower, mu * (1 + 1e-9));

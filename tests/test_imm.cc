@@ -57,7 +57,7 @@ void CheckProbabilities(const MuEstimate& e) {
 // its random walk).
 TEST(Imm, DugoffTruthRightModeWinsAtEveryNominalRoad) {
   for (double mu : {0.9, 0.6, 0.2, 0.05}) {
-    auto est = CreateEstimator("imm");
+    auto est = CreateImm({});  // imm's own claims, before the claim guard (its intervals are wider than 0.2 on the plateau: tests/test_estimator_conformance.cc)
     MuEstimate e;
     for (const auto& s : DugoffSweep({.mu = mu, .samples = 6000, .alpha_amp_rad = 0.15})) {
       e = est->Update(s);
@@ -76,7 +76,7 @@ TEST(Imm, DugoffTruthRightModeWinsAtEveryNominalRoad) {
 // the model-error term dominates on these forces).
 TEST(Imm, DugoffTruthWithNoise) {
   for (double mu : {0.9, 0.6, 0.2}) {
-    auto est = CreateEstimator("imm");
+    auto est = CreateImm({});  // imm's own claims, before the claim guard (its intervals are wider than 0.2 on the plateau: tests/test_estimator_conformance.cc)
     MuEstimate e;
     for (const auto& s : DugoffSweep({.mu = mu, .samples = 6000, .alpha_amp_rad = 0.15, .fy_noise_n = 40, .seed = 3})) {
       e = est->Update(s);

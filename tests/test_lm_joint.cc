@@ -20,11 +20,22 @@ MuEstimate Last(MuEstimator& e, const std::vector<TireSample>& data) {
 TEST(LmJoint, AvoidsTheStiffnessTrap) {
   const auto soft_linear = testing::DugoffSweep(
       {.mu = 0.9, .samples = 2000, .alpha_amp_rad = testing::LinearAmplitude(0.9), .stiffness_scale = 0.9});
-  // The seed's LM, run as the paper ran it: a confident, wrong, low number.
-  auto seed_lm = CreateEstimator("lm", {{"excitation", "false"}});
+  // The seed's LM, run as the paper ran it (its own answer, before the claim
+  // guard): a confident, wrong, low number.
+  auto seed_lm = FindEstimator("lm")->create({{"excitation", "false"}});
   const MuEstimate trapped = Last(*seed_lm, soft_linear);
   ASSERT_EQ(trapped.status, MuStatus::kConverged);
   EXPECT_LT(*trapped.mu, 0.5);
+  // Through the registry the claim guard withdraws the point: its interval
+  // (0.31-0.71) spans more than a claim may (estimators/claim_guard.h), and
+  // its lower end rises to the window's own bound (0.355).
+  auto guarded = CreateEstimator("lm", {{"excitation", "false"}});
+  const MuEstimate withdrawn = Last(*guarded, soft_linear);
+  EXPECT_EQ(withdrawn.status, MuStatus::kLowerBound);
+  EXPECT_EQ(withdrawn.claim_check, ClaimCheck::kTooWide);
+  ASSERT_TRUE(withdrawn.mu_lower && trapped.mu_lower && withdrawn.mu_upper);
+  EXPECT_GT(*withdrawn.mu_lower, *trapped.mu_lower);
+  EXPECT_LE(*withdrawn.mu_lower, 0.9);
   // lm_joint, even without the excitation test: the stiffness explains the data.
   auto joint = CreateEstimator("lm_joint", {{"excitation", "false"}});
   const MuEstimate j = Last(*joint, soft_linear);

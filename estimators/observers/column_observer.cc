@@ -12,7 +12,9 @@ TireStates ColumnObserver::Update(const SensorSample& s) {
     t.fx_n = truth_ ? s.true_fx[w] : s.fx[w];
     t.mz_nm = truth_ ? s.true_mz[w] : s.mz[w];
     t.kappa = truth_ ? s.true_kappa[w] : s.kappa[w];
-    t.var_fy = t.var_fz = t.var_alpha = 0.0;
+    // The truth has no noise; a hub's measured forces have some, of a size the
+    // dataset does not say (NaN: the claim guard measures it).
+    t.var_fy = t.var_fz = t.var_alpha = truth_ ? 0.0 : kNaN;
   }
   out.vx = s.vx;
   out.steer_torque = s.steer_torque;  // a sensor with either source: there is no noise-free column of it
