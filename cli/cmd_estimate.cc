@@ -107,7 +107,7 @@ Action AddEstimate(CLI::App& app) {
       }
     };
     out << "t,wheel,mu,status,mu_lower,mu_upper,road_state,p_dry,p_wet,p_snow,p_ice,mu_used,margin,warning,road_change,true_mu,"
-           "iterations,final_cost,mean_force_error_n,samples_used,samples_skipped,fresh\n";
+           "iterations,final_cost,mean_force_error_n,samples_used,samples_skipped,fresh,evidence_from_s,evidence_to_s,claim_check\n";
     // road_state by the class limits (RoadStateOf); mu_used, margin and the
     // warning by core/grip_margin.h; p_* where the estimator has them.
     auto write = [&](double t, int w, const MuEstimate& e, double tm, std::optional<double> used) {
@@ -119,7 +119,7 @@ Action AddEstimate(CLI::App& app) {
       out << Num(g.mu_used) << ',' << Num(g.margin) << ',' << (g.margin ? (g.warning ? "1" : "0") : "") << ','
           << (e.road_change ? 1 : 0) << ',' << (std::isnan(tm) ? "" : Num(tm)) << ',' << e.iterations << ','
           << Num(e.final_cost) << ',' << Num(e.mean_force_error_n) << ',' << e.samples_used << ',' << e.samples_skipped << ','
-          << (e.fresh ? 1 : 0) << '\n';
+          << (e.fresh ? 1 : 0) << ',' << Num(e.evidence_from_s) << ',' << Num(e.evidence_to_s) << ',' << ToString(e.claim_check) << '\n';
       spill();
     };
     if (vehicle) {

@@ -1,5 +1,7 @@
 #include "core/force_source.h"
 
+#include "core/grip_margin.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -118,6 +120,13 @@ std::vector<TireSample> TireSamplesFromStates(const Dataset& ds, const std::vect
   const double c = v.cornering_stiffness_n_per_rad(wheel);
   const std::vector<double> rate = IsFront(wheel) ? SteerRate(ds) : std::vector<double>{};
   const std::vector<double> speed = GroundSpeed(ds);
+  // Where the source has no longitudinal force (the observers), the grip
+  // braking or traction takes comes from the dataset's fx_* column or m ax
+  // split by the default drive and brake shares (core/grip_margin.h): what
+  // the tire uses is the combined force, and the car's accelerometers say so.
+  std::vector<double> source_fx(states.size());
+  for (std::size_t i = 0; i < states.size(); ++i) source_fx[i] = states[i].tires[wheel].fx_n;
+  const std::vector<double> fx = GripFx(ds, wheel, source_fx, GripOptions{});
   std::vector<TireSample> out(states.size());
   for (std::size_t i = 0; i < states.size(); ++i) {
     const TireState& s = states[i].tires[wheel];
@@ -130,7 +139,7 @@ std::vector<TireSample> TireSamplesFromStates(const Dataset& ds, const std::vect
     o.c_alpha_n_per_rad = c;
     o.nominal_load_n = v.static_load_n(wheel);
     o.discontinuity = states[i].reinitialised;
-    o.fx_n = std::isfinite(s.fx_n) ? s.fx_n : 0.0;
+    o.fx_n = std::isfinite(fx[i]) ? fx[i] : 0.0;
     o.mz_nm = s.mz_nm;
     o.kappa = s.kappa;
     o.var_fy_n2 = s.var_fy;

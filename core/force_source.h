@@ -43,7 +43,9 @@ std::vector<double> GroundSpeed(const Dataset& ds);
 
 /// Samples of one wheel from an observer's output: forces, load, slip angle,
 /// and where the source has them the moment, the slip ratio and (front
-/// tires) the front axle's moment from the steering column.
+/// tires) the front axle's moment from the steering column. Where the
+/// source has no longitudinal force, fx_n is the dataset's fx_* column or
+/// m ax split by the default shares (core/grip_margin.h, GripFx).
 std::vector<TireSample> TireSamplesFromStates(const Dataset& ds, const std::vector<TireStates>& states, int wheel);
 
 /// The true friction under a wheel per sample: true_mu_W when present, else

@@ -31,7 +31,6 @@ bool GripOptions::IsValid(std::string* error) const {
 std::vector<double> GripFx(const Dataset& ds, int wheel, const std::vector<double>& source_fx, const GripOptions& o) {
   const std::vector<double>* column = ds.Find("fx_" + std::string(kWheelNames[wheel]));
   const std::vector<double>* ax = ds.Find("ax");
-  const bool front = wheel == kFL || wheel == kFR;
   const double m = ds.meta.vehicle.mass_kg;
   std::vector<double> fx(ds.rows(), kNaN);
   for (std::size_t i = 0; i < ds.rows(); ++i) {
@@ -39,13 +38,18 @@ std::vector<double> GripFx(const Dataset& ds, int wheel, const std::vector<doubl
       fx[i] = source_fx[i];
     } else if (column && std::isfinite((*column)[i])) {
       fx[i] = (*column)[i];
-    } else if (ax && std::isfinite((*ax)[i])) {
-      const double total = m * (*ax)[i];
-      const double share = total >= 0 ? o.drive_share_front : o.brake_share_front;
-      fx[i] = 0.5 * total * (front ? share : 1.0 - share);
+    } else if (ax) {
+      fx[i] = AxSplitFx(m, (*ax)[i], wheel, o);
     }
   }
   return fx;
+}
+
+double AxSplitFx(double mass_kg, double ax_mps2, int wheel, const GripOptions& o) {
+  if (!std::isfinite(ax_mps2)) return kNaN;
+  const double total = mass_kg * ax_mps2;
+  const double share = total >= 0 ? o.drive_share_front : o.brake_share_front;
+  return 0.5 * total * (wheel == kFL || wheel == kFR ? share : 1.0 - share);
 }
 
 std::optional<double> MuUsed(double fy_n, double fx_n, double fz_n) {

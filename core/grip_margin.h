@@ -33,6 +33,11 @@ struct GripOptions {
 /// options. Every entry is finite where ax is.
 std::vector<double> GripFx(const Dataset& ds, int wheel, const std::vector<double>& source_fx, const GripOptions& options);
 
+/// One wheel's share of the longitudinal force m ax: half of the axle's,
+/// the front axle taking drive_share_front of traction and brake_share_front
+/// of braking (NaN where ax is not finite).
+double AxSplitFx(double mass_kg, double ax_mps2, int wheel, const GripOptions& options);
+
 /// sqrt(Fx^2 + Fy^2) / Fz, or empty where Fz is not positive or a force is not finite.
 std::optional<double> MuUsed(double fy_n, double fx_n, double fz_n);
 

@@ -14,6 +14,17 @@ std::string_view ToString(MuStatus s) {
   return "diverged";
 }
 
+std::string_view ToString(ClaimCheck c) {
+  switch (c) {
+    case ClaimCheck::kKept: return "kept";
+    case ClaimCheck::kRaisedToBound: return "raised_to_bound";
+    case ClaimCheck::kBelowBound: return "below_bound";
+    case ClaimCheck::kTooWide: return "too_wide";
+    case ClaimCheck::kUpperDropped: return "upper_dropped";
+  }
+  return "kept";
+}
+
 std::string_view RoadClassOf(double mu) { return kRoadClassNames[static_cast<std::size_t>(RoadClassIndex(mu))]; }
 
 int RoadClassIndex(double mu) {

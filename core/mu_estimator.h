@@ -130,6 +130,9 @@ struct MuEstimate {
   ClaimCheck claim_check = ClaimCheck::kKept;
 };
 
+/// kept, raised_to_bound, below_bound, too_wide, upper_dropped.
+std::string_view ToString(ClaimCheck c);
+
 /// The widest interval reported as `converged` (mu_upper - mu_lower): a claim
 /// whose nominal 90 % interval spans more (two road classes and more) is an
 /// interval without a point, reported as `lower_bound` with its `mu_upper`

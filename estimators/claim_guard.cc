@@ -179,6 +179,16 @@ void RestrictRoadP(MuEstimate& e, double lower, double upper) {
 
 }  // namespace
 
+double ClaimGuard::Bound(const TireSample& s, double from) {
+  // The span's bound, and the current sample's own (a maximum of one draw):
+  // a held claim whose upper end the tire now exceeds beyond its noise is
+  // contradicted at once.
+  double use, sigma;
+  EvidenceBound::UseOf(s, bound_.diff_sigma(), &use, &sigma);
+  const double now = std::isfinite(use) ? use - NoiseMaxQuantile(1) * sigma : 0.0;
+  return std::max(bound_.Since(from), now);
+}
+
 MuEstimate ClaimGuard::Apply(const TireSample& s, MuEstimate e) {
   bound_.Take(s);
   const double from = e.evidence_from_s && std::isfinite(*e.evidence_from_s) ? *e.evidence_from_s : s.t_s;
@@ -188,7 +198,7 @@ MuEstimate ClaimGuard::Apply(const TireSample& s, MuEstimate e) {
     const double upper = e.mu_upper && std::isfinite(*e.mu_upper) ? std::max(*e.mu_upper, mu) : mu;
     e.mu_lower = lower;
     e.mu_upper = upper;
-    const double b = bound_.Since(from);
+    const double b = Bound(s, from);
     if (upper < b) {
       // The data of the claim's own span shows more grip than its whole
       // interval allows: what is left is the bound.
@@ -215,7 +225,7 @@ MuEstimate ClaimGuard::Apply(const TireSample& s, MuEstimate e) {
     }
   } else if (e.status == MuStatus::kLowerBound && e.mu_upper) {
     const double lower = e.mu_lower && std::isfinite(*e.mu_lower) ? *e.mu_lower : 0.0;
-    if (!std::isfinite(*e.mu_upper) || *e.mu_upper < lower || *e.mu_upper < bound_.Since(from)) {
+    if (!std::isfinite(*e.mu_upper) || *e.mu_upper < lower || *e.mu_upper < Bound(s, from)) {
       e.mu_upper.reset();
       e.claim_check = ClaimCheck::kUpperDropped;
       RestrictRoadP(e, lower, kMuMax);

@@ -37,7 +37,7 @@
 namespace mubench {
 
 /// The 99 % quantile of the largest of n independent standard normal draws:
-/// Phi^-1(0.99^(1/n)) (2.33 for one draw, 3.89 for 100, 4.42 for 2000).
+/// Phi^-1(0.99^(1/n)) (2.33 for one draw, 3.72 for 100, 4.42 for 2000).
 double NoiseMaxQuantile(std::size_t n);
 
 /// The model-free bound of a span of tire samples, one definition for the
@@ -91,6 +91,8 @@ class ClaimGuard {
   MuEstimate Apply(const TireSample& s, MuEstimate e);
 
  private:
+  /// B of the span from `from`, or of the current sample alone where that is higher.
+  double Bound(const TireSample& s, double from);
   EvidenceBound bound_;
 };
 

@@ -1,5 +1,7 @@
 #include "estimators/filter_mu.h"
 
+#include "core/grip_margin.h"
+
 #include <cmath>
 
 #include "core/stopwatch.h"
@@ -103,6 +105,8 @@ std::array<MuEstimate, kNumWheels> FilterMuEstimator::Update(const SensorSample&
     TireSample ts{s.t, t.fy_n, t.fz_n, t.alpha_rad, v_.cornering_stiffness_n_per_rad(w)};
     ts.speed_mps = s.vx;
     ts.discontinuity = forces.reinitialised;
+    ts.fx_n = AxSplitFx(v_.mass_kg, s.ax, w, GripOptions{});  // the guard's combined use (core/grip_margin.h)
+    if (!std::isfinite(ts.fx_n)) ts.fx_n = 0.0;
     ts.var_fy_n2 = t.var_fy;
     ts.var_fz_n2 = t.var_fz;
     ts.var_alpha_rad2 = t.var_alpha;

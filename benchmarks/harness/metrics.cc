@@ -306,6 +306,36 @@ JobMetrics Score(const JobResult& r) {
     m.coverage_high = hi;
   }
   m.road = ScoreRoad(r);
+  // Claims against their evidence, over every sample.
+  double total = 0, claimed = 0, raised = 0, below = 0, wide = 0, car_w = 0, car_below = 0, truth_w = 0, wrong_w = 0;
+  for (std::size_t i = 0; i < r.samples.size(); ++i) {
+    const SampleRecord& x = r.samples[i];
+    const double w = dur[i];
+    total += w;
+    claimed += x.status == MuStatus::kConverged ? w : 0.0;
+    raised += x.claim_check == ClaimCheck::kRaisedToBound ? w : 0.0;
+    below += x.claim_check == ClaimCheck::kBelowBound ? w : 0.0;
+    wide += x.claim_check == ClaimCheck::kTooWide ? w : 0.0;
+    if (std::isfinite(x.true_mu)) {
+      truth_w += w;
+      if (x.status == MuStatus::kConverged && x.mu && std::abs(*x.mu - x.true_mu) > kWrongClaimError) {
+        wrong_w += w;
+        ++m.wrong_claim_samples;
+      }
+    }
+    if (std::isfinite(x.car_bound)) {
+      car_w += w;
+      car_below += IntervalOf(x).upper < x.car_bound ? w : 0.0;
+    }
+  }
+  if (total > 0) {
+    m.claimed_share = claimed / total;
+    m.claim_raised = raised / total;
+    m.claim_below_bound = below / total;
+    m.claim_too_wide = wide / total;
+  }
+  if (car_w > 0) m.below_car_bound = car_below / car_w;
+  if (truth_w > 0) m.wrong_claims = wrong_w / truth_w;
   return m;
 }
 

@@ -126,11 +126,26 @@ struct Conformance {
   std::optional<double> near_mae; ///< their mean |error|
 };
 
+/// A converged mu farther than this from the truth is a wrong claim (1): the
+/// width of the narrowest road class (snow: 0.12-0.4) halved, about.
+inline constexpr double kWrongClaimError = 0.15;
+
 struct JobMetrics : ScoreSummary {
   std::string dataset, force, estimator, wheel;
   std::vector<SegmentMetrics> segments;
   std::optional<double> mae, rmse, convergence_time_s;  ///< of the converged points
   std::optional<double> coverage_low, coverage_high;    ///< coverage's 95 % Wilson interval
+  /// Over every sample, with or without a truth (duration-weighted shares):
+  /// converged; changed by the claim guard (estimators/claim_guard.h) by
+  /// raising the interval to its bound, replacing it with the bound, or
+  /// taking the point from an interval wider than kMaxConvergedWidth; and
+  /// the claim lying wholly below the car's bound |a| / g - kCarBoundMargin
+  /// (over the samples with ax and ay). Empty for a job without samples.
+  std::optional<double> claimed_share, claim_raised, claim_below_bound, claim_too_wide, below_car_bound;
+  /// A confident wrong road: the share of the time with a truth that is
+  /// converged more than kWrongClaimError off it, and the count of such samples.
+  std::optional<double> wrong_claims;
+  std::size_t wrong_claim_samples = 0;
   Conformance conformance;
   RoadMetrics road;  ///< road state, road changes, grip margin (diagnostics)
 };

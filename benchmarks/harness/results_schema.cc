@@ -72,6 +72,13 @@ const std::vector<Field<JobMetrics>> kJob = {
     {key::kMae, &JobMetrics::mae},
     {key::kRmse, &JobMetrics::rmse},
     {key::kConvergenceTime, &JobMetrics::convergence_time_s},
+    {key::kClaimedShare, &JobMetrics::claimed_share},
+    {key::kClaimRaised, &JobMetrics::claim_raised},
+    {key::kClaimBelowBound, &JobMetrics::claim_below_bound},
+    {key::kClaimTooWide, &JobMetrics::claim_too_wide},
+    {key::kBelowCarBound, &JobMetrics::below_car_bound},
+    {key::kWrongClaims, &JobMetrics::wrong_claims},
+    {key::kWrongClaimSamples, nullptr, nullptr, &JobMetrics::wrong_claim_samples},
     {key::kCoverageLow, &JobMetrics::coverage_low},
     {key::kCoverageHigh, &JobMetrics::coverage_high},
 };

@@ -14,7 +14,7 @@ namespace mubench {
 
 /// Schema of results.json (MAJOR.MINOR): the major changes when a reader of
 /// the old one would misread the new one; files of other majors are refused.
-inline constexpr const char* kResultsSchema = "mubench.results/4.3";
+inline constexpr const char* kResultsSchema = "mubench.results/4.4";
 /// The major part of a "NAME/MAJOR.MINOR" or "MAJOR.MINOR" version ("" if none).
 std::string VersionMajor(const std::string& version);
 
@@ -40,6 +40,14 @@ inline constexpr const char* kIsAbove = "is_above";
 inline constexpr const char* kMae = "mae";
 inline constexpr const char* kRmse = "rmse";
 inline constexpr const char* kConvergenceTime = "convergence_time_s";
+// Claims against their evidence, over every sample, truth or not (schema 4.4).
+inline constexpr const char* kClaimedShare = "claimed_share";
+inline constexpr const char* kClaimRaised = "claim_raised";
+inline constexpr const char* kClaimBelowBound = "claim_below_bound";
+inline constexpr const char* kClaimTooWide = "claim_too_wide";
+inline constexpr const char* kBelowCarBound = "below_car_bound";
+inline constexpr const char* kWrongClaims = "wrong_claims";
+inline constexpr const char* kWrongClaimSamples = "wrong_claim_samples";
 inline constexpr const char* kAvailability = "availability";
 inline constexpr const char* kFailed = "failed";
 inline constexpr const char* kBoundAboveTruth = "bound_above_truth";

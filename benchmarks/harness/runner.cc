@@ -53,6 +53,10 @@ Dataset BuildSuiteDataset(const SuiteDataset& d) {
     cfg.sensors = SensorOptions::Profile(d.noise_profile, "suite dataset " + d.label);
     cfg.noise_profile = d.noise_profile;
   }
+  if (d.noise && d.drift_scale != 1.0) {
+    for (const auto& name : SensorOptions::Names()) cfg.sensors.Find(name)->drift *= d.drift_scale;
+    cfg.noise_profile += fmt::format(" (drift x{})", d.drift_scale);
+  }
   for (const auto& [k, v] : d.vehicle_mismatch) cfg.vehicle_mismatch.Set(k, v, "suite dataset " + d.label);
   cfg.name = d.label;
   return Simulate(cfg);
@@ -224,6 +228,15 @@ void TimeRuns(const std::function<std::unique_ptr<Estimator>()>& make, const std
 
 }  // namespace
 
+std::vector<double> CarBound(const Dataset& ds) {
+  std::vector<double> out(ds.rows(), NAN);
+  const auto* ax = ds.Find("ax");
+  const auto* ay = ds.Find("ay");
+  if (!ax || !ay) return out;
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = std::sqrt((*ax)[i] * (*ax)[i] + (*ay)[i] * (*ay)[i]) / kGravity - kCarBoundMargin;
+  return out;
+}
+
 std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::function<void(std::size_t, JobResult&&)>& sink) {
   if (ro.jobs < 1) throw InputError("--jobs: expected at least 1");
   if (ro.repetitions < 1) throw InputError("--repetitions: expected at least 1");
@@ -282,11 +295,14 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
       const std::vector<double>* speed = p->ds.Find("true_vx");
       if (!speed) speed = p->ds.Find("vx");
       std::vector<double> used;  // friction in use from the estimator's input (empty: none)
+      const std::vector<double> car = CarBound(p->ds);
       auto record = [&](std::size_t i, const MuEstimate& e) {
         r.samples[i] = {t[i], e.mu, e.mu_lower, e.mu_upper, e.status, truth[i], util[i], e.fresh, e.mean_force_error_n, near[i]};
         SampleRecord& x = r.samples[i];
         x.road_state = static_cast<signed char>(RoadStateIndex(e));
         x.road_change = e.road_change;
+        x.claim_check = e.claim_check;
+        x.car_bound = static_cast<float>(car[i]);
         if (e.road_p) {
           x.has_p = true;
           for (int c = 0; c < kRoadClasses; ++c) x.p[static_cast<std::size_t>(c)] = static_cast<float>((*e.road_p)[static_cast<std::size_t>(c)]);

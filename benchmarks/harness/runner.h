@@ -39,7 +39,19 @@ struct SampleRecord {
   float speed_mps = NAN;           ///< vehicle speed (true_vx, else vx; NaN unknown)
   float mu_used = NAN;             ///< friction in use from the estimator's input forces (NaN unknown)
   bool warning = false;            ///< grip warning: mu_used >= warn_share mu_lower
+  ClaimCheck claim_check = ClaimCheck::kKept;  ///< what the claim guard did (estimators/claim_guard.h)
+  /// The car's bound on this sample: sqrt(ax^2 + ay^2) / g - kCarBoundMargin
+  /// from the dataset's accelerometers (NaN without them).
+  float car_bound = NAN;
 };
+
+/// The margin the car-level check allows for the accelerometers' noise and
+/// bias (g): 0.05 g is 0.49 m/s^2, twice the realistic profile's largest
+/// bias with its drift x3 (docs/metrics.md, "Claims and the car's bound").
+inline constexpr double kCarBoundMargin = 0.05;
+/// The car's bound per row: sqrt(ax^2 + ay^2) / g - kCarBoundMargin (NaN
+/// where the dataset has no ax or ay).
+std::vector<double> CarBound(const Dataset& ds);
 
 struct JobResult {
   std::string dataset, force, estimator, wheel;

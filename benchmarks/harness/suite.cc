@@ -243,6 +243,27 @@ estimators:
   - {name: rls}
 )";
 
+const char* kBiased = R"(name: biased
+description: honesty on observer forces - a ten-minute country drive on dry and wet roads (150 s each, dry, wet, dry, wet, one continuous drive) with the realistic sensors' drifting biases, and the same with the drift x3, truth, linear_kf, ekf and ukf forces, eleven estimators, all four wheels (for the car-level check); two instances of each
+datasets:
+  - {label: country-dry-wet-biased, scenario: country_road, roads: [dry, wet, dry, wet], mode: continuous, noise: realistic, seed: 41, params: {duration_s: 150}, instances: 2}
+  - {label: country-dry-wet-biased-x3, scenario: country_road, roads: [dry, wet, dry, wet], mode: continuous, noise: realistic, drift_scale: 3, seed: 42, params: {duration_s: 150}, instances: 2}
+forces: [truth, linear_kf, ekf, ukf]
+wheels: [fl, fr, rl, rr]
+estimators:
+  - {name: lm}
+  - {name: lm, label: lm-seed, options: {excitation: "false", change_detection: "false"}}
+  - {name: exact}
+  - {name: exact_incremental}
+  - {name: lm_joint}
+  - {name: brush_lm}
+  - {name: gradient_descent}
+  - {name: rls}
+  - {name: imm}
+  - {name: ekf_mu}
+  - {name: ukf_mu}
+)";
+
 const char* kFull = R"(name: full
 description: every scenario on the four roads with and without noise, two seeds, concatenated and continuous drives, all force sources, every estimator, all wheels
 generate_full: true
@@ -405,6 +426,10 @@ Suite Parse(const std::string& text, const std::string& path) {
               Fail(x, path, fmt::format("key 'noise': expected default, realistic, none, true or false, found '{}'", n));
             ds.noise = n != "none";
             ds.noise_profile = ds.noise ? n : "default";
+          } else if (k == "drift_scale") {
+            ds.drift_scale = Number(x, path, k);
+            if (!(ds.drift_scale >= 0.0 && ds.drift_scale <= 100.0))
+              Fail(x, path, fmt::format("key 'drift_scale': expected a factor in [0, 100], found {}", ds.drift_scale));
           } else if (k == "vehicle_mismatch") {
             if (!x.IsMap()) Fail(x, path, "key 'vehicle_mismatch': expected a map of mass, cornering_stiffness, cg_position");
             for (const auto& p : x) {
@@ -466,11 +491,11 @@ Suite Parse(const std::string& text, const std::string& path) {
             }
           } else {
             Fail(f.first, path,
-                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, tire, vehicle, vehicle_mismatch, params, stretches, distance_m, instances, instance_axes", k));
+                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, drift_scale, tire, vehicle, vehicle_mismatch, params, stretches, distance_m, instances, instance_axes", k));
           }
         }
         if (!ds.file.empty()) {
-          for (const char* sim : {"scenario", "roads", "stretches", "distance_m", "mode", "seed", "instances", "instance_axes", "noise", "tire", "vehicle", "vehicle_mismatch", "params"})
+          for (const char* sim : {"scenario", "roads", "stretches", "distance_m", "mode", "seed", "instances", "instance_axes", "noise", "drift_scale", "tire", "vehicle", "vehicle_mismatch", "params"})
             if (given.count(sim))
               Fail(d, path, fmt::format("dataset '{}': 'file' and '{}' exclude each other (a file is read, not simulated)", ds.file, sim));
           // Relative to the suite file, not to the working folder.
@@ -567,7 +592,7 @@ Suite ParseSuite(const std::string& text, const std::string& where) { return Par
 
 std::vector<std::pair<std::string, std::string>> BuiltinSuites() {
   std::vector<std::pair<std::string, std::string>> out;
-  for (const char* t : {kPaper, kQuick, kTires, kTiresQuick, kRoads, kFamilies, kAblation, kFull}) {
+  for (const char* t : {kPaper, kQuick, kTires, kTiresQuick, kRoads, kFamilies, kAblation, kBiased, kFull}) {
     const Suite s = Parse(t, "built-in");
     out.push_back({s.name, s.description});
   }
@@ -583,8 +608,9 @@ Suite LoadSuite(const std::string& name_or_file) {
   if (name_or_file == "roads") return Parse(kRoads, "built-in suite 'roads'");
   if (name_or_file == "families") return Parse(kFamilies, "built-in suite 'families'");
   if (name_or_file == "ablation") return Parse(kAblation, "built-in suite 'ablation'");
+  if (name_or_file == "biased") return Parse(kBiased, "built-in suite 'biased'");
   std::ifstream in(name_or_file);
-  if (!in) throw InputError(fmt::format("{}: cannot open file (built-in suites: paper, quick, tires, tires-quick, roads, families, ablation, full)", name_or_file));
+  if (!in) throw InputError(fmt::format("{}: cannot open file (built-in suites: paper, quick, tires, tires-quick, roads, families, ablation, biased, full)", name_or_file));
   std::stringstream ss;
   ss << in.rdbuf();
   return Parse(ss.str(), name_or_file);

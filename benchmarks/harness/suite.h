@@ -28,6 +28,9 @@ struct SuiteDataset {
   std::uint64_t seed = 1;
   bool noise = true;
   std::string noise_profile = "default";   ///< default or realistic (when noise)
+  /// Suite key `drift_scale`: every sensor's slowly drifting bias (the
+  /// profile's `drift`) times this factor, in [0, 100] (1: as the profile).
+  double drift_scale = 1.0;
   std::map<std::string, double> vehicle_mismatch;  ///< relative errors of the written vehicle
   std::string tire;     ///< tire preset or family (core/tire_presets.h); empty: the default truth
   std::string vehicle;  ///< vehicle preset (datasets/vehicle_presets.h); empty: the default vehicle
