@@ -64,8 +64,13 @@ void EvidenceBound::Reset() {
 void EvidenceBound::UseOf(const TireSample& s, double diff_sigma, double* use, double* sigma) {
   *use = NAN;
   *sigma = NAN;
-  if (!(s.fz_n > 0) || !std::isfinite(s.fy_n) || !std::isfinite(s.t_s)) return;
-  const double fx = std::isfinite(s.fx_n) ? s.fx_n : 0.0;
+  // A sample is evidence where every value of it is finite (IsUsable's
+  // test without the slip-angle floor: the use needs no slip angle, but a
+  // sample with a broken one is a broken sample).
+  if (!(s.fz_n > 0) || !std::isfinite(s.fz_n) || !std::isfinite(s.fy_n) || !std::isfinite(s.t_s) || !std::isfinite(s.alpha_rad) ||
+      !std::isfinite(s.fx_n))
+    return;
+  const double fx = s.fx_n;
   const double f = std::sqrt(fx * fx + s.fy_n * s.fy_n);
   const double u = f / s.fz_n;
   if (!std::isfinite(u) || u > kMuMax) return;
@@ -78,11 +83,11 @@ void EvidenceBound::UseOf(const TireSample& s, double diff_sigma, double* use, d
   *sigma = std::sqrt(var / (s.fz_n * s.fz_n) + diff_sigma * diff_sigma);
 }
 
-void EvidenceBound::Take(const TireSample& s) {
+bool EvidenceBound::Take(const TireSample& s) {
   if (s.discontinuity) Reset();
   double use, sigma;
   UseOf(s, diff_sigma_, &use, &sigma);
-  if (!std::isfinite(use) || (taken_ > 0 && s.t_s < last_t_)) return;
+  if (!std::isfinite(use) || (taken_ > 0 && s.t_s < last_t_)) return false;
   // The noise measured in the samples: for white noise of sigma the second
   // difference u_i - 2 u_(i-1) + u_(i-2) has the standard deviation
   // sqrt(6) sigma and a mean absolute value sqrt(12 / pi) sigma; a mean over
@@ -106,6 +111,8 @@ void EvidenceBound::Take(const TireSample& s) {
   max_sigma_.push_back(item);
   while (!max_use_.empty() && max_use_.front().index < first_) max_use_.pop_front();
   while (!max_sigma_.empty() && max_sigma_.front().index < first_) max_sigma_.pop_front();
+  now_bound_ = use - NoiseMaxQuantile(1) * sigma;
+  return true;
 }
 
 void EvidenceBound::Rebuild(double from_s) {
@@ -179,18 +186,15 @@ void RestrictRoadP(MuEstimate& e, double lower, double upper) {
 
 }  // namespace
 
-double ClaimGuard::Bound(const TireSample& s, double from) {
-  // The span's bound, and the current sample's own (a maximum of one draw):
-  // a held claim whose upper end the tire now exceeds beyond its noise is
-  // contradicted at once.
-  double use, sigma;
-  EvidenceBound::UseOf(s, bound_.diff_sigma(), &use, &sigma);
-  const double now = std::isfinite(use) ? use - NoiseMaxQuantile(1) * sigma : 0.0;
-  return std::max(bound_.Since(from), now);
+double ClaimGuard::Bound(double from) {
+  // The span's bound, and the current sample's own (a maximum of one draw)
+  // where it was evidence: a held claim whose upper end the tire now exceeds
+  // beyond its noise is contradicted at once.
+  return std::max(bound_.Since(from), taken_ ? bound_.now_bound() : 0.0);
 }
 
 MuEstimate ClaimGuard::Apply(const TireSample& s, MuEstimate e) {
-  bound_.Take(s);
+  taken_ = bound_.Take(s);
   const double from = e.evidence_from_s && std::isfinite(*e.evidence_from_s) ? *e.evidence_from_s : s.t_s;
   if (e.status == MuStatus::kConverged && e.mu && std::isfinite(*e.mu)) {
     const double mu = *e.mu;
@@ -198,7 +202,7 @@ MuEstimate ClaimGuard::Apply(const TireSample& s, MuEstimate e) {
     const double upper = e.mu_upper && std::isfinite(*e.mu_upper) ? std::max(*e.mu_upper, mu) : mu;
     e.mu_lower = lower;
     e.mu_upper = upper;
-    const double b = Bound(s, from);
+    const double b = Bound(from);
     if (upper < b) {
       // The data of the claim's own span shows more grip than its whole
       // interval allows: what is left is the bound.
@@ -217,7 +221,7 @@ MuEstimate ClaimGuard::Apply(const TireSample& s, MuEstimate e) {
       e.mu_lower = b;
       e.claim_check = ClaimCheck::kRaisedToBound;
     }
-    if (*e.mu_upper - *e.mu_lower > kMaxConvergedWidth) {
+    if (*e.mu_upper - *e.mu_lower > kMaxConvergedWidth + 1e-12) {  // (0.8 - 0.6 is 0.2 + 6e-17)
       e.status = MuStatus::kLowerBound;
       e.mu.reset();
       e.claim_check = ClaimCheck::kTooWide;
@@ -225,7 +229,7 @@ MuEstimate ClaimGuard::Apply(const TireSample& s, MuEstimate e) {
     }
   } else if (e.status == MuStatus::kLowerBound && e.mu_upper) {
     const double lower = e.mu_lower && std::isfinite(*e.mu_lower) ? *e.mu_lower : 0.0;
-    if (!std::isfinite(*e.mu_upper) || *e.mu_upper < lower || *e.mu_upper < Bound(s, from)) {
+    if (!std::isfinite(*e.mu_upper) || *e.mu_upper < lower || *e.mu_upper < Bound(from)) {
       e.mu_upper.reset();
       e.claim_check = ClaimCheck::kUpperDropped;
       RestrictRoadP(e, lower, kMuMax);

@@ -23,8 +23,9 @@
 //     wider one is an interval without a point: `lower_bound` with mu_lower
 //     (at least B) and its mu_upper.
 //
-// A bound's upper end below B is dropped (the data shows more). Because the
-// bound runs to the current sample, a held claim whose upper end the tire
+// A bound's upper end below B is dropped (the data shows more). B is at
+// least the current sample's own bound (its use less NoiseMaxQuantile(1) of
+// its noise), and because the span runs to the current sample, a held claim whose upper end the tire
 // now exceeds is withdrawn as well: summed over a car's four tires this is
 // what keeps the car-level check (benchmarks/harness/car_bound.h).
 #include <cstddef>
@@ -50,8 +51,10 @@ class EvidenceBound {
   void Reset();
   /// Takes a sample (a discontinuity drops what came before); samples that
   /// are no evidence (load <= 0, use beyond the friction range, time going
-  /// back, not finite) are not taken.
-  void Take(const TireSample& s);
+  /// back, not finite) are not taken. True when taken.
+  bool Take(const TireSample& s);
+  /// The last sample taken's own bound: its use less NoiseMaxQuantile(1) sigma.
+  double now_bound() const { return now_bound_; }
   /// B over the samples taken at or after `from_s` (0 when there are none).
   double Since(double from_s);
   /// The largest use, the largest noise and the count of those samples.
@@ -80,6 +83,7 @@ class EvidenceBound {
   double last_t_ = 0.0, last_use_ = 0.0, prev_use_ = 0.0, diff_abs_ = 0.0;
   std::size_t diffs_ = 0;
   double diff_sigma_ = 0.0;
+  double now_bound_ = 0.0;
 };
 
 class ClaimGuard {
@@ -92,8 +96,9 @@ class ClaimGuard {
 
  private:
   /// B of the span from `from`, or of the current sample alone where that is higher.
-  double Bound(const TireSample& s, double from);
+  double Bound(double from);
   EvidenceBound bound_;
+  bool taken_ = false;  ///< the current sample was evidence
 };
 
 /// An estimator whose answers pass a ClaimGuard (what CreateEstimator returns).

@@ -79,8 +79,8 @@ Evidence EvidenceOf(const std::vector<TireSample>& in) {
   for (const TireSample& s : in) {
     if (s.discontinuity) taken = diffs = 0, mean_abs = sd = u1 = u2 = 0;
     double use = NAN, sigma = NAN;
-    if (s.fz_n > 0 && std::isfinite(s.fy_n) && std::isfinite(s.t_s)) {
-      const double fx = std::isfinite(s.fx_n) ? s.fx_n : 0.0, f = std::hypot(fx, s.fy_n);
+    if (s.fz_n > 0 && std::isfinite(s.fz_n) && std::isfinite(s.fy_n) && std::isfinite(s.t_s) && std::isfinite(s.alpha_rad) && std::isfinite(s.fx_n)) {
+      const double fx = s.fx_n, f = std::hypot(fx, s.fy_n);
       use = f / s.fz_n;
       if (!(use <= kMuMax) || (taken > 0 && !ev.t.empty() && s.t_s < ev.t.back())) use = NAN;
       if (std::isfinite(use)) {
