@@ -29,7 +29,8 @@ bool EkfObserver::Correct(const MVec& z, const std::array<bool, fx::kM>& mask, c
       return false;
     }
     const Eigen::Matrix<double, fx::kM, fx::kN> HP = Hf.lazyProduct(p_);
-    const Eigen::Matrix<double, fx::kN, fx::kM> K = ldlt.solve(HP).transpose();
+    Eigen::Matrix<double, fx::kN, fx::kM> K = ldlt.solve(HP).transpose();
+    GateBiasGain(K);
     const MVec y = z - zh;
     nis_ = y.dot(ldlt.solve(y));
     nis_dof_ = fx::kM;
@@ -61,7 +62,8 @@ bool EkfObserver::Correct(const MVec& z, const std::array<bool, fx::kM>& mask, c
     *message = "innovation covariance not positive definite";
     return false;
   }
-  const Eigen::MatrixXd K = ldlt.solve(Hm * p_).transpose();  // P H' S^-1 (S symmetric)
+  Eigen::MatrixXd K = ldlt.solve(Hm * p_).transpose();  // P H' S^-1 (S symmetric)
+  GateBiasGain(K);
   const Eigen::VectorXd ym = y.head(m);
   nis_ = ym.dot(ldlt.solve(ym));
   nis_dof_ = m;

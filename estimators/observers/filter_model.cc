@@ -80,12 +80,21 @@ T FilterModel::SlipAngle(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInput
 }
 
 template <typename T>
+void FilterModel::Steer(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, T* c, T* s) const {
+  // cos(dm - b) = cos dm cos b + sin dm sin b, sin(dm - b) = sin dm cos b - cos dm sin b.
+  const double cm = u.prepared ? u.cos_steer : std::cos(u.steer), sm = u.prepared ? u.sin_steer : std::sin(u.steer);
+  const T cb = cos(x(fx::kBd)), sb = sin(x(fx::kBd));
+  *c = cm * cb + sm * sb;
+  *s = sm * cb - cm * sb;
+}
+
+template <typename T>
 T FilterModel::TanSlip(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int w) const {
   const T vxw = x(fx::kVx) - x(fx::kR) * v_.wheel_y_m(w);
   const T vyw = x(fx::kVy) + x(fx::kR) * v_.wheel_x_m(w);
   const bool front = IsFront(w);
-  const double cd = !front ? 1.0 : u.prepared ? u.cos_steer : std::cos(u.steer);
-  const double sd = !front ? 0.0 : u.prepared ? u.sin_steer : std::sin(u.steer);
+  T cd(1.0), sd(0.0);
+  if (front) Steer(x, u, &cd, &sd);
   const T v_long = vxw * cd + vyw * sd;
   const T v_lat = -vxw * sd + vyw * cd;
   // Same speed floor as the simulator's slip definition.
@@ -120,9 +129,10 @@ T FilterModel::NominalTire(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInp
 template <typename T>
 Eigen::Matrix<T, fx::kN, 1> FilterModel::fT(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u) const {
   const T fyf = x(fx::kFyf), fyr = x(fx::kFyr);
-  const double cd = u.prepared ? u.cos_steer : std::cos(u.steer);
+  T cd, sd;
+  Steer(x, u, &cd, &sd);
   Eigen::Matrix<T, fx::kN, 1> n = x;
-  n(fx::kVx) += u.dt * (u.ax + x(fx::kR) * x(fx::kVy));
+  n(fx::kVx) += u.dt * (u.ax - x(fx::kBax) + x(fx::kR) * x(fx::kVy));
   n(fx::kVy) += u.dt * ((fyf * cd + fyr) / v_.mass_kg - x(fx::kR) * x(fx::kVx));
   n(fx::kR) += u.dt * (v_.cg_to_front_axle_m * fyf * cd - v_.cg_to_rear_axle_m * fyr) / v_.yaw_inertia_kgm2;
   // First-order relaxation towards the nominal tire, stepped exactly over dt.
@@ -138,8 +148,10 @@ Eigen::Matrix<T, fx::kN, 1> FilterModel::fT(const Eigen::Matrix<T, fx::kN, 1>& x
 template <typename T>
 Eigen::Matrix<T, fx::kM, 1> FilterModel::hT(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u) const {
   Eigen::Matrix<T, fx::kM, 1> z;
-  z(fx::kMeasYaw) = x(fx::kR);
-  z(fx::kMeasAy) = (x(fx::kFyf) * std::cos(u.steer) + x(fx::kFyr)) / v_.mass_kg;
+  T cd, sd;
+  Steer(x, u, &cd, &sd);
+  z(fx::kMeasYaw) = x(fx::kR) + x(fx::kBr);
+  z(fx::kMeasAy) = (x(fx::kFyf) * cd + x(fx::kFyr)) / v_.mass_kg + x(fx::kBay);
   z(fx::kMeasVx) = x(fx::kVx);
   return z;
 }
@@ -164,13 +176,18 @@ FMat FilterModel::F(const FVec& x, const FilterInputs& u) const {
 }
 
 HMat FilterModel::H(const FVec& x, const FilterInputs& u) const {
-  // The measurements are linear in the state.
+  // Linear in the state but for the steering offset (through cos(delta)).
   HMat J = HMat::Zero();
+  const double cb = std::cos(x(fx::kBd)), sb = std::sin(x(fx::kBd));
+  const double cm = u.prepared ? u.cos_steer : std::cos(u.steer), sm = u.prepared ? u.sin_steer : std::sin(u.steer);
+  const double cd = cm * cb + sm * sb, sd = sm * cb - cm * sb;  // d cos(dm - b) / db = sin(dm - b)
   J(fx::kMeasYaw, fx::kR) = 1.0;
-  J(fx::kMeasAy, fx::kFyf) = std::cos(u.steer) / v_.mass_kg;
+  J(fx::kMeasYaw, fx::kBr) = 1.0;
+  J(fx::kMeasAy, fx::kFyf) = cd / v_.mass_kg;
   J(fx::kMeasAy, fx::kFyr) = 1.0 / v_.mass_kg;
+  J(fx::kMeasAy, fx::kBay) = 1.0;
+  J(fx::kMeasAy, fx::kBd) = x(fx::kFyf) * sd / v_.mass_kg;
   J(fx::kMeasVx, fx::kVx) = 1.0;
-  (void)x;
   return J;
 }
 

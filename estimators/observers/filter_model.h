@@ -5,23 +5,27 @@
 // ties the axle lateral forces to the slip angles, so that the sideslip is
 // observable (docs/observers.md, "Why beta is observable"):
 //
-//   x = [vx, vy, r, Fyf, Fyr, sf, sr, muf, mur]
+//   x = [vx, vy, r, Fyf, Fyr, sf, sr, muf, mur, br, bay, bax, bd]
 //     vx, vy   body velocity at the cg (m/s)        r    yaw rate (rad/s)
 //     Fyf, Fyr front and rear axle lateral force (N), tire frame
 //     sf, sr   cornering stiffness scale per axle (1 = the dataset's nominal)
 //     muf, mur friction coefficient per axle seen by the lateral force
+//     br       yaw-rate gyro bias (rad/s)
+//     bay, bax lateral and longitudinal accelerometer bias (m/s^2)
+//     bd       steering-angle offset (rad, road wheel): delta = delta_m - bd
 //
 // Process (exact relaxation step over dt, Euler for the body):
-//   vx' = ax_m + r vy
+//   vx' = (ax_m - bax) + r vy
 //   vy' = (Fyf cos(delta) + Fyr)/m - r vx
 //   r'  = (a Fyf cos(delta) - b Fyr)/Iz
 //   Fy' = (vx / sigma) (F_axle(alpha, Fz; s, mu) - Fy)     (Doumiati et al. 2009)
-//   s' = 0, mu' = 0                                          (slow random walks)
+//   s' = 0, mu' = 0, b' = 0                                  (slow random walks)
 // F_axle is the sum over the axle's two tires of a brush (Fiala) tire with
 // C_i = s C_nominal (Fz_i / Fz_static)^e, peak mu Fz_i, at the slip angle of
 // each contact point. The nominal stiffness is the dataset's metadata; nothing
 // comes from the simulator's truth.
-// Measurement: [yaw rate, ay_cg = (Fyf cos(delta) + Fyr)/m, vx].
+// Measurement: [yaw rate = r + br, ay_cg = (Fyf cos(delta) + Fyr)/m + bay, vx]
+// (docs/observers.md, "Sensor biases": when each bias is observable).
 // Per-tire force: the axle force shared as the nominal tire shares it (the
 // stiffness ratio in the linear range, the load ratio at the limit).
 // Jacobians are exact, by automatic differentiation (ceres::Jet).
@@ -38,7 +42,8 @@
 namespace mubench {
 
 namespace fx {
-inline constexpr int kVx = 0, kVy = 1, kR = 2, kFyf = 3, kFyr = 4, kSf = 5, kSr = 6, kMuf = 7, kMur = 8, kN = 9;
+inline constexpr int kVx = 0, kVy = 1, kR = 2, kFyf = 3, kFyr = 4, kSf = 5, kSr = 6, kMuf = 7, kMur = 8;
+inline constexpr int kBr = 9, kBay = 10, kBax = 11, kBd = 12, kN = 13;
 inline constexpr int kMeasYaw = 0, kMeasAy = 1, kMeasVx = 2, kM = 3;
 }  // namespace fx
 
@@ -56,7 +61,7 @@ struct FilterInputs {
   /// FilterModel::Prepare once per step; 0 = computed on each use.
   std::array<double, kNumWheels> c_load{};
   bool prepared = false;                 ///< Prepare filled the fields below
-  double cos_steer = 1, sin_steer = 0;   ///< of `steer`
+  double cos_steer = 1, sin_steer = 0;   ///< of `steer` (the measured angle; the state's offset is taken off in the model)
 };
 
 struct TireModelOptions {
@@ -96,6 +101,9 @@ class FilterModel {
 
   /// Bounds that keep the slow states physical.
   static constexpr double kMinScale = 0.4, kMaxScale = 2.5, kMinMu = 0.03, kMaxMu = 1.6;
+  /// Largest biases the states may take: 3 deg/s of gyro, 1.5 m/s^2 of
+  /// accelerometer (9 deg of tilt), 1 deg of road-wheel offset.
+  static constexpr double kMaxGyroBias = 0.05, kMaxAccelBias = 1.5, kMaxSteerOffset = 0.0175;
   static_assert(kMinMu >= kMuMin && kMaxMu <= kMuMax, "the friction state lies in the project's friction range");
 
  private:
@@ -103,6 +111,9 @@ class FilterModel {
   T SlipAngle(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int wheel) const;
   template <typename T>
   T TanSlip(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int wheel) const;
+  /// cos and sin of the road-wheel angle delta_m - bd.
+  template <typename T>
+  void Steer(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, T* c, T* s) const;
   template <typename T>
   T NominalTire(const Eigen::Matrix<T, fx::kN, 1>& x, const FilterInputs& u, int wheel) const;
   double CLoad(const FilterInputs& u, int wheel) const;

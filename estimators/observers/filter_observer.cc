@@ -23,6 +23,13 @@ void KalmanOptions::Bind(OptionBinder& b) {
   b.Add("p0_scale", &p0_scale, "initial variance of the cornering stiffness scales (1)");
   b.Add("p0_mu", &p0_mu, "initial variance of the friction states, also their ceiling (1)");
   b.Add("mu_init", &mu_init, "initial friction of the nominal tire (1)");
+  b.Add("q_bias_yaw", &q_bias_yaw, "random-walk density of the gyro bias state ((rad/s)^2/s)");
+  b.Add("q_bias_ay", &q_bias_ay, "random-walk density of the lateral accelerometer bias state ((m/s^2)^2/s)");
+  b.Add("q_bias_ax", &q_bias_ax, "random-walk density of the longitudinal accelerometer bias state ((m/s^2)^2/s)");
+  b.Add("q_bias_steer", &q_bias_steer, "random-walk density of the steering offset state (rad^2/s)");
+  b.Add("p0_bias_yaw", &p0_bias_yaw, "initial variance of the gyro bias ((rad/s)^2)");
+  b.Add("p0_bias_accel", &p0_bias_accel, "initial variance of each accelerometer bias ((m/s^2)^2)");
+  b.Add("p0_bias_steer", &p0_bias_steer, "initial variance of the steering offset (rad^2)");
   b.Add("ukf_alpha", &ukf_alpha, "UKF sigma-point spread");
   b.Add("ukf_beta", &ukf_beta, "UKF prior parameter (2 for a Gaussian)");
   b.Add("ukf_kappa", &ukf_kappa, "UKF secondary scaling");
@@ -34,7 +41,8 @@ void KalmanOptions::Bind(OptionBinder& b) {
 }
 
 bool KalmanOptions::IsValid(std::string* error) const {
-  for (double v : {q_vx, q_vy, q_r, q_force, q_scale, q_mu, q_mu_idle, r_yaw, r_ay, r_vx, p0_vy, p0_force, p0_scale, p0_mu})
+  for (double v : {q_vx, q_vy, q_r, q_force, q_scale, q_mu, q_mu_idle, r_yaw, r_ay, r_vx, p0_vy, p0_force, p0_scale, p0_mu, q_bias_yaw,
+                   q_bias_ay, q_bias_ax, q_bias_steer, p0_bias_yaw, p0_bias_accel, p0_bias_steer})
     if (!(v > 0)) {
       if (error) *error = "noise variances must be positive";
       return false;
@@ -62,6 +70,13 @@ FMat FilterObserver::ProcessNoise(double dt) const {
   // biases and tire-shape errors (the stiffness trap in friction form).
   q(fx::kMuf, fx::kMuf) = (o_.q_mu_idle + (o_.q_mu - o_.q_mu_idle) * mu_weight_[0]) * dt;
   q(fx::kMur, fx::kMur) = (o_.q_mu_idle + (o_.q_mu - o_.q_mu_idle) * mu_weight_[1]) * dt;
+  // The biases move where the nominal tire is right (the linear range):
+  // beyond it, a bias state would soak up the tire model's error at the limit.
+  const double linear = 1.0 - std::max(mu_weight_[0], mu_weight_[1]);
+  q(fx::kBr, fx::kBr) = linear * o_.q_bias_yaw * dt;
+  q(fx::kBay, fx::kBay) = linear * o_.q_bias_ay * dt;
+  q(fx::kBax, fx::kBax) = o_.q_bias_ax * dt;  // seen through vx, not the tire
+  q(fx::kBd, fx::kBd) = linear * o_.q_bias_steer * dt;
   return q;
 }
 
@@ -76,6 +91,9 @@ void FilterObserver::Reset(const VehicleParams& vehicle) {
   x_(fx::kSf) = x_(fx::kSr) = 1.0;
   x_(fx::kMuf) = x_(fx::kMur) = o_.mu_init;
   p_ = FMat::Identity();
+  p_(fx::kBr, fx::kBr) = o_.p0_bias_yaw;
+  p_(fx::kBay, fx::kBay) = p_(fx::kBax, fx::kBax) = o_.p0_bias_accel;
+  p_(fx::kBd, fx::kBd) = o_.p0_bias_steer;
   nis_ring_.assign(static_cast<std::size_t>(o_.monitor_window), 0.0);
   dof_ring_.assign(static_cast<std::size_t>(o_.monitor_window), 0);
   nis_sum_ = 0;
@@ -88,13 +106,18 @@ void FilterObserver::Reset(const VehicleParams& vehicle) {
 
 void FilterObserver::Initialise(const SensorSample& s, const LoadEstimate& le, bool keep_scales) {
   const FVec old = x_;
+  const FMat old_p = p_;
   x_ = FVec::Zero();
+  // A re-initialisation keeps what the filter learnt of the car and its
+  // sensors (stiffness scales, biases); a first start knows none of it.
+  if (keep_scales)
+    for (int i : {fx::kBr, fx::kBay, fx::kBax, fx::kBd}) x_(i) = old(i);
   x_(fx::kVx) = std::isfinite(s.vx) ? s.vx : 10.0;
-  x_(fx::kR) = std::isfinite(s.yaw_rate) ? s.yaw_rate : 0.0;
+  x_(fx::kR) = std::isfinite(s.yaw_rate) ? s.yaw_rate - x_(fx::kBr) : 0.0;
   // Axle forces from the measured lateral acceleration, split by the static
   // weight distribution; vy from nothing (zero, with a wide variance).
   const double L = v_.wheelbase_m();
-  const double may = std::isfinite(le.ay_cg) ? v_.mass_kg * le.ay_cg : 0.0;
+  const double may = std::isfinite(le.ay_cg) ? v_.mass_kg * le.ay_cg : 0.0;  // le is from the de-biased accelerometers
   x_(fx::kFyf) = may * v_.cg_to_rear_axle_m / L;
   x_(fx::kFyr) = may * v_.cg_to_front_axle_m / L;
   x_(fx::kSf) = keep_scales ? old(fx::kSf) : 1.0;
@@ -107,6 +130,10 @@ void FilterObserver::Initialise(const SensorSample& s, const LoadEstimate& le, b
   p_(fx::kFyf, fx::kFyf) = p_(fx::kFyr, fx::kFyr) = o_.p0_force;
   p_(fx::kSf, fx::kSf) = p_(fx::kSr, fx::kSr) = o_.p0_scale;
   p_(fx::kMuf, fx::kMuf) = p_(fx::kMur, fx::kMur) = o_.p0_mu;
+  p_(fx::kBr, fx::kBr) = keep_scales ? old_p(fx::kBr, fx::kBr) : o_.p0_bias_yaw;
+  p_(fx::kBay, fx::kBay) = keep_scales ? old_p(fx::kBay, fx::kBay) : o_.p0_bias_accel;
+  p_(fx::kBax, fx::kBax) = keep_scales ? old_p(fx::kBax, fx::kBax) : o_.p0_bias_accel;
+  p_(fx::kBd, fx::kBd) = keep_scales ? old_p(fx::kBd, fx::kBd) : o_.p0_bias_steer;
   std::fill(nis_ring_.begin(), nis_ring_.end(), 0.0);
   std::fill(dof_ring_.begin(), dof_ring_.end(), 0);
   nis_sum_ = 0;
@@ -123,6 +150,10 @@ void FilterObserver::Constrain(const FilterInputs& u) {
   x_(fx::kSr) = std::clamp(x_(fx::kSr), FilterModel::kMinScale, FilterModel::kMaxScale);
   x_(fx::kMuf) = std::clamp(x_(fx::kMuf), std::min(std::max(FilterModel::kMinMu, use_f), FilterModel::kMaxMu), FilterModel::kMaxMu);
   x_(fx::kMur) = std::clamp(x_(fx::kMur), std::min(std::max(FilterModel::kMinMu, use_r), FilterModel::kMaxMu), FilterModel::kMaxMu);
+  x_(fx::kBr) = std::clamp(x_(fx::kBr), -FilterModel::kMaxGyroBias, FilterModel::kMaxGyroBias);
+  x_(fx::kBay) = std::clamp(x_(fx::kBay), -FilterModel::kMaxAccelBias, FilterModel::kMaxAccelBias);
+  x_(fx::kBax) = std::clamp(x_(fx::kBax), -FilterModel::kMaxAccelBias, FilterModel::kMaxAccelBias);
+  x_(fx::kBd) = std::clamp(x_(fx::kBd), -FilterModel::kMaxSteerOffset, FilterModel::kMaxSteerOffset);
   p_ = 0.5 * (p_ + p_.transpose());
   // Unobserved slow states (driving straight) would grow without limit; their
   // variance is held at its prior by scaling the row and column (keeps P
@@ -155,7 +186,13 @@ TireStates FilterObserver::Update(const SensorSample& s) {
   const bool first = std::isnan(t_prev_);
   const double dt = first ? 0.0 : s.t - t_prev_;
   t_prev_ = s.t;
-  const LoadEstimate le = loads_.Update(s, dt > 0 ? dt : 1.0 / 426.0);
+  // The loads from the accelerometers less the biases the filter has learnt
+  // (before this step's correction); the filter's own measurement is the raw ay.
+  SensorSample corrected = s;
+  corrected.ax -= x_(fx::kBax);
+  corrected.ay -= x_(fx::kBay);
+  const double bias_ay = x_(fx::kBay);
+  const LoadEstimate le = loads_.Update(corrected, dt > 0 ? dt : 1.0 / 426.0);
   FilterInputs u;
   u.ax = std::isfinite(s.ax) ? s.ax : 0.0;
   u.steer = std::isfinite(s.steer) ? s.steer : 0.0;
@@ -173,7 +210,7 @@ TireStates FilterObserver::Update(const SensorSample& s) {
     mu_weight_[a] = std::clamp((0.9 - ratio) / 0.3, 0.0, 1.0);
   }
   if (dt > 0) ok = Predict(u, &msg);
-  const MVec z(s.yaw_rate, le.ay_cg, s.vx);
+  const MVec z(s.yaw_rate, le.ay_cg + bias_ay, s.vx);
   const std::array<bool, fx::kM> mask = {std::isfinite(s.yaw_rate), std::isfinite(s.ay), std::isfinite(s.vx)};
   if (ok) ok = Correct(z, mask, u, &msg);
   // A state no car reaches is a diverged filter, as is a non-finite one.

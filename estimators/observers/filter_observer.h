@@ -41,6 +41,17 @@ struct KalmanOptions {
   double p0_scale = 0.04;    ///< initial variance of the stiffness scales (0.2 sd about the nominal)
   double p0_mu = 0.25;       ///< initial variance of the friction states (also their ceiling)
   double mu_init = 1.0;      ///< initial friction of the nominal tire (1)
+  // Sensor biases as slow states (docs/observers.md, "Sensor biases"): random
+  // walks whose densities cover a drift three times the realistic profile's
+  // (2 sigma^2 / tau of its Gauss-Markov drift, x9), and initial variances
+  // that cover its offsets.
+  double q_bias_yaw = 5e-8;    ///< gyro bias ((rad/s)^2/s)
+  double q_bias_ay = 5e-5;     ///< lateral accelerometer bias ((m/s^2)^2/s)
+  double q_bias_ax = 5e-5;     ///< longitudinal accelerometer bias ((m/s^2)^2/s)
+  double q_bias_steer = 1e-11; ///< steering offset (rad^2/s)
+  double p0_bias_yaw = 1e-5;   ///< initial variance of the gyro bias ((rad/s)^2: 0.0032 sd)
+  double p0_bias_accel = 0.01; ///< of each accelerometer bias ((m/s^2)^2: 0.1 sd)
+  double p0_bias_steer = 2.25e-6; ///< of the steering offset (rad^2: 0.086 deg sd)
   double ukf_alpha = 1.0;    ///< UKF sigma-point spread
   double ukf_beta = 2.0;     ///< UKF prior-distribution parameter (2: Gaussian)
   double ukf_kappa = 0.0;    ///< UKF secondary scaling
@@ -76,6 +87,17 @@ class FilterObserver : public Observer {
   double tire_residual_n(bool front) const { return residual_[front ? 0 : 1]; }
 
  protected:
+  /// The bias states learn where the nominal tire is right: beyond the
+  /// linear range their rows of a gain K are scaled by 1 - the friction
+  /// weight (a Schmidt-Kalman filter at the limit: the biases are then
+  /// considered, not corrected), so that the tire model's error there does not
+  /// pass into them. The longitudinal accelerometer's bias (seen through vx) is
+  /// always corrected.
+  template <class Gain>
+  void GateBiasGain(Gain& K) const {
+    const double g = 1.0 - std::max(mu_weight_[0], mu_weight_[1]);
+    for (int i : {fx::kBr, fx::kBay, fx::kBd}) K.row(i) *= g;
+  }
   /// x_, p_ -> prediction over u.dt. Returns false on numerical trouble.
   virtual bool Predict(const FilterInputs& u, std::string* message) = 0;
   /// Update with the measurements whose mask entry is true; sets nis_, nis_dof_.

@@ -75,11 +75,14 @@ bool UkfObserver::Correct(const MVec& z, const std::array<bool, fx::kM>& mask, c
       return false;
     }
     const MVec y = z - zmean;
-    const Eigen::Matrix<double, fx::kN, fx::kM> K = llt.solve(C.transpose()).transpose();
+    Eigen::Matrix<double, fx::kN, fx::kM> K = llt.solve(C.transpose()).transpose();
+    GateBiasGain(K);
     nis_ = y.dot(llt.solve(y));
     nis_dof_ = fx::kM;
     x_ += K * y;
-    p_ -= (K * S).lazyProduct(K.transpose());
+    // P - K C' - C K' + K S K': for any gain (the gated one too); P - K S K' for the optimal one.
+    const FMat KC = K.lazyProduct(C.transpose());
+    p_ += (K * S).lazyProduct(K.transpose()) - KC - KC.transpose();
     p_ = 0.5 * (p_ + p_.transpose());
     return true;
   }
@@ -107,11 +110,13 @@ bool UkfObserver::Correct(const MVec& z, const std::array<bool, fx::kM>& mask, c
     *message = "innovation covariance not positive definite";
     return false;
   }
-  const Eigen::MatrixXd K = llt.solve(C.transpose()).transpose();
+  Eigen::MatrixXd K = llt.solve(C.transpose()).transpose();
+  GateBiasGain(K);
   nis_ = y.dot(llt.solve(y));
   nis_dof_ = m;
   x_ += K * y;
-  p_ -= K * S * K.transpose();
+  const Eigen::MatrixXd KC = K * C.transpose();
+  p_ += K * S * K.transpose() - KC - KC.transpose();
   p_ = 0.5 * (p_ + p_.transpose());
   return true;
 }
