@@ -2,11 +2,13 @@
 // every run simulated in memory, each observer scored against the truth
 // (benchmarks/harness/observer_metrics.h), then `lm` and `exact` fed by the
 // observers on the stitched chicane. Prints Markdown on stdout.
-//   observer_table            the whole table (about two minutes)
+//   observer_table [FOLDER]   the whole table, with the real log of FOLDER
+//                             (default data/real/mbds-race-20140222)
 //   observer_table --quick    two runs (the CTest smoke test)
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -15,6 +17,9 @@
 
 #include "benchmarks/harness/observer_metrics.h"
 #include "core/force_source.h"
+#include "datasets/import_map.h"
+#include "datasets/log_import.h"
+#include "datasets/shipped_maps.h"
 #include "datasets/simulator.h"
 #include "estimators/observers/observer_registry.h"
 #include "estimators/registry.h"
@@ -65,28 +70,41 @@ std::vector<Run> Runs(bool quick) {
       country.sensors = SensorOptions::Realistic();
       country.noise_profile = "realistic";
       add("10 min country road, 4 roads, drifting biases", country);
+      auto country3 = country;
+      for (const auto& name : SensorOptions::Names()) country3.sensors.Find(name)->drift *= 3.0;
+      country3.noise_profile = "realistic (drift x3)";
+      add("10 min country road, 4 roads, drifting biases x3", country3);
     }
   return runs;
 }
 
 std::string F(double v, int digits) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "-"; }
 
-void ObserverTable(bool quick) {
+void Row(const std::string& label, const Dataset& ds) {
+  for (const char* name : {"linear_kf", "ekf", "ukf"}) {
+    auto obs = CreateObserver(name);
+    const ObserverAccuracy a = ScoreObserver(ds, RunObserver(*obs, ds));
+    std::cout << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", label, name, F(a.beta_rmse_deg, 3),
+                             F(a.linear.rmse_deg, 3), F(a.nonlinear.rmse_deg, 3), F(a.limit.rmse_deg, 3), F(a.beta_max_drift_deg, 3),
+                             F(a.axle_fy_rmse_pct, 1), F(a.split_rmse_pct, 1), F(a.fz_rmse_pct, 2), F(a.nees_inside_pct, 1),
+                             a.reinitialisations, F(a.worst_recovery_s, 2));
+  }
+  std::cout.flush();
+}
+
+void ObserverTable(bool quick, const std::string& real) {
   std::cout << "| run | observer | beta RMSE (deg) | <50 % grip | 50-90 % | >90 % | 10-s drift (deg) | axle Fy (% peak) | "
                "split (% peak) | Fz (% static) | NEES in band (%) | reinit | recovery (s) |\n"
                "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const Run& r : Runs(quick)) {
-    const Dataset ds = Simulate(r.cfg);
-    for (const char* name : {"linear_kf", "ekf", "ukf"}) {
-      auto obs = CreateObserver(name);
-      const ObserverAccuracy a = ScoreObserver(ds, RunObserver(*obs, ds));
-      std::cout << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.label, name,
-                               F(a.beta_rmse_deg, 3), F(a.linear.rmse_deg, 3), F(a.nonlinear.rmse_deg, 3),
-                               F(a.limit.rmse_deg, 3), F(a.beta_max_drift_deg, 3), F(a.axle_fy_rmse_pct, 1),
-                               F(a.split_rmse_pct, 1), F(a.fz_rmse_pct, 2), F(a.nees_inside_pct, 1), a.reinitialisations,
-                               F(a.worst_recovery_s, 2));
-    }
-    std::cout.flush();
+  for (const Run& r : Runs(quick)) Row(r.label, Simulate(r.cfg));
+  // The real race-car log (data/real/, docs/observers.md), through the
+  // project's import path; without the folder (run elsewhere) the row is left out.
+  std::error_code ec;
+  if (!quick && std::filesystem::is_directory(real, ec)) {
+    const ImportMap map = ParseImportMap(FindShippedMap("mbds"), "maps/mbds.yaml");
+    Row("real race-car log (mbds-race-20140222)", ImportLog(map, real, ImportOptions{}));
+  } else if (!quick) {
+    std::cout << "| real race-car log: " << real << " not found | | | | | | | | | | | | |\n";
   }
 }
 
@@ -150,8 +168,10 @@ void EndToEnd(const std::string& tire) {
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  // observer_table [--quick | REAL_LOG_FOLDER] (default data/real/mbds-race-20140222, from the repository's root)
+  const std::string real = argc > 1 && !quick ? argv[1] : "data/real/mbds-race-20140222";
   try {
-    mubench::ObserverTable(quick);
+    mubench::ObserverTable(quick, real);
     mubench::EndToEnd("magic_formula");
     if (!quick) mubench::EndToEnd("brush");
   } catch (const std::exception& e) {

@@ -32,7 +32,7 @@ std::string JoinNames(const std::vector<std::string>& names) {
 Action AddImport(CLI::App& app) {
   auto a = std::make_shared<ImportArgs>();
   const std::string shipped = JoinNames(ShippedMapNames());
-  app.add_option("log", a->log, "The CSV log to import");
+  app.add_option("log", a->log, "The CSV log to import, or a signal folder (one NAME.txt per signal, one value per line; docs/import.md)");
   app.add_option("--map", a->map,
                  fmt::format("Column map: a FILE.yaml, or the name of a shipped map ({}); docs/import.md", shipped));
   app.add_option("--out", a->out, "Output stem DIR/NAME: writes DIR/NAME.csv and DIR/NAME.json");

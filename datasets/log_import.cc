@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
+#include <sstream>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -188,13 +190,76 @@ bool IsLoadColumn(const std::string& name) { return name.starts_with("fz_") || n
 
 }  // namespace
 
+std::string SignalFolderTable(const std::string& dir, char delimiter) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file(ec) && e.path().extension() == ".txt") files.push_back(e.path());
+  if (ec) throw InputError(fmt::format("{}: cannot read the folder: {}", dir, ec.message()));
+  if (files.empty()) throw InputError(fmt::format("{}: a signal folder needs one NAME.txt per signal; found none", dir));
+  std::sort(files.begin(), files.end());
+  std::vector<std::string> names;
+  std::vector<std::vector<std::string>> values;
+  std::uintmax_t total = 0;
+  for (const auto& f : files) {
+    const std::string path = f.string();
+    total += fs::file_size(f, ec);
+    if (total > kMaxSignalFolderBytes)
+      throw InputError(fmt::format("{}: the signal files pass {} bytes (the limit of a signal folder; docs/import.md)", dir, kMaxSignalFolderBytes));
+    std::ifstream in(f, std::ios::binary);
+    if (!in) throw InputError(fmt::format("{}: cannot open file", path));
+    std::vector<std::string> v;
+    std::string line;
+    std::size_t line_no = 0, blank_at = 0;
+    while (ReadLine(in, line, path, line_no + 1)) {
+      ++line_no;
+      const auto cell = Trim(line);
+      if (cell.empty()) {
+        if (!blank_at) blank_at = line_no;
+        continue;
+      }
+      if (blank_at) throw InputError(fmt::format("{}:{}: empty line among the values", path, blank_at));
+      if (cell.find_first_of(" \t,;|") != std::string_view::npos)
+        throw InputError(fmt::format("{}:{}: expected one value per line, found '{}'", path, line_no, Shown(std::string(cell))));
+      v.emplace_back(cell);
+    }
+    if (!names.empty() && v.size() != values.front().size())
+      throw InputError(fmt::format("{}: {} values, expected {} (as {}): a signal folder's files are one row per line", path, v.size(),
+                                   values.front().size(), files.front().filename().string()));
+    names.push_back(f.stem().string());
+    values.push_back(std::move(v));
+  }
+  std::string out = fmt::format("{}\n", fmt::join(names, std::string(1, delimiter)));
+  out.reserve(static_cast<std::size_t>(total) + values.front().size() * names.size() + out.size());
+  for (std::size_t r = 0; r < values.front().size(); ++r) {
+    for (std::size_t c = 0; c < values.size(); ++c) {
+      if (c) out += delimiter;
+      out += values[c][r];
+    }
+    out += '\n';
+  }
+  return out;
+}
+
 Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const ImportOptions& options, std::vector<std::string>* warnings) {
   auto warn = [&](std::string w) {
     if (warnings) warnings->push_back(std::move(w));
   };
-  std::ifstream in(csv_path, std::ios::binary);
+  // A folder of one-value-per-line signal files reads as the table they make
+  // (SignalFolderTable); anything else as a CSV file.
   std::error_code ec;
-  if (!in || std::filesystem::is_directory(csv_path, ec)) throw InputError(fmt::format("{}: cannot open file", csv_path));
+  std::unique_ptr<std::istream> stream;
+  std::size_t folder_bytes = 0;
+  if (std::filesystem::is_directory(csv_path, ec)) {
+    std::string table = SignalFolderTable(csv_path, map.delimiter ? map.delimiter : ',');
+    folder_bytes = table.size();
+    stream = std::make_unique<std::istringstream>(std::move(table));
+  } else {
+    stream = std::make_unique<std::ifstream>(csv_path, std::ios::binary);
+    if (!*stream) throw InputError(fmt::format("{}: cannot open file", csv_path));
+  }
+  std::istream& in = *stream;
 
   // Preamble, comments and the header.
   std::string line;
@@ -310,7 +375,7 @@ Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const Impor
   std::vector<std::vector<double>> cols(parsed_cols.size());
   std::size_t first_data_line = 0, rows = 0, empty_run_start = 0;
   std::error_code size_ec;
-  const auto file_size = std::filesystem::file_size(csv_path, size_ec);
+  const auto file_size = folder_bytes ? folder_bytes : std::filesystem::file_size(csv_path, size_ec);
   std::size_t bytes = 0;
   bool units_checked = map.units_row == ImportMap::UnitsRow::kNo;
   Json units = Json::object();  // the units row's cells of the columns read, for the provenance

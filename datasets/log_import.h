@@ -12,6 +12,7 @@
 // division by zero or an overflow in an expression (with the log's line).
 // The output is never shorter than the log's time span and never holds a NaN
 // that the log did not have.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -30,7 +31,15 @@ struct ImportOptions {
   std::string generator;  ///< source.generator, e.g. the command line
 };
 
-/// Imports `csv_path` through `map`. Warnings (optional columns the log lacks,
+/// The most a signal folder's files may hold together (bytes).
+inline constexpr std::uintmax_t kMaxSignalFolderBytes = 1ull << 30;
+/// A signal folder (one NAME.txt per signal, one value per line, the same
+/// number of lines in each) as the CSV table it makes: a header of the
+/// files' stems in name order, then one row per line. Other files are left
+/// alone. Throws InputError naming the file and line.
+std::string SignalFolderTable(const std::string& dir, char delimiter = ',');
+
+/// Imports `csv_path` (a CSV file, or a signal folder) through `map`. Warnings (optional columns the log lacks,
 /// columns the format does not define, interpolation above the log's rate)
 /// are appended to `warnings` when given. Throws InputError.
 Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const ImportOptions& options,

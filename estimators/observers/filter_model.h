@@ -100,7 +100,7 @@ class FilterModel {
   double NominalAxleForce(const FVec& x, const FilterInputs& u, bool front) const;
 
   /// Bounds that keep the slow states physical.
-  static constexpr double kMinScale = 0.4, kMaxScale = 2.5, kMinMu = 0.03, kMaxMu = 1.6;
+  static constexpr double kMinScale = 0.4, kMaxScale = 2.5, kMinMu = 0.03, kMaxMu = 2.0;  // the project's friction range: a race car on a warm track reaches 1.7
   /// Largest biases the states may take: 3 deg/s of gyro, 1.5 m/s^2 of
   /// accelerometer (9 deg of tilt), 1 deg of road-wheel offset.
   static constexpr double kMaxGyroBias = 0.05, kMaxAccelBias = 1.5, kMaxSteerOffset = 0.0175;

@@ -49,7 +49,7 @@ struct KalmanOptions {
   double q_bias_ay = 5e-5;     ///< lateral accelerometer bias ((m/s^2)^2/s)
   double q_bias_ax = 5e-5;     ///< longitudinal accelerometer bias ((m/s^2)^2/s)
   double q_bias_steer = 1e-11; ///< steering offset (rad^2/s)
-  double p0_bias_yaw = 1e-5;   ///< initial variance of the gyro bias ((rad/s)^2: 0.0032 sd)
+  double p0_bias_yaw = 4e-6;   ///< initial variance of the gyro bias ((rad/s)^2: 0.002 sd, the default profile's offset)
   double p0_bias_accel = 0.01; ///< of each accelerometer bias ((m/s^2)^2: 0.1 sd)
   double p0_bias_steer = 2.25e-6; ///< of the steering offset (rad^2: 0.086 deg sd)
   double ukf_alpha = 1.0;    ///< UKF sigma-point spread
