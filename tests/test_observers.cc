@@ -92,6 +92,47 @@ TEST_P(Filters, BeatsTheLinearBaselineInTheNonlinearRange) {
   }
 }
 
+// The bias states (docs/observers.md, "Sensor biases"): on a country drive
+// whose speed and curvature vary, constant offsets of the gyro, both
+// accelerometers and the steering angle are found, and sideslip stays as
+// good as without them.
+TEST_P(Filters, LearnsConstantSensorBiases) {
+  SimulationConfig cfg;
+  cfg.scenario = "country_road";
+  cfg.roads = {ParseRoadState("dry", "test")};
+  cfg.scenario_params["duration_s"] = 150;
+  cfg.sensors.yaw_rate.bias = 0.006;  // 0.34 deg/s
+  cfg.sensors.ay.bias = -0.25;        // 1.5 deg of tilt
+  cfg.sensors.ax.bias = 0.2;
+  cfg.sensors.steer.bias = 0.002;     // road wheel: 1.8 deg at the steering wheel
+  const Dataset ds = Simulate(cfg);
+  auto obs = CreateObserver(GetParam());
+  auto* f = dynamic_cast<FilterObserver*>(obs.get());
+  ASSERT_NE(f, nullptr);
+  const auto states = RunObserver(*obs, ds);
+  const FVec& x = f->state();
+  const ObserverAccuracy a = ScoreObserver(ds, states);
+  std::cout << fmt::format("[ {} ] biases after 150 s: gyro {:.4f} rad/s (0.006), ay {:.3f} m/s^2 (-0.25), ax {:.3f} (0.2), "
+                           "steer {:.4f} rad (0.002); beta RMSE {:.3f} deg, NEES in band {:.1f} %\n",
+                           GetParam(), x(fx::kBr), x(fx::kBay), x(fx::kBax), x(fx::kBd), a.beta_rmse_deg, a.nees_inside_pct);
+  // Seen through vx: the longitudinal bias. Through the yaw moment on the
+  // straights: the steering offset.
+  EXPECT_NEAR(x(fx::kBax), 0.2, 0.03);
+  EXPECT_NEAR(x(fx::kBd), 0.002, 0.001);
+  // Gyro and lateral accelerometer: in a steady turn ay_m - bay = vx (r_m - br),
+  // so at one speed only bay - vx br is observable; the speed's variation
+  // separates them slowly (measured after 150 s: gyro 0.0029 of 0.006, ay
+  // -0.306 of -0.25). The combination at the drive's mean speed is found.
+  const auto& vx = ds.Get("vx");
+  double v = 0;
+  for (double s : vx) v += s / static_cast<double>(vx.size());
+  EXPECT_NEAR(x(fx::kBay) - v * x(fx::kBr), -0.25 - v * 0.006, 0.03) << "mean speed " << v;
+  EXPECT_GT(x(fx::kBr), 0.0);  // the right sign, at least part of the way
+  // What the biases are for: sideslip and consistency.
+  EXPECT_LE(a.beta_rmse_deg, 0.1);
+  EXPECT_GE(a.nees_inside_pct, 90.0);
+}
+
 TEST_P(Filters, SideslipIsObservableFromAWrongStart) {
   // Started 5 deg off, beta must come back within 0.5 deg inside 2 s: only a
   // tire model in the filter can pull it back (the accelerometer alone cannot).
