@@ -5,6 +5,7 @@ target_link_libraries(mubench_tests PRIVATE mubench_lib GTest::gtest GTest::gtes
 target_precompile_headers(mubench_tests PRIVATE ${MUBENCH_PCH} <gtest/gtest.h>)
 target_compile_definitions(mubench_tests PRIVATE
   MUBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  MUBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   MUBENCH_BINARY="$<TARGET_FILE:mubench>")
 add_dependencies(mubench_tests mubench)
 # Label `fast`: the unit tests and the quick checks, for a development loop

@@ -11,6 +11,7 @@
 #include "datasets/import_map.h"
 #include "datasets/log_import.h"
 #include "datasets/vehicle_presets.h"
+#include "core/friction_range.h"
 #include "tests/test_util.h"
 
 namespace mubench {
@@ -342,6 +343,63 @@ TEST(LogImport, WarnsWhenASignContradictsTheConvention) {
   ImportLog(ParseImportMap(bad_ay, "s.yaml"), dir / "s.csv", opt, &warnings);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("ay and yaw_rate x vx have opposite signs"), std::string::npos) << warnings[0];
+}
+
+}  // namespace
+}  // namespace mubench
+
+namespace mubench {
+namespace {
+
+// A signal folder: one NAME.txt per signal, one value per line (the MBDS
+// export layout, maps/mbds.yaml); other files are left alone.
+TEST(LogImport, SignalFolderThroughTheMbdsMap) {
+  TempDir dir;
+  std::filesystem::create_directories(dir / "run");
+  std::string t, ax, ay, r, d, vx, vy, b;
+  for (int i = 0; i < 200; ++i) {
+    const double ti = 150.0 + 0.01 * i, yaw = 0.1 * std::sin(0.05 * i);
+    t += fmt::format("  {:.7e}\n", ti);
+    ax += "  1.0e-01\n";
+    ay += fmt::format("{}\n", 20.0 * yaw);
+    r += fmt::format("{}\n", yaw);
+    d += fmt::format("{}\n", 0.02 * yaw);
+    vx += "20.0\n";
+    vy += fmt::format("{}\n", 0.1 * yaw);
+    b += fmt::format("{}\n", std::atan2(0.1 * yaw, 20.0));
+  }
+  for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
+           {"t", t}, {"axCG", ax}, {"ayCG", ay}, {"yawRate", r}, {"delta", d}, {"vx", vx}, {"vy", vy}, {"beta_true", b}})
+    WriteText(dir / ("run/" + name + ".txt"), text);
+  WriteText(dir / "run/README.md", "not a signal\n");
+  const Dataset ds = RoundTrip(dir, Shipped("mbds"), dir / "run", {});
+  EXPECT_EQ(ds.rows(), 200u);
+  EXPECT_DOUBLE_EQ(ds.Get("t")[0], 0.0);  // the log's 150 s start becomes 0 (docs/import.md)
+  EXPECT_NEAR(ds.Get("t")[1], 0.01, 1e-9);
+  EXPECT_DOUBLE_EQ(ds.Get("vx")[10], 20.0);
+  EXPECT_NEAR(ds.Get("yaw_rate")[20], 0.1 * std::sin(1.0), 1e-12);
+  EXPECT_DOUBLE_EQ(ds.meta.vehicle.mass_kg, 982.0);
+  EXPECT_NE(ds.meta.description.find("CG height assumed 0.35 m"), std::string::npos) << ds.meta.description;
+  // A file one value short, and two values on one line: named with their line.
+  WriteText(dir / "run/vy.txt", vy.substr(0, vy.rfind('\n', vy.size() - 2) + 1));
+  EXPECT_NE(ImportError(Shipped("mbds"), dir / "run").find("vy.txt: 199 values, expected 200"), std::string::npos)
+      << ImportError(Shipped("mbds"), dir / "run");
+  WriteText(dir / "run/vy.txt", "1.0 2.0\n" + vy.substr(vy.find('\n') + 1));
+  EXPECT_NE(ImportError(Shipped("mbds"), dir / "run").find("vy.txt:1: expected one value per line"), std::string::npos);
+  std::filesystem::create_directories(dir / "empty");
+  EXPECT_NE(ImportError(Shipped("mbds"), dir / "empty").find("needs one NAME.txt per signal"), std::string::npos);
+}
+
+// The real log in the repository imports whole (55,001 samples at 100 Hz).
+TEST(LogImport, TheRealRaceCarLog) {
+  const std::string folder = std::string(MUBENCH_SOURCE_DIR) + "/data/real/mbds-race-20140222";
+  const Dataset ds = ImportLog(Shipped("mbds"), folder, {});
+  EXPECT_EQ(ds.rows(), 55001u);
+  EXPECT_NEAR(ds.Get("t").back() - ds.Get("t").front(), 550.0, 1e-6);
+  double peak = 0;
+  for (std::size_t i = 0; i < ds.rows(); ++i) peak = std::max(peak, std::hypot(ds.Get("ax")[i], ds.Get("ay")[i]) / 9.81);
+  EXPECT_GT(peak, 1.6);  // above every simulated road: no range of the project may cut it off
+  EXPECT_LE(peak, kMuMax);
 }
 
 }  // namespace

@@ -104,7 +104,7 @@ TEST(SuitePresets, UnknownNamesAreErrorsNamingFileLineAndColumn) {
       {"  - {label: a, scenario: chicane, tire: [mf_peaky]}\n", "suite.yaml:5:41: key 'tire': expected a value"},
       {"  - {label: a, file: x, tire: mf_peaky}\n", "'file' and 'tire' exclude each other"},
       {"  - {label: a, file: x, vehicle: suv}\n", "'file' and 'vehicle' exclude each other"},
-      {"  - {label: a, tyre: mf_peaky}\n", "unknown dataset key 'tyre'; valid: label, file, scenario, roads, mode, seed, noise, drift_scale, tire, vehicle"},
+      {"  - {label: a, tyre: mf_peaky}\n", "unknown dataset key 'tyre'; valid: label, file, map, scenario, roads, mode, seed, noise, drift_scale, tire, vehicle"},
   };
   for (const auto& [entry, expected] : cases) {
     const std::string& line = entry;  // (clang 14 does not capture a structured binding)

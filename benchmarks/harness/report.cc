@@ -775,6 +775,56 @@ std::string StabilityMarkdown(const SplitHalfStability& st) {
 
 // One table per dataset entry (its instances pooled), beside the pooled one:
 // rank, group, score and interval, median rank within the entry's jobs.
+// Claims against their evidence (docs/estimators.md, "Claims and their
+// evidence"), per estimator and force source over its jobs: the means of the
+// per-job shares, the largest share below the car's bound, and the samples
+// converged more than kWrongClaimError off the truth. The table a log without
+// a friction truth is read by.
+std::string ClaimsMarkdown(const J& results) {
+  struct Row {
+    std::size_t jobs = 0, wrong_samples = 0, truth_jobs = 0, car_jobs = 0;
+    double claimed = 0, raised = 0, below = 0, wide = 0, wrong = 0, car = 0, car_max = 0;
+  };
+  std::map<std::pair<std::string, std::string>, Row> rows;
+  auto num = [](const J& j, const char* k) { return j.contains(k) && j[k].is_number() ? std::optional<double>(j[k].get<double>()) : std::nullopt; };
+  for (const auto& j : results["jobs"]) {
+    if (!j.contains(key::kClaimedShare)) continue;  // a job that did not run, or a results file before schema 4.4
+    Row& r = rows[{j.value("estimator", ""), j.value("force", "")}];
+    ++r.jobs;
+    r.claimed += num(j, key::kClaimedShare).value_or(0);
+    r.raised += num(j, key::kClaimRaised).value_or(0);
+    r.below += num(j, key::kClaimBelowBound).value_or(0);
+    r.wide += num(j, key::kClaimTooWide).value_or(0);
+    if (const auto w = num(j, key::kWrongClaims)) {
+      r.wrong += *w;
+      ++r.truth_jobs;
+    }
+    r.wrong_samples += static_cast<std::size_t>(num(j, key::kWrongClaimSamples).value_or(0));
+    if (const auto c = num(j, key::kBelowCarBound)) {
+      r.car += *c;
+      r.car_max = std::max(r.car_max, *c);
+      ++r.car_jobs;
+    }
+  }
+  if (rows.empty()) return "";
+  std::string md =
+      "\n## Claims against their evidence (per estimator and force source, means over its jobs of each job's share of the time)\n\n"
+      "Converged: a point claimed. The claim guard: an interval raised to its span's model-free bound, one wholly below it replaced by "
+      "the bound, one wider than 0.2 reported without its point (docs/estimators.md, \"Claims and their evidence\"). Below the car's "
+      "bound: the wheel's claim wholly below sqrt(ax^2 + ay^2) / g - 0.05 (mean, and the largest job's). Wrong: converged more than 0.15 "
+      "off the truth (share of the time with a truth, and samples).\n\n"
+      "| estimator | forces | jobs | converged | raised to the bound | below the bound | wider than 0.2 | below the car's bound (max) | wrong (samples) |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
+  auto pct = [](double v, std::size_t n) { return n ? fmt::format("{:.1f} %", 100.0 * v / static_cast<double>(n)) : std::string("-"); };
+  for (const auto& [k, r] : rows) {
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", MdCell(k.first), MdCell(k.second), r.jobs, pct(r.claimed, r.jobs),
+                      pct(r.raised, r.jobs), pct(r.below, r.jobs), pct(r.wide, r.jobs),
+                      r.car_jobs ? fmt::format("{} ({:.2f} %)", pct(r.car, r.car_jobs), 100.0 * r.car_max) : std::string("-"),
+                      r.truth_jobs ? fmt::format("{} ({})", pct(r.wrong, r.truth_jobs), r.wrong_samples) : std::string("-"));
+  }
+  return md;
+}
+
 std::string PerDatasetMarkdown(const J& results) {
   std::vector<std::string> entries;
   std::map<std::string, std::size_t> instances;
@@ -809,7 +859,12 @@ std::string TerminalSummary(const J& results, const std::string& folder, std::si
   std::size_t jobs = results.contains("jobs") && results["jobs"].is_array() ? results["jobs"].size() : 0;
   std::string out = fmt::format("suite {}: {} jobs, {} rows, score version {} (higher is better; 100 the truth, 0 the prior)\n",
                                 TerminalText(results.value("suite", std::string("?"))), jobs, v.size(), TerminalText(results.value("score_version", std::string("?"))));
+  bool scored = false;
+  for (const auto& r : v) scored = scored || r.n_jobs > 0;
+  if (!scored && !v.empty())
+    out += "\nno job has a friction truth to score against: leaderboard.md's \"Claims against their evidence\" shows what each row claims\n";
   for (const ForceTable t : kForceTables) {
+    if (!scored) break;
     std::vector<const RankRow*> rows;
     for (const auto& r : v)
       if (r.table == t) rows.push_back(&r);
@@ -900,6 +955,7 @@ std::string LeaderboardMarkdown(const J& results, const SeriesSource& series_sou
   }
   md += StabilityMarkdown(StabilityOf(results));
   md += PerDatasetMarkdown(results);
+  md += ClaimsMarkdown(results);
   if (!timing.empty()) {
     md += "\n## Timing (pooled per estimator and force source; medians over the repetitions)\n\n";
     md += "Estimator: the estimator's own updates per sample; observer: the force source's Update calls per sample, on samples built "

@@ -1,5 +1,8 @@
 #include "benchmarks/harness/runner.h"
 
+#include "datasets/import_map.h"
+#include "datasets/log_import.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -27,6 +30,15 @@
 namespace mubench {
 
 Dataset BuildSuiteDataset(const SuiteDataset& d) {
+  if (!d.file.empty() && !d.import_map.empty()) {
+    // A log through its import map (docs/import.md), named by its label.
+    std::string map_path;
+    const std::string text = LoadImportMapText(d.import_map, &map_path);
+    ImportOptions o;
+    o.name = d.label;
+    o.generator = "suite dataset " + d.label;
+    return ImportLog(ParseImportMap(text, map_path), d.file, o);
+  }
   if (!d.file.empty()) return ReadDataset(d.file);
   SimulationConfig cfg;
   if (!d.vehicle.empty()) SelectVehicle(cfg, d.vehicle, "suite dataset " + d.label);

@@ -381,6 +381,7 @@ Suite Parse(const std::string& text, const std::string& path) {
           if (!given.insert(k).second) Fail(f.first, path, fmt::format("dataset key '{}' given twice", k));
           if (k == "label") ds.label = Scalar(x, path, k);
           else if (k == "file") ds.file = Scalar(x, path, k);
+          else if (k == "map") ds.import_map = Scalar(x, path, k);
           else if (k == "scenario") {
             ds.scenario = Scalar(x, path, k);
             if (!FindScenario(ds.scenario)) Fail(x, path, fmt::format("key 'scenario': unknown scenario '{}'", ds.scenario));
@@ -491,10 +492,16 @@ Suite Parse(const std::string& text, const std::string& path) {
             }
           } else {
             Fail(f.first, path,
-                 fmt::format("unknown dataset key '{}'; valid: label, file, scenario, roads, mode, seed, noise, drift_scale, tire, vehicle, vehicle_mismatch, params, stretches, distance_m, instances, instance_axes", k));
+                 fmt::format("unknown dataset key '{}'; valid: label, file, map, scenario, roads, mode, seed, noise, drift_scale, tire, vehicle, vehicle_mismatch, params, stretches, distance_m, instances, instance_axes", k));
           }
         }
+        if (!ds.import_map.empty() && ds.file.empty()) Fail(d["map"], path, "key 'map': needs 'file' (the log the map reads)");
         if (!ds.file.empty()) {
+          // A map file, like the log, is relative to the suite file.
+          const auto suite_dir = std::filesystem::path(path).parent_path();
+          const bool map_is_file = ds.import_map.find('/') != std::string::npos || ds.import_map.ends_with(".yaml") || ds.import_map.ends_with(".yml");
+          if (map_is_file && std::filesystem::path(ds.import_map).is_relative() && !suite_dir.empty() && path.find("built-in") == std::string::npos)
+            ds.import_map = (suite_dir / ds.import_map).string();
           for (const char* sim : {"scenario", "roads", "stretches", "distance_m", "mode", "seed", "instances", "instance_axes", "noise", "drift_scale", "tire", "vehicle", "vehicle_mismatch", "params"})
             if (given.count(sim))
               Fail(d, path, fmt::format("dataset '{}': 'file' and '{}' exclude each other (a file is read, not simulated)", ds.file, sim));

@@ -17,6 +17,10 @@ namespace mubench {
 struct SuiteDataset {
   std::string label;                       ///< unique name in the suite
   std::string file;                        ///< a dataset stem, or empty to simulate
+  /// Suite key `map`: `file` is a log (a CSV file or a signal folder) read
+  /// through this import map (a shipped map's name or a map file;
+  /// docs/import.md) instead of a dataset stem.
+  std::string import_map;
   std::string scenario = "chicane";
   std::map<std::string, double> params;    ///< scenario parameters
   std::vector<std::map<std::string, double>> road_params;  ///< per-road parameters (concat; from a list value)
