@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the committed results: the paper, quick, tires, roads and families leaderboards under
+# Regenerates the committed results: the paper, quick, tires, roads, families, ablation, biased and real leaderboards under
 # results/ and the CI gate's baseline (results/baseline.json, from the quick
 # suite), and docs/suite-runs.md (each suite's jobs, datasets, driving and the
 # time its run took here), which the docs cite for counts and times. Run after
@@ -15,11 +15,16 @@ case "$commit" in
   *-dirty|unknown) echo "update-results: warning: the build is of commit '$commit'; commit first so the results name a commit" >&2 ;;
 esac
 rows=""
-for suite in paper quick tires roads families ablation; do
+# name:suite[:extra run arguments]; the biased drives (608 jobs of 600 s at 426 Hz)
+# are timed on one repetition, the real log's suite is a file.
+for entry in paper:paper quick:quick tires:tires roads:roads families:families ablation:ablation \
+             "biased:biased:--repetitions 1" real:suites/real.yaml; do
+  IFS=: read -r name suite extra <<<"$entry"
   start=$(date +%s.%N)
-  "$mb" run --suite "$suite" --jobs 2 --out "results/$suite" >/dev/null
+  # shellcheck disable=SC2086
+  "$mb" run --suite "$suite" --jobs 2 --out "results/$name" $extra >/dev/null
   secs=$(python3 -c "print($(date +%s.%N) - $start)")
-  rows+=$(python3 - "results/$suite" "$secs" <<'PY'
+  rows+=$(python3 - "results/$name" "$secs" <<'PY'
 import json, os, sys
 folder, secs = sys.argv[1], float(sys.argv[2])
 r = json.load(open(os.path.join(folder, "results.json")))  # written by every run (only committed for some)
@@ -38,7 +43,7 @@ rm -rf "$dash"
   echo
   echo "What the committed runs under \`results/\` hold and what they took, on the machine and"
   echo "commit that made them ($("$mb" --version)), with \`--jobs 2\` and the"
-  echo "default 5 repetitions. Jobs that ran, jobs listed under \"Not run\" (their estimator's"
+  echo "default 5 repetitions (\`biased\`: one). Jobs that ran, jobs listed under \"Not run\" (their estimator's"
   echo "inputs are missing from that tire or source), datasets, the run's wall time and the"
   echo "results folder's size (the big suites keep only their leaderboards)."
   echo
@@ -48,4 +53,4 @@ rm -rf "$dash"
   echo
   echo "The paper run's dashboard (\`mubench report --html\`): $dash_line"
 } >docs/suite-runs.md
-echo "updated results/paper, results/quick, results/tires, results/roads, results/families, results/ablation, results/baseline.json and docs/suite-runs.md"
+echo "updated results/paper, results/quick, results/tires, results/roads, results/families, results/ablation, results/biased, results/real, results/baseline.json and docs/suite-runs.md"
