@@ -111,7 +111,6 @@ bool EvidenceBound::Take(const TireSample& s) {
   max_sigma_.push_back(item);
   while (!max_use_.empty() && max_use_.front().index < first_) max_use_.pop_front();
   while (!max_sigma_.empty() && max_sigma_.front().index < first_) max_sigma_.pop_front();
-  now_bound_ = use - NoiseMaxQuantile(1) * sigma;
   return true;
 }
 
@@ -186,15 +185,10 @@ void RestrictRoadP(MuEstimate& e, double lower, double upper) {
 
 }  // namespace
 
-double ClaimGuard::Bound(double from) {
-  // The span's bound, and the current sample's own (a maximum of one draw)
-  // where it was evidence: a held claim whose upper end the tire now exceeds
-  // beyond its noise is contradicted at once.
-  return std::max(bound_.Since(from), taken_ ? bound_.now_bound() : 0.0);
-}
+double ClaimGuard::Bound(double from) { return bound_.Since(from); }
 
 MuEstimate ClaimGuard::Apply(const TireSample& s, MuEstimate e) {
-  taken_ = bound_.Take(s);
+  bound_.Take(s);
   const double from = e.evidence_from_s && std::isfinite(*e.evidence_from_s) ? *e.evidence_from_s : s.t_s;
   if (e.status == MuStatus::kConverged && e.mu && std::isfinite(*e.mu)) {
     const double mu = *e.mu;

@@ -23,9 +23,8 @@
 //     wider one is an interval without a point: `lower_bound` with mu_lower
 //     (at least B) and its mu_upper.
 //
-// A bound's upper end below B is dropped (the data shows more). B is at
-// least the current sample's own bound (its use less NoiseMaxQuantile(1) of
-// its noise), and because the span runs to the current sample, a held claim whose upper end the tire
+// A bound's upper end below B is dropped (the data shows more). Because the
+// span runs to the current sample, a held claim whose upper end the tire
 // now exceeds is withdrawn as well: summed over a car's four tires this is
 // what keeps the car-level check (benchmarks/harness/car_bound.h).
 #include <cstddef>
@@ -53,8 +52,7 @@ class EvidenceBound {
   /// are no evidence (load <= 0, use beyond the friction range, time going
   /// back, not finite) are not taken. True when taken.
   bool Take(const TireSample& s);
-  /// The last sample taken's own bound: its use less NoiseMaxQuantile(1) sigma.
-  double now_bound() const { return now_bound_; }
+
   /// B over the samples taken at or after `from_s` (0 when there are none).
   double Since(double from_s);
   /// The largest use, the largest noise and the count of those samples.
@@ -83,7 +81,6 @@ class EvidenceBound {
   double last_t_ = 0.0, last_use_ = 0.0, prev_use_ = 0.0, diff_abs_ = 0.0;
   std::size_t diffs_ = 0;
   double diff_sigma_ = 0.0;
-  double now_bound_ = 0.0;
 };
 
 class ClaimGuard {
@@ -95,10 +92,9 @@ class ClaimGuard {
   MuEstimate Apply(const TireSample& s, MuEstimate e);
 
  private:
-  /// B of the span from `from`, or of the current sample alone where that is higher.
+  /// B of the span from `from` to now.
   double Bound(double from);
   EvidenceBound bound_;
-  bool taken_ = false;  ///< the current sample was evidence
 };
 
 /// An estimator whose answers pass a ClaimGuard (what CreateEstimator returns).

@@ -38,7 +38,9 @@ enum class Draw { kPerJob, kPerAnswer };
 
 class ShiftedLm : public MuEstimator {
  public:
-  ShiftedLm(double shift, double jitter, Draw draw) : base_(CreateEstimator("lm")), shift_(shift), jitter_(jitter), draw_(draw) { Reset(); }
+  // The raw lm (its own answers): the registry puts the claim guard around
+  // the shifted answers, once, as around lm itself.
+  ShiftedLm(double shift, double jitter, Draw draw) : base_(FindEstimator("lm")->create({})), shift_(shift), jitter_(jitter), draw_(draw) { Reset(); }
   void Reset() override {
     base_->Reset();
     seeded_ = false;
