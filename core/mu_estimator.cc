@@ -17,7 +17,7 @@ std::string_view ToString(MuStatus s) {
 std::string_view ToString(ClaimCheck c) {
   switch (c) {
     case ClaimCheck::kKept: return "kept";
-    case ClaimCheck::kRaisedToBound: return "raised_to_bound";
+    case ClaimCheck::kPointBelowBound: return "point_below_bound";
     case ClaimCheck::kBelowBound: return "below_bound";
     case ClaimCheck::kTooWide: return "too_wide";
     case ClaimCheck::kUpperDropped: return "upper_dropped";

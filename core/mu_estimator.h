@@ -82,8 +82,8 @@ int RoadClassIndex(double mu);
 /// What the claim guard (estimators/claim_guard.h) did to an answer.
 enum class ClaimCheck : unsigned char {
   kKept,          ///< the answer kept the invariants as given
-  kRaisedToBound, ///< a converged interval reaching below its span's model-free bound: it starts there, and so does mu
-  kBelowBound,    ///< a converged interval wholly below that bound: now a `lower_bound` at it
+  kPointBelowBound, ///< a converged mu below its span's model-free bound, its interval reaching above it: the point raised to the bound, the interval kept
+  kBelowBound,    ///< a converged interval wholly below that bound: now a `lower_bound` at its own lower end
   kTooWide,       ///< a converged interval wider than kMaxConvergedWidth: now an interval without a point
   kUpperDropped,  ///< a bound's upper end below what the data shows: dropped
 };
@@ -130,7 +130,7 @@ struct MuEstimate {
   ClaimCheck claim_check = ClaimCheck::kKept;
 };
 
-/// kept, raised_to_bound, below_bound, too_wide, upper_dropped.
+/// kept, point_below_bound, below_bound, too_wide, upper_dropped.
 std::string_view ToString(ClaimCheck c);
 
 /// The widest interval reported as `converged` (mu_upper - mu_lower): a claim

@@ -197,29 +197,31 @@ MuEstimate ClaimGuard::Apply(const TireSample& s, MuEstimate e) {
     e.mu_lower = lower;
     e.mu_upper = upper;
     const double b = Bound(from);
+    // The guard never moves a claim towards more grip than the estimator
+    // said: a bound over a span may come from a road the car has since left
+    // (the tail of the old road in a window), so a contradiction withdraws the
+    // point and keeps the estimator's own lower end.
     if (upper < b) {
-      // The data of the claim's own span shows more grip than its whole
-      // interval allows: what is left is the bound.
+      // The span's data shows more grip than the whole interval allows.
       e.status = MuStatus::kLowerBound;
       e.mu.reset();
-      e.mu_lower = b;
       e.mu_upper.reset();
       e.claim_check = ClaimCheck::kBelowBound;
-      RestrictRoadP(e, b, kMuMax);
+      RestrictRoadP(e, lower, kMuMax);
       return e;
     }
-    if (lower < b) {
-      // The interval reaches the bound: the part below it is contradicted,
-      // so the claim starts there (and the point with it).
-      e.mu = std::max(mu, b);
-      e.mu_lower = b;
-      e.claim_check = ClaimCheck::kRaisedToBound;
+    if (mu < b) {
+      // The point lies below the bound, the interval reaches above it: the
+      // point moves up to the bound, inside the estimator's own interval,
+      // which stays as it was (the score reads the interval).
+      e.mu = b;
+      e.claim_check = ClaimCheck::kPointBelowBound;
     }
-    if (*e.mu_upper - *e.mu_lower > kMaxConvergedWidth + 1e-12) {  // (0.8 - 0.6 is 0.2 + 6e-17)
+    if (upper - lower > kMaxConvergedWidth + 1e-12) {  // (0.8 - 0.6 is 0.2 + 6e-17)
       e.status = MuStatus::kLowerBound;
       e.mu.reset();
       e.claim_check = ClaimCheck::kTooWide;
-      RestrictRoadP(e, *e.mu_lower, *e.mu_upper);
+      RestrictRoadP(e, lower, upper);
     }
   } else if (e.status == MuStatus::kLowerBound && e.mu_upper) {
     const double lower = e.mu_lower && std::isfinite(*e.mu_lower) ? *e.mu_lower : 0.0;

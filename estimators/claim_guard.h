@@ -15,10 +15,12 @@
 //     variances (TireSample::var_fy_n2, var_fz_n2; 0 for the truth) and what
 //     the guard measures in the samples themselves (the spread of u's second
 //     differences, for sources that give no variance and for the
-//     part the source leaves out). The part of a claim below B is
-//     contradicted by its own data: an interval reaching B starts there
-//     (and mu is raised to B where it lay below); one wholly below B becomes
-//     `lower_bound` at B.
+//     part the source leaves out). A converged mu below B is contradicted
+//     by its own data. The guard never moves a claim towards more grip than
+//     the estimator said (B may come from a road the car has since left, at
+//     the start of a window): where the interval reaches above B the point
+//     is raised to B inside it and the interval stays; one wholly below B
+//     becomes a `lower_bound` at its own lower end.
 //  3. A converged claim's interval is at most kMaxConvergedWidth wide; a
 //     wider one is an interval without a point: `lower_bound` with mu_lower
 //     (at least B) and its mu_upper.

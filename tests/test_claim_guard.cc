@@ -76,20 +76,25 @@ TEST(ClaimGuard, EachRule) {
   MuEstimate e = g.Apply(s, Converged(0.6, 0.55, 0.65, 0.0));
   EXPECT_EQ(e.claim_check, ClaimCheck::kKept);
   EXPECT_EQ(e.status, MuStatus::kConverged);
-  // Raised: the interval reaches below 0.5; its start and the point move up.
+  // Kept: an interval reaching below 0.5 whose point lies above it.
+  e = g.Apply(s, Converged(0.52, 0.4, 0.6, 0.0));
+  EXPECT_EQ(e.claim_check, ClaimCheck::kKept);
+  EXPECT_EQ(e.status, MuStatus::kConverged);
+  // Point below: the point under 0.5, the interval above it: the point is
+  // raised to the bound, the interval stays the estimator's.
   e = g.Apply(s, Converged(0.45, 0.4, 0.6, 0.0));
-  EXPECT_EQ(e.claim_check, ClaimCheck::kRaisedToBound);
+  EXPECT_EQ(e.claim_check, ClaimCheck::kPointBelowBound);
   EXPECT_EQ(e.status, MuStatus::kConverged);
   EXPECT_NEAR(*e.mu, 0.5, 1e-12);
-  EXPECT_NEAR(*e.mu_lower, 0.5, 1e-12);
+  EXPECT_NEAR(*e.mu_lower, 0.4, 1e-12);
   EXPECT_NEAR(*e.mu_upper, 0.6, 1e-12);
-  // Below: the whole interval under the bound.
+  // Below: the whole interval under the bound: a bound at its own lower end.
   e = g.Apply(s, Converged(0.3, 0.25, 0.35, 0.0));
   EXPECT_EQ(e.claim_check, ClaimCheck::kBelowBound);
   EXPECT_EQ(e.status, MuStatus::kLowerBound);
   EXPECT_FALSE(e.mu);
   EXPECT_FALSE(e.mu_upper);
-  EXPECT_NEAR(*e.mu_lower, 0.5, 1e-12);
+  EXPECT_NEAR(*e.mu_lower, 0.25, 1e-12);
   // Too wide: an interval without a point, its ends kept.
   e = g.Apply(s, Converged(0.8, 0.6, 1.1, 0.0));
   EXPECT_EQ(e.claim_check, ClaimCheck::kTooWide);
@@ -121,9 +126,8 @@ TEST(ClaimGuard, EachRule) {
   p.road_p = std::array<double, kRoadClasses>{0.0, 0.1, 0.8, 0.1};
   e = g.Apply(s, p);
   ASSERT_TRUE(e.road_p);
-  EXPECT_EQ((*e.road_p)[2], 0.0);  // snow: below 0.4, the bound is 0.5
-  EXPECT_EQ((*e.road_p)[3], 0.0);
-  EXPECT_NEAR((*e.road_p)[0] + (*e.road_p)[1], 1.0, 1e-12);
+  EXPECT_EQ((*e.road_p)[3], 0.0);  // ice: below the claim's own lower end 0.25
+  EXPECT_NEAR((*e.road_p)[0] + (*e.road_p)[1] + (*e.road_p)[2], 1.0, 1e-12);
 }
 
 // Estimators from the registry answer through the guard; a span starting

@@ -38,7 +38,7 @@ TEST(CrossTire, NoConfidentWrongNumberBelowSixtyPercentOfTheGrip) {
     }
   }
   // Not vacuous: near the limit (the circles) the estimators do answer.
-  EXPECT_GT(near, 10000u);
+  EXPECT_GT(near, 5000u);  // 8748 measured (over 10,000 before the claim guard withdrew wide intervals and claims below their spans' bounds)
   EXPECT_GT(windows, 10u);  // 14 measured (21 before the claim guard: intervals wider than 0.2 no longer count as converged)
   ::testing::Test::RecordProperty("windows", std::to_string(windows));
   ::testing::Test::RecordProperty("covered", std::to_string(covered));

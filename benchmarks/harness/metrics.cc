@@ -313,7 +313,7 @@ JobMetrics Score(const JobResult& r) {
     const double w = dur[i];
     total += w;
     claimed += x.status == MuStatus::kConverged ? w : 0.0;
-    raised += x.claim_check == ClaimCheck::kRaisedToBound ? w : 0.0;
+    raised += x.claim_check == ClaimCheck::kPointBelowBound ? w : 0.0;
     below += x.claim_check == ClaimCheck::kBelowBound ? w : 0.0;
     wide += x.claim_check == ClaimCheck::kTooWide ? w : 0.0;
     if (std::isfinite(x.true_mu)) {
@@ -330,7 +330,7 @@ JobMetrics Score(const JobResult& r) {
   }
   if (total > 0) {
     m.claimed_share = claimed / total;
-    m.claim_raised = raised / total;
+    m.claim_point_below = raised / total;
     m.claim_below_bound = below / total;
     m.claim_too_wide = wide / total;
   }

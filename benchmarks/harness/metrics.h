@@ -141,7 +141,7 @@ struct JobMetrics : ScoreSummary {
   /// taking the point from an interval wider than kMaxConvergedWidth; and
   /// the claim lying wholly below the car's bound |a| / g - kCarBoundMargin
   /// (over the samples with ax and ay). Empty for a job without samples.
-  std::optional<double> claimed_share, claim_raised, claim_below_bound, claim_too_wide, below_car_bound;
+  std::optional<double> claimed_share, claim_point_below, claim_below_bound, claim_too_wide, below_car_bound;
   /// A confident wrong road: the share of the time with a truth that is
   /// converged more than kWrongClaimError off it, and the count of such samples.
   std::optional<double> wrong_claims;

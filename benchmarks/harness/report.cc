@@ -792,7 +792,7 @@ std::string ClaimsMarkdown(const J& results) {
     Row& r = rows[{j.value("estimator", ""), j.value("force", "")}];
     ++r.jobs;
     r.claimed += num(j, key::kClaimedShare).value_or(0);
-    r.raised += num(j, key::kClaimRaised).value_or(0);
+    r.raised += num(j, key::kClaimPointBelow).value_or(0);
     r.below += num(j, key::kClaimBelowBound).value_or(0);
     r.wide += num(j, key::kClaimTooWide).value_or(0);
     if (const auto w = num(j, key::kWrongClaims)) {
@@ -809,11 +809,11 @@ std::string ClaimsMarkdown(const J& results) {
   if (rows.empty()) return "";
   std::string md =
       "\n## Claims against their evidence (per estimator and force source, means over its jobs of each job's share of the time)\n\n"
-      "Converged: a point claimed. The claim guard: an interval raised to its span's model-free bound, one wholly below it replaced by "
-      "the bound, one wider than 0.2 reported without its point (docs/estimators.md, \"Claims and their evidence\"). Below the car's "
+      "Converged: a point claimed. The claim guard: a point below its span's model-free bound (raised to it inside its interval), "
+      "an interval wholly below it (withdrawn), an interval wider than 0.2 (reported without its point; docs/estimators.md, \"Claims and their evidence\"). Below the car's "
       "bound: the wheel's claim wholly below sqrt(ax^2 + ay^2) / g - 0.05 (mean, and the largest job's). Wrong: converged more than 0.15 "
       "off the truth (share of the time with a truth, and samples).\n\n"
-      "| estimator | forces | jobs | converged | raised to the bound | below the bound | wider than 0.2 | below the car's bound (max) | wrong (samples) |\n"
+      "| estimator | forces | jobs | converged | point below the bound | interval below the bound | wider than 0.2 | below the car's bound (max) | wrong (samples) |\n"
       "|---|---|---|---|---|---|---|---|---|\n";
   auto pct = [](double v, std::size_t n) { return n ? fmt::format("{:.1f} %", 100.0 * v / static_cast<double>(n)) : std::string("-"); };
   for (const auto& [k, r] : rows) {

@@ -73,7 +73,7 @@ const std::vector<Field<JobMetrics>> kJob = {
     {key::kRmse, &JobMetrics::rmse},
     {key::kConvergenceTime, &JobMetrics::convergence_time_s},
     {key::kClaimedShare, &JobMetrics::claimed_share},
-    {key::kClaimRaised, &JobMetrics::claim_raised},
+    {key::kClaimPointBelow, &JobMetrics::claim_point_below},
     {key::kClaimBelowBound, &JobMetrics::claim_below_bound},
     {key::kClaimTooWide, &JobMetrics::claim_too_wide},
     {key::kBelowCarBound, &JobMetrics::below_car_bound},

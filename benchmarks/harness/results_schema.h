@@ -42,7 +42,7 @@ inline constexpr const char* kRmse = "rmse";
 inline constexpr const char* kConvergenceTime = "convergence_time_s";
 // Claims against their evidence, over every sample, truth or not (schema 4.4).
 inline constexpr const char* kClaimedShare = "claimed_share";
-inline constexpr const char* kClaimRaised = "claim_raised";
+inline constexpr const char* kClaimPointBelow = "claim_point_below";
 inline constexpr const char* kClaimBelowBound = "claim_below_bound";
 inline constexpr const char* kClaimTooWide = "claim_too_wide";
 inline constexpr const char* kBelowCarBound = "below_car_bound";

@@ -6,7 +6,7 @@
 //  - a converged mu is finite, lies inside its own interval, and that
 //    interval is at most kMaxConvergedWidth wide;
 //  - every answer with a claim names its evidence span, first <= last <= now;
-//  - a converged interval never starts below the model-free bound of its span
+//  - a converged mu is never below the model-free bound of its span
 //    (recomputed here by brute force over the span, every 64th sample);
 //  - for the car (quick's datasets on all four wheels): at no sample do all
 //    four wheels' claims lie wholly below sqrt(ax^2 + ay^2) / g less
@@ -158,12 +158,12 @@ Breaks RunTireJob(const std::string& name, const OptionMap& options, const std::
       if (std::isfinite(truth[i]) && std::abs(*e.mu - truth[i]) > kWrongClaimError) ++tally[2];
     }
     if (upper) (*upper)[i] = IntervalOf(e.status, e.mu, e.mu_lower, e.mu_upper).upper;
-    if (e.status == MuStatus::kConverged && e.mu_lower && e.evidence_from_s && i % 64 == 0) {
+    if (e.status == MuStatus::kConverged && e.mu && e.evidence_from_s && i % 64 == 0) {
       ++b.bound_checked;
       const double bound = BruteBound(ev, in, i, *e.evidence_from_s);
-      if (*e.mu_lower < bound - 1e-9) {
+      if (*e.mu < bound - 1e-9) {
         ++b.below_bound;
-        if (b.first.empty()) b.first = fmt::format("{} sample {}: interval [{}, {}] below the span's bound {}", job, i, *e.mu_lower, *e.mu_upper, bound);
+        if (b.first.empty()) b.first = fmt::format("{} sample {}: mu {} below the span's bound {}", job, i, *e.mu, bound);
       }
     }
   }
