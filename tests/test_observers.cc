@@ -252,7 +252,7 @@ TEST(FilterModel, JacobiansMatchFiniteDifferences) {
       u.fz = {3900, 4600, 2900, 3300};
       FVec x;
       // Front tires partly sliding, rear in the bending range.
-      x << 16.5, 0.2, 0.25, 2500, 1800, 0.9, 1.1, 0.8, 0.6;
+      x << 16.5, 0.2, 0.25, 2500, 1800, 0.9, 1.1, 0.8, 0.6, 0.003, -0.1, 0.05, 0.002;  // ..., and the four sensor biases
       const FMat F = m.F(x, u);
       const HMat H = m.H(x, u);
       for (int j = 0; j < fx::kN; ++j) {
@@ -281,7 +281,7 @@ TEST(FilterModel, SideslipIsObservableAlongARun) {
   const FilterModel m(ds.meta.vehicle, TireModelOptions{});
   LoadTransfer lt;
   lt.Reset(ds.meta.vehicle);
-  std::size_t checked = 0, observable = 0;
+  std::size_t checked = 0, observable = 0, with_biases = 0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     obs->Update(samples[i]);
     const LoadEstimate le = lt.Update(samples[i], 1 / 426.0);
@@ -301,20 +301,29 @@ TEST(FilterModel, SideslipIsObservableAlongARun) {
     }
     // Scale columns to comparable units, then test e_vy against the row space.
     Eigen::Matrix<double, fx::kN, 1> scale;
-    scale << 1, 0.1, 0.1, 1000, 1000, 0.1, 0.1, 0.1, 0.1;
-    const Eigen::MatrixXd Os = O * scale.asDiagonal();
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(Os, Eigen::ComputeFullV);
-    const auto& sv = svd.singularValues();
-    int rank = 0;
-    for (int k = 0; k < sv.size(); ++k) rank += sv(k) > 1e-9 * sv(0);
-    const Eigen::MatrixXd V = svd.matrixV().leftCols(rank);
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(fx::kN);
-    e(fx::kVy) = 1;
-    const double outside = (e - V * (V.transpose() * e)).norm();
+    scale << 1, 0.1, 0.1, 1000, 1000, 0.1, 0.1, 0.1, 0.1, 0.005, 0.1, 0.1, 0.002;  // the biases at their typical size
+    // With the biases known (their columns left out) and with them as states.
+    auto vy_observable = [&](int columns) {
+      const Eigen::MatrixXd Os = O.leftCols(columns) * scale.head(columns).asDiagonal();
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(Os, Eigen::ComputeFullV);
+      const auto& sv = svd.singularValues();
+      int rank = 0;
+      for (int k = 0; k < sv.size(); ++k) rank += sv(k) > 1e-9 * sv(0);
+      const Eigen::MatrixXd V = svd.matrixV().leftCols(rank);
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(columns);
+      e(fx::kVy) = 1;
+      return (e - V * (V.transpose() * e)).norm() < 1e-3;
+    };
     ++checked;
-    observable += outside < 1e-3;
+    observable += vy_observable(fx::kBr);
+    with_biases += vy_observable(fx::kN);
   }
-  std::cout << fmt::format("vy observable at {} of {} cornering instants of the chicane\n", observable, checked);
+  // Over the 12 steps (28 ms) of this matrix a random-walk bias is a constant
+  // that the accelerometer's and gyro's measurements cannot tell from vy: the
+  // biases are separated over the drive (docs/observers.md, "Sensor biases"),
+  // not at an instant. Measured: 0 of 12 instants with them as states.
+  std::cout << fmt::format("vy observable at {} of {} cornering instants of the chicane with the biases known, {} with them as states\n",
+                           observable, checked, with_biases);
   ASSERT_GT(checked, 5u);
   EXPECT_EQ(observable, checked);
 }
