@@ -185,8 +185,6 @@ void RestrictRoadP(MuEstimate& e, double lower, double upper) {
 
 }  // namespace
 
-double ClaimGuard::Bound(double from) { return bound_.Since(from); }
-
 MuEstimate ClaimGuard::Apply(const TireSample& s, MuEstimate e) {
   bound_.Take(s);
   const double from = e.evidence_from_s && std::isfinite(*e.evidence_from_s) ? *e.evidence_from_s : s.t_s;
@@ -196,7 +194,7 @@ MuEstimate ClaimGuard::Apply(const TireSample& s, MuEstimate e) {
     const double upper = e.mu_upper && std::isfinite(*e.mu_upper) ? std::max(*e.mu_upper, mu) : mu;
     e.mu_lower = lower;
     e.mu_upper = upper;
-    const double b = Bound(from);
+    const double b = bound_.Since(from);
     // The guard never moves a claim towards more grip than the estimator
     // said: a bound over a span may come from a road the car has since left
     // (the tail of the old road in a window), so a contradiction withdraws the
@@ -225,7 +223,7 @@ MuEstimate ClaimGuard::Apply(const TireSample& s, MuEstimate e) {
     }
   } else if (e.status == MuStatus::kLowerBound && e.mu_upper) {
     const double lower = e.mu_lower && std::isfinite(*e.mu_lower) ? *e.mu_lower : 0.0;
-    if (!std::isfinite(*e.mu_upper) || *e.mu_upper < lower || *e.mu_upper < Bound(from)) {
+    if (!std::isfinite(*e.mu_upper) || *e.mu_upper < lower || *e.mu_upper < bound_.Since(from)) {
       e.mu_upper.reset();
       e.claim_check = ClaimCheck::kUpperDropped;
       RestrictRoadP(e, lower, kMuMax);

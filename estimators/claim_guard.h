@@ -42,9 +42,10 @@ namespace mubench {
 /// Phi^-1(0.99^(1/n)) (2.33 for one draw, 3.72 for 100, 4.42 for 2000).
 double NoiseMaxQuantile(std::size_t n);
 
-/// The model-free bound of a span of tire samples, one definition for the
-/// guard, the tests and the harness: samples go in with Take, and Since(t)
-/// answers B over those from time t on (the last kCapacity of them).
+/// The model-free bound of a span of tire samples, the guard's one
+/// definition (the property test recomputes it on its own, by brute force):
+/// samples go in with Take, and Since(t) answers B over those from time t on
+/// (the last kCapacity of them).
 class EvidenceBound {
  public:
   static constexpr std::size_t kCapacity = 16384;
@@ -57,18 +58,17 @@ class EvidenceBound {
 
   /// B over the samples taken at or after `from_s` (0 when there are none).
   double Since(double from_s);
-  /// The largest use, the largest noise and the count of those samples.
+
+ private:
+  /// The largest use, the largest noise and the count of the samples from from_s on.
   struct Span {
     double max_use = 0.0, max_sigma = 0.0;
     std::size_t n = 0;
   };
   Span SpanSince(double from_s);
-  /// The use and noise of one sample as Take computes them (NaN use: no
-  /// evidence); `diff_sigma` the noise measured from the spread so far.
+  /// The use and noise of one sample (NaN use: no evidence); `diff_sigma` the
+  /// noise measured from the spread so far.
   static void UseOf(const TireSample& s, double diff_sigma, double* use, double* sigma);
-  double diff_sigma() const { return diff_sigma_; }
-
- private:
   struct Item {
     double t, use, sigma;
     std::size_t index;
@@ -94,8 +94,6 @@ class ClaimGuard {
   MuEstimate Apply(const TireSample& s, MuEstimate e);
 
  private:
-  /// B of the span from `from` to now.
-  double Bound(double from);
   EvidenceBound bound_;
 };
 

@@ -343,12 +343,11 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
         if (const EstimatorInfo* info = FindEstimator(job.est->name)) r.not_run = MissingInputs(*info, samples, has_fx, job.est->options);
         if (!r.not_run.empty()) r.samples.clear();  // nothing to score
         if (r.not_run.empty()) {
-          std::vector<double> source_fx(states.size());
-          for (std::size_t i = 0; i < states.size(); ++i) source_fx[i] = states[i].tires[static_cast<std::size_t>(job.wheel)].fx_n;
-          const auto fx = GripFx(p->ds, job.wheel, source_fx, GripOptions{});
+          // The samples carry the longitudinal force already (GripFx with the
+          // default shares, core/force_source.h).
           used.assign(samples.size(), kNaN);
           for (std::size_t i = 0; i < samples.size(); ++i)
-            if (const auto u = MuUsed(samples[i].fy_n, fx[i], samples[i].fz_n)) used[i] = *u;
+            if (const auto u = MuUsed(samples[i].fy_n, samples[i].fx_n, samples[i].fz_n)) used[i] = *u;
         }
         if (r.not_run.empty()) {
           r.timing.observer_ns = p->observer_ns.at(job.force);
