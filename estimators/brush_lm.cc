@@ -88,7 +88,7 @@ double BrushLmSolver::Cost(const DugoffWindow& w, double mu, double k) {
   double sum = 0.0;
   for (const auto& t : w.terms()) {
     const double r = Model(t, mu, k) - t.y;
-    sum += r * r;
+    sum += t.w * r * r;
   }
   return 0.5 * sum;
 }
@@ -124,9 +124,9 @@ WindowFit BrushLmSolver::FitMu(const DugoffWindow& w) const {
       const double th = std::min(t.x * inv, 1.0), s = 1.0 - th;
       const double r = mu * t.a * (1.0 - s * s * s) - t.y;
       const double j = t.a * th * th * (3.0 - 2.0 * th);
-      cost += r * r;
-      gs += r * j;
-      hs += j * j;
+      cost += t.w * r * r;
+      gs += t.w * r * j;
+      hs += t.w * j * j;
     }
     *g = gs;
     *h = hs;
@@ -151,12 +151,12 @@ WindowFit BrushLmSolver::FitJoint(const DugoffWindow& w) const {
     for (const auto& t : w.terms()) {
       const Eval e = Evaluate(t, mu, k, inv);
       const double r = e.y - t.y;
-      s.cost += r * r;
-      s.hmm += e.dmu * e.dmu;
-      s.hmk += e.dmu * e.dk;
-      s.hkk += e.dk * e.dk;
-      s.gm += e.dmu * r;
-      s.gk += e.dk * r;
+      s.cost += t.w * r * r;
+      s.hmm += t.w * e.dmu * e.dmu;
+      s.hmk += t.w * e.dmu * e.dk;
+      s.hkk += t.w * e.dk * e.dk;
+      s.gm += t.w * e.dmu * r;
+      s.gk += t.w * e.dk * r;
     }
     s.cost *= 0.5;
     return s;

@@ -22,6 +22,7 @@ struct DugoffResiduals {
         residuals[k] = T(t.lin - t.y);
       else
         residuals[k] = mu * (T(t.a) - T(t.b) * mu) - T(t.y);
+      if (t.w != 1.0) residuals[k] *= T(std::sqrt(t.w));  // the fit's weight (DugoffWindow::ApplyWeights)
     }
     return true;
   }

@@ -15,7 +15,7 @@
 namespace mubench {
 
 struct CeresLmOptions {
-  SlidingWindowOptions window;
+  SlidingWindowOptions window = SeedCostWindow();  ///< unweighted: the seed's cost
   ExcitationOptions excitation;
   SolverBounds bounds;
   int max_iterations = 100;            ///< Ceres max_num_iterations

@@ -28,6 +28,11 @@ struct DugoffTerm {
   double x = 0.0;        ///< lin / Fz: the linear tire's force ratio (slip demand)
   double f_ratio = 0.0;  ///< |F| / Fz: the combined force ratio
   double t = 0.0;        ///< the sample's time (s): a window's evidence span
+  // The source's uncertainty (TireSample::var_*; 0 where it gives none, as
+  // for the truth and a hub's measured forces): errors in variables.
+  double var_x = 0.0;    ///< variance of x from the slip angle's and the load's (1)
+  double var_f = 0.0;    ///< effective variance of y against the model (N^2): Fy's, and the slip angle's through the curve's slope
+  double w = 1.0;        ///< fit weight (ApplyWeights; 1: the seed's unweighted cost)
 };
 
 class DugoffWindow {
@@ -40,6 +45,13 @@ class DugoffWindow {
   void Append(const DugoffTerm* first, const DugoffTerm* last) { terms_.insert(terms_.end(), first, last); }
   /// The term of one sample (the caller has checked IsUsable()).
   static DugoffTerm TermOf(const TireSample& s);
+  /// Sets each term's fit weight from its effective variance var_f:
+  /// w = clamp(v_h / var_f, 1/kMaxWeightRatio, kMaxWeightRatio), v_h the
+  /// harmonic mean of var_f over the window, so that the weights average
+  /// about 1 and the cost stays in N^2. A window with any term without a
+  /// positive variance (the truth, measured forces) keeps w = 1 everywhere.
+  void ApplyWeights();
+  static constexpr double kMaxWeightRatio = 10.0;
   std::size_t size() const { return terms_.size(); }
   bool empty() const { return terms_.empty(); }
   const std::vector<DugoffTerm>& terms() const { return terms_; }

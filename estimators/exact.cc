@@ -37,7 +37,7 @@ WindowFit ExactSolver::Fit(const DugoffWindow& w) {
 
   // Start above every breakpoint: all samples insensitive, cost constant.
   double flat = 0.0;  // 2 x cost of the insensitive samples
-  for (const auto& x : t) flat += (x.lin - x.y) * (x.lin - x.y);
+  for (const auto& x : t) flat += x.w * (x.lin - x.y) * (x.lin - x.y);
   const double flat_all = flat;
   Quartic p;  // 2 x cost of the sensitive samples: sum (b mu^2 - a mu + y)^2
   WindowFit best;
@@ -56,12 +56,13 @@ WindowFit ExactSolver::Fit(const DugoffWindow& w) {
   // Pieces from the top: [bp_(k-1), bp_(k)) has samples k..n-1 sensitive.
   for (std::size_t k = n; k-- > 0;) {
     const DugoffTerm& x = t[order_[k].second];
-    flat -= (x.lin - x.y) * (x.lin - x.y);
-    p.c4 += x.b * x.b;
-    p.c3 += -2 * x.a * x.b;
-    p.c2 += x.a * x.a + 2 * x.b * x.y;
-    p.c1 += -2 * x.a * x.y;
-    p.c0 += x.y * x.y;
+    flat -= x.w * (x.lin - x.y) * (x.lin - x.y);
+    // w (b mu^2 - a mu + y)^2: the fit's weight (1 unless weighted).
+    p.c4 += x.w * (x.b * x.b);
+    p.c3 += x.w * (-2 * x.a * x.b);
+    p.c2 += x.w * (x.a * x.a + 2 * x.b * x.y);
+    p.c1 += x.w * (-2 * x.a * x.y);
+    p.c0 += x.w * (x.y * x.y);
     const double hi = std::min(x.breakpoint, o_.mu_max);
     const double lo = std::max(k > 0 ? order_[k - 1].first : 0.0, o_.mu_min);
     if (lo > hi) continue;

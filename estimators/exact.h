@@ -20,7 +20,7 @@
 namespace mubench {
 
 struct ExactOptions {
-  SlidingWindowOptions window;
+  SlidingWindowOptions window = SeedCostWindow();  ///< unweighted: the seed's cost
   ExcitationOptions excitation;
   double mu_min = 0.01;  ///< lower end of the search (1)
   double mu_max = 2.0;   ///< upper end of the search (1)

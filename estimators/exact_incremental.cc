@@ -472,6 +472,11 @@ MuEstimate ExactIncrementalEstimator::Estimate() {
       e.status = MuStatus::kLowerBound;
       return e;
     }
+    if (verdict_.Disagrees(mu)) {
+      e.status = MuStatus::kLowerBound;  // the fit above the data's interval: no point (ExcitationVerdict::Disagrees)
+      e.mu_upper = mu;
+      return e;
+    }
     e.mu = verdict_.Clamp(mu);
     e.mu_upper = verdict_.mu_upper;
   } else {

@@ -22,6 +22,8 @@ void ExcitationOptions::Bind(OptionBinder& b) {
   b.Add("bend", &bend, "interval's upper end: utilisation at least 1 - bend sqrt(slope ratio) (Dugoff: 0.5)");
   b.Add("sliding_floor", &sliding_floor, "interval's upper end: utilisation taken as at most this at the plateau (sliding / peak force)");
   b.Add("past_peak_floor", &past_peak_floor, "interval's upper end: utilisation taken as at most this where the slope is significantly negative (past the peak)");
+  b.Add("errors_in_variables", &errors_in_variables, "correct the plateau slope for the source's slip-angle variance (regression dilution) and require min_slip_reliability");
+  b.Add("min_slip_reliability", &min_slip_reliability, "with errors_in_variables: least share of the top samples' spread in slip demand that is not the source's slip-angle uncertainty");
   b.Add("bound_quantile", &bound_quantile, "quantile of |F|/Fz reported as the lower bound");
   b.Add("online_memory", &online_memory, "online estimators: usable samples the excitation test looks back over");
   b.Add("online_assess_every", &online_assess_every, "online estimators: samples between two runs of the excitation test");
@@ -44,9 +46,14 @@ bool ExcitationOptions::IsValid(std::string* error) const {
   if (!(sliding_floor > 0 && sliding_floor <= 1)) return fail("sliding_floor must be in (0, 1]");
   if (!(past_peak_floor > 0 && past_peak_floor <= 1)) return fail("past_peak_floor must be in (0, 1]");
   if (!(bound_quantile > 0 && bound_quantile <= 1)) return fail("bound_quantile must be in (0, 1]");
+  if (!(min_slip_reliability >= 0 && min_slip_reliability < 1)) return fail("min_slip_reliability must be in [0, 1)");
   if (online_memory < 1) return fail("online_memory must be at least 1");
   if (online_assess_every < 1) return fail("online_assess_every must be at least 1");
   return true;
+}
+
+bool ExcitationVerdict::Disagrees(double mu) const {
+  return std::isfinite(mu) && std::isfinite(mu_upper) && mu > mu_upper * (1.0 + kDisagreeTolerance);
 }
 
 double ExcitationVerdict::Clamp(double mu) const {
@@ -100,9 +107,10 @@ ExcitationVerdict AssessTerms(const DugoffTerm* terms, std::size_t n, double k_h
   ys.resize(n_top);
   lateral.resize(n_top);
   share.resize(n_top);
-  double mx = 0, my = 0;
+  double mx = 0, my = 0, var_x = 0;
   for (std::size_t j = 0; j < n_top; ++j) {
     const DugoffTerm& t = terms[by_x[j].second];
+    var_x += t.var_x;
     // The combined force: where traction or braking grows, the lateral force
     // alone flattens without the tire being at its limit.
     ys[j] = t.f_ratio;
@@ -139,6 +147,16 @@ ExcitationVerdict AssessTerms(const DugoffTerm* terms, std::size_t n, double k_h
   const double k = std::clamp(low.size() >= 20 ? QuantileInPlace(low, 0.5) : k_hat, kMinInitialSlope, kMaxInitialSlope);
   v.stiffness_seen = k;
   if (!(sxx > 0) || !(k > 0)) return v;
+  // Errors in variables: the source's slip-angle uncertainty is part of the
+  // top samples' spread in x, and flattens the least-squares slope by the
+  // reliability ratio (regression dilution); a plateau seen only within that
+  // uncertainty is no plateau. Without variances (truth, measured) var_x = 0
+  // and the reliability is exactly 1.
+  // Reported always; applied with errors_in_variables (off by default: the
+  // observers' variance is mostly slow error, which moves every top sample
+  // alike and flattens nothing; docs/estimators.md has the measurement).
+  v.slip_reliability = var_x > 0 ? 1.0 - var_x / sxx : 1.0;
+  const double dilution = o.errors_in_variables ? std::max(v.slip_reliability, kMinDilution) : 1.0;
   const double slope = sxy / sxx;
   double sse = 0;
   for (std::size_t j = 0; j < n_top; ++j) {
@@ -147,9 +165,9 @@ ExcitationVerdict AssessTerms(const DugoffTerm* terms, std::size_t n, double k_h
   }
   const double dof = std::max(1.0, static_cast<double>(n_top) - 2.0);
   const double se = std::sqrt(sse / dof / sxx * o.correlation_samples);
-  v.plateau_slope = slope / k;
-  v.plateau_slope_upper = (slope + o.confidence_z * se) / k;
-  v.plateau_slope_lower = (slope - o.confidence_z * se) / k;
+  v.plateau_slope = slope / dilution / k;
+  v.plateau_slope_upper = (slope + o.confidence_z * se) / dilution / k;
+  v.plateau_slope_lower = (slope - o.confidence_z * se) / dilution / k;
   // Upper end of the interval from the top combined force ratio: at slope
   // ratio rho a tire uses at least 1 - bend sqrt(rho) of its grip.
   ws.quantile.Start(n, o.bound_quantile);
@@ -161,7 +179,7 @@ ExcitationVerdict AssessTerms(const DugoffTerm* terms, std::size_t n, double k_h
   if (u_min > 0) v.mu_upper = std::max(v.mu_lower, f_top / u_min);
   v.determined = v.force_ratio >= o.min_force_ratio && v.lateral_share >= o.min_lateral_share &&
                  v.plateau_slope_upper <= o.max_plateau_slope && v.plateau_slope_lower >= o.min_plateau_slope &&
-                 std::isfinite(v.mu_upper);
+                 (!o.errors_in_variables || v.slip_reliability >= o.min_slip_reliability) && std::isfinite(v.mu_upper);
   return v;
 }
 

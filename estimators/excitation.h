@@ -23,7 +23,12 @@
 //     tire's force falls with slip faster than it rose at small slip; such a
 //     slope is the tire's relaxation lag as the slip reverses, a loop in the
 //     data, not its curve).
-// When either fails, the estimate becomes `lower_bound`.
+//  2. errors in variables (option errors_in_variables, off by default): where
+//     the source gives its slip angle's variance (the observers), the top
+//     samples' spread in X must be mostly real: reliability 1 - var_x / var(X)
+//     >= min_slip_reliability, and the slope and its error are divided by it
+//     (the least-squares slope on an uncertain X is flattened by that ratio).
+// When one fails, the estimate becomes `lower_bound`.
 //
 // Interval (nominal 90 %): below, the model-free bound mu >= |F| / Fz (|F| the
 // combined force), at a high quantile after removing twice the fit's RMS force
@@ -59,6 +64,8 @@ struct ExcitationOptions {
   double bend = 0.5;                 ///< upper end: utilisation >= 1 - bend sqrt(rho) at slope ratio rho
   double sliding_floor = 0.9;        ///< upper end: utilisation assumed at most this at the plateau (sliding / peak force)
   double past_peak_floor = 0.7;      ///< upper end where the slope is significantly negative (past the peak, sliding)
+  bool errors_in_variables = false;  ///< correct the slope for the source's slip variance and require min_slip_reliability (2)
+  double min_slip_reliability = 0.5; ///< with errors_in_variables: share of the top samples' spread in x beyond the source's slip uncertainty (1)
   double bound_quantile = 0.98;      ///< quantile of |F| / Fz taken as the lower bound
   int online_memory = 2000;          ///< online estimators: usable samples the test looks back over
   int online_assess_every = 426;     ///< online estimators: samples between two runs of the test (1 s at 426 Hz)
@@ -77,10 +84,22 @@ struct ExcitationVerdict {
   double stiffness_seen = 1.0;    ///< the initial slope k (the window's own small-slip stiffness scale)
   double plateau_slope_lower = NAN;  ///< the slope ratio's lower confidence bound
   double lateral_share = 0.0;     ///< median |Fy| / |F| of the top samples
+  double slip_reliability = 1.0;  ///< 1 - (the source's variance of x) / (the top samples' variance of x): errors in variables
 
   /// The interval's clamp of a point estimate (determined verdicts only).
   double Clamp(double mu) const;
+  /// True when a fit's mu lies above the interval's upper end: the fit sees a
+  /// tire below its limit where the data's shape says it is at its plateau.
+  /// The two disagree, so no point is claimed: the estimators report
+  /// `lower_bound` with mu_upper = max(upper end, fit) (docs/estimators.md,
+  /// "The source's uncertainty").
+  bool Disagrees(double mu) const;
+  static constexpr double kDisagreeTolerance = 1e-6;
 };
+
+/// The least reliability ratio the slope is corrected by (a smaller one
+/// leaves the slope undetermined: the test fails on min_slip_reliability).
+inline constexpr double kMinDilution = 0.05;
 
 /// Bounds of the initial slope k (relative to the nominal stiffness).
 inline constexpr double kMinInitialSlope = 0.5, kMaxInitialSlope = 1.1;

@@ -79,6 +79,9 @@ std::array<MuEstimate, kNumWheels> FilterMuEstimator::Update(const SensorSample&
     const bool excited = !o_.excitation.enabled || v.determined;
     if (excited && std::isfinite(mu) && (mu <= FilterModel::kMinMu * (1 + 1e-9) || mu >= FilterModel::kMaxMu * (1 - 1e-9))) {
       e.status = MuStatus::kDiverged;  // the state sits at an end of its range: the number is the range's
+    } else if (excited && o_.excitation.enabled && sd <= o_.max_mu_std && v.Disagrees(mu)) {
+      e.status = MuStatus::kLowerBound;  // the state above the data's interval: no point (ExcitationVerdict::Disagrees)
+      e.mu_upper = mu;
     } else if (excited && sd <= o_.max_mu_std && std::isfinite(mu)) {
       e.status = MuStatus::kConverged;
       // The friction state clamped into the excitation test's interval, which

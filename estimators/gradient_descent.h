@@ -36,6 +36,8 @@ class GradientDescentEstimator : public OnlineMuEstimator {
   double mu() const override { return mu_; }
 
  private:
+  /// The step fraction for one sample: `step` times its weight, at most 1.
+  double StepFraction(const DugoffTerm& t) const;
   GradientDescentOptions o_;
   double mu_;
 };

@@ -28,6 +28,7 @@ void ImmOptions::Bind(OptionBinder& b) {
   b.Add("sample_dt_s", &sample_dt_s, "sample spacing where the time stamps give none (s)");
   b.Add("residual_noise", &residual_noise, "share of the best mode's RMS residual counted as noise on top of noise_n");
   b.Add("noise_n", &noise_n, "force measurement noise, one standard deviation (N)");
+  b.Add("source_variance", &source_variance, "add the force source's own variance of each sample (an observer's var_fy and var_alpha) to the noise of the likelihoods and the modes' updates");
   b.Add("model_error", &model_error, "relative force error of the Dugoff tire against a real tire at the peak of the transition bump");
   b.Add("transition_center", &transition_center, "slip demand over the mode's grip at the peak of the transition bump");
   b.Add("transition_width", &transition_width, "width of the transition bump in ln(slip demand over grip)");
@@ -296,6 +297,13 @@ MuEstimate ImmEstimator::Claim(const TireSample& s) {
 
   // 4. Mode-matched EKFs and the likelihoods.
   const double qm = o_.mu_walk * o_.mu_walk * dt, qk = o_.k_walk * o_.k_walk * dt;
+  // With source_variance, the likelihoods and the modes' updates add the
+  // source's own uncertainty of this sample where it gives one (an observer's
+  // Fy and slip-angle variances, DugoffTerm::var_f; 0 for the truth). Off by
+  // default: on paper's ekf forces it cost 7.6 points of score and added wrong
+  // claims, and imm makes none on the biased drives without it
+  // (docs/estimators.md, "The source's uncertainty").
+  const double noise2_l = o_.source_variance ? noise2 + t.var_f : noise2;
   std::array<double, kModes> loglik{};
   double best_ll = -INFINITY;
   for (int j = 0; j < kModes; ++j) {
@@ -310,12 +318,12 @@ MuEstimate ImmEstimator::Claim(const TireSample& s) {
     const double hph = hm * phm + hk * phk;
     // Distance of the force outside this mode's band, in noise and state spread.
     const double outside = std::max({0.0, lo[u] - (y[u] - yj) - t.y, t.y - (hi[u] - (y[u] - yj))});
-    const double z = outside / std::sqrt(noise2 + hph);
+    const double z = outside / std::sqrt(noise2_l + hph);
     const double excess = std::max(0.0, z - o_.dead_band);
     misfit_[u] = std::max(z, misfit_[u] * misfit_decay_);
     loglik[u] = -0.5 * excess * excess / o_.correlation_samples;
     best_ll = std::max(best_ll, loglik[u]);
-    const double sv = hph + (noise2 + err[u] * err[u]) * o_.correlation_samples;  // correlated residuals: each counts 1/correlation_samples
+    const double sv = hph + (noise2_l + err[u] * err[u]) * o_.correlation_samples;  // correlated residuals: each counts 1/correlation_samples
     if (sv > 0 && hph > 0) {
       x.mu += phm / sv * r;
       x.k += phk / sv * r;

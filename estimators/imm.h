@@ -67,6 +67,7 @@ struct ImmOptions {
   double sample_dt_s = 1.0 / 426.0;   ///< sample spacing used where the time stamps do not give one (s)
   double residual_noise = 1.0;        ///< share of the best mode's RMS residual counted as noise on top of noise_n (1)
   double noise_n = 100.0;             ///< force measurement noise (N, one standard deviation)
+  bool source_variance = false;       ///< add the source's variance of each sample (DugoffTerm::var_f) to the likelihoods' noise
   // Relative force error of the Dugoff tire against a real tire, by where on
   // the curve mode j sees the sample (s = k C|tan a| / (mu_eff Fz), the slip
   // demand over the mode's grip): small in the linear range (the stiffness

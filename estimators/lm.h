@@ -29,7 +29,7 @@
 namespace mubench {
 
 struct LmOptions {
-  SlidingWindowOptions window;
+  SlidingWindowOptions window = SeedCostWindow();  ///< unweighted: the seed's cost
   ExcitationOptions excitation;
   SolverBounds bounds;
   int max_iterations = 100;       ///< iterations before giving up (status diverged)

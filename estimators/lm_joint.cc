@@ -40,11 +40,11 @@ WindowFit LmJointSolver::Fit(const DugoffWindow& w) {
     for (const auto& t : w.terms()) {
       const double r = DugoffWindow::Model(t, mu, k) - t.y;
       const double jm = DugoffWindow::ModelDmu(t, mu, k), jk = DugoffWindow::ModelDk(t, mu, k);
-      s.hmm += jm * jm;
-      s.hmk += jm * jk;
-      s.hkk += jk * jk;
-      s.gm += jm * r;
-      s.gk += jk * r;
+      s.hmm += t.w * jm * jm;
+      s.hmk += t.w * jm * jk;
+      s.hkk += t.w * jk * jk;
+      s.gm += t.w * jm * r;
+      s.gk += t.w * jk * r;
     }
     return s;
   };

@@ -15,7 +15,7 @@
 namespace mubench {
 
 struct NloptOptions {
-  SlidingWindowOptions window;
+  SlidingWindowOptions window = SeedCostWindow();  ///< unweighted: the seed's cost
   ExcitationOptions excitation;
   SolverBounds bounds;
   std::string algorithm = "LD_MMA";  ///< NLopt algorithm name

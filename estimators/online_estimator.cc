@@ -1,5 +1,6 @@
 #include "estimators/online_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -16,6 +17,7 @@ void OnlineOptions::Bind(OptionBinder& b) {
   b.Add("mu_max", &mu_max, "upper bound of the estimate");
   b.Add("min_updates", &min_updates, "mu-sensitive updates before an estimate is claimed");
   b.Add("regime_ratio", &regime_ratio, "a force below this share of the linear tire's marks the saturated regime");
+  b.Add("weighted", &weighted, "weight each update by 1 / the sample's effective variance where the force source gives one, relative to its running mean (no effect on the truth)");
   claim.Bind(b);
 }
 
@@ -43,6 +45,8 @@ void OnlineMuEstimator::Reset() {
   index_ = 0;
   skipped_ = 0;
   mean_abs_error_ = 0;
+  mean_inv_var_ = 0;
+  weighted_ = 0;
   ResetState();
 }
 
@@ -53,7 +57,15 @@ MuEstimate OnlineMuEstimator::Claim(const TireSample& s) {
   e.fresh = true;
   const long long i = index_++;
   if (IsUsable(s, oo_.alpha_min_rad)) {
-    const DugoffTerm t = DugoffWindow::TermOf(s);  // the window solvers' formulas
+    DugoffTerm t = DugoffWindow::TermOf(s);  // the window solvers' formulas
+    if (oo_.weighted && t.var_f > 0) {
+      // Relative to the running harmonic mean of the variances over the
+      // memory, as a window's weights are (DugoffWindow::ApplyWeights).
+      const double inv = 1.0 / t.var_f;
+      ++weighted_;
+      mean_inv_var_ += (inv - mean_inv_var_) / static_cast<double>(std::min<long long>(weighted_, oo_.excitation.online_memory));
+      t.w = std::clamp(inv / mean_inv_var_, 1.0 / DugoffWindow::kMaxWeightRatio, DugoffWindow::kMaxWeightRatio);
+    }
     excitation_.Add(t);
     double err = 0;
     if (Step(t, &err)) ++updates_;
@@ -90,7 +102,10 @@ MuEstimate OnlineMuEstimator::Claim(const TireSample& s) {
     e.status = MuStatus::kDiverged;  // excited, yet held at an end of its range: the data pushed it out
   } else {
     e.status = MuStatus::kConverged;
-    if (oo_.excitation.enabled) {
+    if (oo_.excitation.enabled && v.Disagrees(m)) {
+      e.status = MuStatus::kLowerBound;  // the estimate above the data's interval: no point (ExcitationVerdict::Disagrees)
+      e.mu_upper = m;
+    } else if (oo_.excitation.enabled) {
       e.mu = v.Clamp(m);
       e.mu_upper = v.mu_upper;
     } else {

@@ -25,6 +25,10 @@ struct OnlineOptions {
   /// A sample whose force is below regime_ratio x the linear tire's is taken
   /// to be in Dugoff's saturated regime (lambda < 1, so mu < its breakpoint).
   double regime_ratio = 0.9;
+  /// Weight each update by the inverse of the sample's effective variance
+  /// where the source gives one, relative to their running harmonic mean over
+  /// the memory (DugoffTerm::var_f; clamped to [0.1, 10]); 1 for the truth.
+  bool weighted = true;
 
   /// Claims do not outlive their evidence (estimators/claim_memory.h).
   ClaimMemoryOptions claim;
@@ -57,6 +61,8 @@ class OnlineMuEstimator : public MuEstimator {
   long long last_usable_ = -1, index_ = 0;
   std::size_t skipped_ = 0;
   double mean_abs_error_ = 0;
+  double mean_inv_var_ = 0;  ///< running mean of 1 / var_f (weighted updates)
+  long long weighted_ = 0;   ///< samples in it
   ClaimMemory memory_{oo_.claim};
 };
 

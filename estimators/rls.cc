@@ -39,7 +39,8 @@ bool RlsEstimator::Step(const DugoffTerm& t, double* error_n) {
   const Eigen::Vector2d phi(1.0, -t.b / t.a);
   const double y = t.y / t.a;
   const Eigen::Vector2d pphi = p_ * phi;
-  const double denom = o_.forgetting + phi.dot(pphi);
+  // Weighted RLS: a sample of weight w counts as w samples (w = 1 unweighted).
+  const double denom = o_.forgetting / t.w + phi.dot(pphi);
   const Eigen::Vector2d gain = pphi / denom;
   theta_ += gain * (y - phi.dot(theta_));
   p_ = (p_ - gain * pphi.transpose()) / o_.forgetting;

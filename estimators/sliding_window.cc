@@ -38,6 +38,7 @@ void SlidingWindowOptions::Bind(OptionBinder& b) {
   b.Add("change_threshold", &change_threshold, "CUSUM threshold: summed normalised excess that signals a road change");
   b.Add("change_model_error", &change_model_error, "share of the predicted force added to the fit's RMS error as model error");
   b.Add("change_floor", &change_floor, "least force error scale of the change test, as a share of Fz");
+  b.Add("weighted", &weighted, "weight each sample by 1 / its effective variance where the force source gives one (an observer's var_fy, var_alpha, var_fz); no effect on the truth");
   claim.Bind(b);
 }
 
@@ -198,6 +199,7 @@ void SlidingWindowEstimator::BuildWindow() {
   const std::size_t head = std::min(in_window_, cap - first);  // up to the ring's end, then from its start
   window_.Append(terms_.data() + first, terms_.data() + first + head);
   window_.Append(terms_.data(), terms_.data() + (in_window_ - head));
+  if (wo_.weighted) window_.ApplyWeights();
 }
 
 void SlidingWindowEstimator::Reset() {
@@ -389,6 +391,11 @@ MuEstimate SlidingWindowEstimator::FitWindow() {
   if (eo_.enabled) {
     if (!last_verdict_.determined) {
       e.status = MuStatus::kLowerBound;
+      return e;
+    }
+    if (last_verdict_.Disagrees(last_fit_.mu)) {
+      e.status = MuStatus::kLowerBound;
+      e.mu_upper = last_fit_.mu;
       return e;
     }
     e.mu = last_verdict_.Clamp(last_fit_.mu);

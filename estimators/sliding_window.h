@@ -55,12 +55,25 @@ struct SlidingWindowOptions {
   double change_threshold = 25.0; ///< CUSUM threshold: summed normalised excess that signals a change (1)
   double change_model_error = 0.15;  ///< share of the predicted force added to the fit's RMS error as model error (1)
   double change_floor = 0.02;     ///< least force error scale, as a share of Fz (1): a fit to noise-free forces is not exact on a new sample
+  /// Weight each sample by the inverse of its effective variance where the
+  /// source gives one (errors in variables, DugoffWindow::ApplyWeights).
+  /// Off for lm (the seed's cost is the object of study) and for the
+  /// solvers that check it on the same cost (ceres_lm, nlopt, exact).
+  bool weighted = true;
 
   /// Claims do not outlive their evidence (estimators/claim_memory.h).
   ClaimMemoryOptions claim;
   void Bind(OptionBinder& b);
   bool IsValid(std::string* error) const;
 };
+
+/// The window options of the solvers on the seed's unweighted cost (lm, and
+/// ceres_lm, nlopt and exact, which check it): `weighted` off by default.
+inline SlidingWindowOptions SeedCostWindow() {
+  SlidingWindowOptions o;
+  o.weighted = false;
+  return o;
+}
 
 /// A detection after a bound b is confirmed by a new bound below this share of b.
 inline constexpr double kConfirmShare = 0.8;
