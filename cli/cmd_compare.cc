@@ -13,6 +13,7 @@
 #include "cli/commands.h"
 #include "core/dataset_io.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/output.h"
 #include "core/text_escape.h"
 
@@ -23,10 +24,7 @@ namespace {
 nlohmann::ordered_json ReadResultsAt(const std::string& in, std::string* path_out) {
   const bool file = in.size() > 5 && in.ends_with(".json");
   const std::string path = file ? in : (std::filesystem::path(in) / "results.json").string();
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(fmt::format("{}: cannot open file", path));
-  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  auto r = ParseJson(text, path);
+  auto r = ParseJson(ReadInputFile(path, kMaxResultsJsonBytes, "a results file"), path);
   ValidateResults(r, path);
   if (path_out) *path_out = path;
   return r;
@@ -55,7 +53,7 @@ Action AddCompare(CLI::App& app) {
       const auto test = ReadResultsAt(a->test, &test_path);
       const SplitGap gap = CompareSplits(dev, test, dev_path, test_path);
       const std::string out = a->out.empty() ? (std::filesystem::path(test_path).parent_path() / "split-gap").string() : a->out;
-      OutputFolder folder(out, a->force);
+      OutputFolder folder(out, a->force, "split-gap");
       folder.Write("split-gap.md", gap.markdown);
       nlohmann::ordered_json marker;
       marker["written_by"] = "mubench compare";
@@ -70,7 +68,7 @@ Action AddCompare(CLI::App& app) {
     const auto results = ReadResultsAt(a->results, &path);
     const auto c = CompareRows(results, a->control);
     const std::string out = a->out.empty() ? (std::filesystem::path(path).parent_path() / "compare").string() : a->out;
-    OutputFolder folder(out, a->force);
+    OutputFolder folder(out, a->force, "compare");
     folder.Write("compare.md", CompareMarkdown(c, path));
     folder.Write("winrate.csv", WinRateCsv(c));
     folder.Write("winrate.svg", WinRateSvg(c));

@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "core/dataset_io.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/output.h"
 #include "core/provenance.h"
 
@@ -22,10 +23,9 @@ namespace {
 nlohmann::ordered_json ReadResults(const std::string& path_or_dir, bool shard_ok, std::string* path_out) {
   const bool file = path_or_dir.size() > 5 && path_or_dir.ends_with(".json");
   const std::string path = file ? path_or_dir : path_or_dir + "/results.json";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open file (expected a results folder of mubench run, or its results.json)", path));
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto r = ParseJson(text, path);
+  if (!std::ifstream(path, std::ios::binary))
+    throw InputError(fmt::format("{}: cannot open file (expected a results folder of mubench run, or its results.json)", path));
+  auto r = ParseJson(ReadInputFile(path, kMaxResultsJsonBytes, "a results file"), path);
   ValidateResults(r, path, shard_ok);
   if (path_out) *path_out = path;
   return r;
@@ -102,7 +102,7 @@ Action AddReport(CLI::App& app) {
   app.add_option("--inline-plots", a->inline_plots, "Plots inlined in the page; the rest are linked SVG files")->capture_default_str();
   app.add_flag("--force", a->force, "Replace --html even if it is a file or a non-empty folder mubench did not write");
   return [a] {
-    OutputFolder out(a->html, a->force);  // checked before any work
+    OutputFolder out(a->html, a->force, "dashboard");  // checked before any work
     std::string path;
     const auto results = ReadResults(a->results, true, &path);
     std::unique_ptr<HistoryDb> db;

@@ -17,18 +17,16 @@
 #include "benchmarks/harness/suite.h"
 #include "cli/commands.h"
 #include "core/dataset_io.h"
-#include "core/output.h"
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/output.h"
 
 namespace mubench::cli {
 
 namespace {
 
 nlohmann::ordered_json ReadJson(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open file", path));
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return ParseJson(text, path);
+  return ParseJson(ReadInputFile(path, kMaxResultsJsonBytes, "a results file"), path);
 }
 
 }  // namespace
@@ -168,8 +166,8 @@ Action AddGate(CLI::App& app) {
   app.add_option("--per-sample-ratio", a->per_sample_ratio,
                  "Slowdown of an estimator's per-sample cost (relative to the reference workload) that is a regression when significant")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--solve-ratio", a->solve_ratio, "The same for the pooled solve p99")->capture_default_str()->check(CLI::PositiveNumber);
+      ->check(FinitePositive());
+  app.add_option("--solve-ratio", a->solve_ratio, "The same for the pooled solve p99")->capture_default_str()->check(FinitePositive());
   return [a] {
     const auto current = ReadJson(a->current);
     ValidateResults(current, a->current);  // fail closed: empty, partial or foreign results are not compared

@@ -18,7 +18,7 @@ struct SimulateArgs {
   std::string scenario = "chicane";
   std::string road;
   std::string out;
-  std::uint64_t seed = 1;
+  std::string seed = "1";
   double rate = 426.0;
   std::string noise;
   std::string tire;
@@ -79,7 +79,7 @@ Action AddSimulate(CLI::App& app) {
     if (a->continuous) cfg.mode = RoadMode::kContinuous;
     if (cfg.roads.size() > 1 && cfg.mode == RoadMode::kSingle)
       throw InputError(fmt::format("--road: {} roads given; add --concat or --continuous", cfg.roads.size()));
-    if (!seed->empty() || !from_file) cfg.seed = a->seed;
+    if (!seed->empty() || !from_file) cfg.seed = ParseWholeNumber(a->seed, "--seed");
     if (!rate->empty() || !from_file) cfg.rate_hz = a->rate;
     if (!(cfg.rate_hz > 0.0)) throw InputError(fmt::format("--rate: expected a positive number, found {}", cfg.rate_hz));
     if (!a->noise.empty()) {

@@ -2,6 +2,7 @@
 // Subcommands of the `mubench` executable (../shared/spec/cli.md). Each Add*
 // function declares its options on `app` and returns the action to run when
 // the subcommand was chosen; the action returns the exit status.
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -34,5 +35,10 @@ std::vector<std::string> SplitComma(const std::string& text);
 std::pair<std::string, std::string> SplitKeyValue(const std::string& text, const std::string& option);
 /// Parses a number; throws InputError naming the option.
 double ParseNumber(const std::string& text, const std::string& option);
+/// CLI11 check: a finite number above 0 (CLI::PositiveNumber lets "nan" through).
+CLI::Validator FinitePositive();
+/// Parses a whole number in [0, 2^64 - 1] written in digits (a seed: "-1",
+/// "1e23" or 2^64 are refused, not wrapped); throws InputError naming the option.
+std::uint64_t ParseWholeNumber(const std::string& text, const std::string& option);
 
 }  // namespace mubench::cli

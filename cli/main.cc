@@ -1,10 +1,14 @@
 // mubench: the command line (../shared/spec/cli.md).
 // Exit status: 0 success, 1 a failed gate or check, 2 bad usage or bad input.
+#include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <map>
+#include <streambuf>
 
 #include <fmt/format.h>
 
@@ -37,6 +41,28 @@ std::pair<std::string, std::string> SplitKeyValue(const std::string& text, const
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
+CLI::Validator FinitePositive() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0;
+        const char* end = text.data() + text.size();
+        auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v) || !(v > 0))
+          return "expected a finite number above 0, found '" + text + "'";
+        return "";
+      },
+      "POSITIVE");
+}
+
+std::uint64_t ParseWholeNumber(const std::string& text, const std::string& option) {
+  std::uint64_t v = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || ec != std::errc() || ptr != end)
+    throw InputError(fmt::format("{}: expected a whole number from 0 to 18446744073709551615, found '{}'", option, text));
+  return v;
+}
+
 double ParseNumber(const std::string& text, const std::string& option) {
   double v = 0;
   const char* end = text.data() + text.size();
@@ -48,8 +74,53 @@ double ParseNumber(const std::string& text, const std::string& option) {
 
 }  // namespace mubench::cli
 
+namespace {
+
+// std::cout through stdio as before (unbuffered here, so it interleaves with
+// what goes to stdout directly), keeping the reason of the first failed write:
+// a full disk or a closed pipe is reported with it at exit.
+class StdoutBuf : public std::streambuf {
+ public:
+  int error() const { return error_; }
+  void Record() {
+    if (!error_) error_ = errno ? errno : EIO;
+  }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+    errno = 0;
+    if (std::fputc(c, stdout) == EOF) {
+      Record();
+      return traits_type::eof();
+    }
+    return c;
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    errno = 0;
+    const std::size_t w = std::fwrite(s, 1, static_cast<std::size_t>(n), stdout);
+    if (w != static_cast<std::size_t>(n)) Record();
+    return static_cast<std::streamsize>(w);
+  }
+  int sync() override {
+    errno = 0;
+    if (std::fflush(stdout) != 0) {
+      Record();
+      return -1;
+    }
+    return 0;
+  }
+
+ private:
+  int error_ = 0;
+};
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace mubench;
+  static StdoutBuf stdout_buf;
+  std::cout.rdbuf(&stdout_buf);
   CLI::App app{"mubench: a benchmark for tire/road friction (mu_max) estimators"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
@@ -104,7 +175,19 @@ int main(int argc, char** argv) {
     LoadPluginsFromEnvironment();
     for (const auto& p : plugins) LoadPlugin(p);
     for (auto& [sub, action] : actions)
-      if (sub->parsed()) return action();
+      if (sub->parsed()) {
+        const int code = action();
+        // What went to standard output must have arrived: a full disk or a
+        // closed pipe is an error, not a silent exit 0.
+        std::cout.flush();
+        if (std::fflush(stdout) != 0) stdout_buf.Record();
+        if (stdout_buf.error() || std::ferror(stdout) || !std::cout) {
+          const int err = stdout_buf.error() ? stdout_buf.error() : EIO;
+          std::cerr << "mubench: error: standard output: write failed: " << std::strerror(err) << "\n";
+          return 2;
+        }
+        return code;
+      }
   } catch (const InputError& e) {
     std::cerr << "mubench: error: " << e.what() << "\n";
     return 2;

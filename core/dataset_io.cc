@@ -1,4 +1,5 @@
 #include "core/dataset_io.h"
+#include "core/input_file.h"
 
 #include <algorithm>
 #include <charconv>
@@ -225,13 +226,6 @@ Json MetaToJson(const DatasetMeta& m, std::size_t rows) {
   return j;
 }
 
-std::string ReadWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open file", path));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return text;
-}
-
 
 }  // namespace
 
@@ -264,7 +258,7 @@ nlohmann::ordered_json ParseJson(const std::string& text, const std::string& whe
 }
 
 DatasetMeta ReadMetadata(const std::string& json_path) {
-  const Json j = ParseJson(ReadWholeFile(json_path), json_path);
+  const Json j = ParseJson(ReadInputFile(json_path, kMaxMetadataJsonBytes, "a dataset's metadata"), json_path);
   try {
     return MetaFromJson(j, json_path);
   } catch (const nlohmann::json::exception& e) {

@@ -9,13 +9,19 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 
@@ -34,6 +40,12 @@ std::set<std::string>& Registry() {
   static std::set<std::string> r;
   return r;
 }
+// Old results set aside by the fallback replacement, and where they belong:
+// a signal between its two renames puts them back instead of removing them.
+std::map<std::string, std::string>& Restores() {
+  static std::map<std::string, std::string> r;
+  return r;
+}
 void Register(const fs::path& p) {
   std::lock_guard<std::mutex> lock(RegistryMutex());
   Registry().insert(p.string());
@@ -41,6 +53,20 @@ void Register(const fs::path& p) {
 void Unregister(const fs::path& p) {
   std::lock_guard<std::mutex> lock(RegistryMutex());
   Registry().erase(p.string());
+}
+void UnregisterRestore(const fs::path& p) {
+  std::lock_guard<std::mutex> lock(RegistryMutex());
+  Restores().erase(p.string());
+}
+
+// A name's stem in the names of its temporaries and its lock: the name itself,
+// or where it is long, its first 100 bytes and a hash of the rest, so that a
+// temporary's name stays within NAME_MAX (255) for any name that fits.
+std::string Stem(const std::string& name) {
+  if (name.size() <= 120) return name;
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  for (unsigned char c : name) h = (h ^ c) * 1099511628211ull;
+  return fmt::format("{}-{:016x}", name.substr(0, 100), h);
 }
 
 std::string Host() {
@@ -57,16 +83,16 @@ std::string Host() {
 fs::path Temporary(const fs::path& parent, const std::string& name, const char* kind) {
   static std::atomic<unsigned long long> counter{0};
   const auto ns = std::chrono::steady_clock::now().time_since_epoch().count();
-  return parent / fmt::format(".{}.mubench-{}~{}~{}~{}{}", name, kind, Host(), getpid(), counter++, ns % 1000000007);
+  return parent / fmt::format(".{}.mubench-{}~{}~{}~{}{}", Stem(name), kind, Host().substr(0, 64), getpid(), counter++, ns % 1000000007);
 }
 
 // Removes temporaries of `name` in `parent` left by a mubench on this host
 // whose process is gone (SIGKILL, power loss).
 void RemoveStale(const fs::path& parent, const std::string& name) {
   std::error_code ec;
-  const std::string host = Host();
+  const std::string host = Host().substr(0, 64);
   for (const char* kind : {"tmp", "old"}) {
-    const std::string prefix = fmt::format(".{}.mubench-{}~", name, kind);
+    const std::string prefix = fmt::format(".{}.mubench-{}~", Stem(name), kind);
     for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
       const std::string leaf = it->path().filename().string();
       if (leaf.rfind(prefix, 0) != 0) continue;
@@ -116,9 +142,13 @@ OutputFile::OutputFile(const std::string& path) : path_(path) {
   }
   std::error_code ec;
   fs::path target(path);
-  if (fs::is_symlink(fs::symlink_status(target, ec))) {
-    target = fs::weakly_canonical(target, ec);  // the link stays; its target is replaced
+  // A link stays; its target is replaced (or created, where the link dangles),
+  // followed one link at a time so that a dangling one is followed too.
+  for (int hops = 0; fs::is_symlink(fs::symlink_status(target, ec)); ++hops) {
+    if (hops == 40) Throw(path, "too many levels of symbolic links", ELOOP);
+    const fs::path to = fs::read_symlink(target, ec);
     if (ec) Throw(path, "cannot resolve the link", ec.value());
+    target = to.is_absolute() ? to : target.parent_path() / to;
   }
   ec.clear();
   const auto st = fs::status(target, ec);
@@ -146,6 +176,9 @@ OutputFile::OutputFile(const std::string& path) : path_(path) {
     Unregister(tmp);
     Throw(path, "cannot write file", err);
   }
+  // The replacement keeps the file's permissions (a 0600 file stays 0600).
+  struct stat old {};
+  if (::stat(target_.c_str(), &old) == 0 && S_ISREG(old.st_mode)) fchmod(fileno(f_), old.st_mode & 07777);
 }
 
 OutputFile::~OutputFile() {
@@ -214,7 +247,40 @@ void CreateParentFolders(const std::string& path) {
 
 // ---- OutputFolder ----
 
-OutputFolder::OutputFolder(const std::string& path, bool force) {
+// The kind a marked folder's marker names ("results" where it names none: run
+// and merge wrote markers without a kind before there were other kinds).
+static std::string MarkerKind(const fs::path& dir) {
+  std::ifstream in(dir / kResultsMarker, std::ios::binary);
+  std::string text(4096, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  const auto j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_object() && j.contains("kind") && j["kind"].is_string()) return j["kind"].get<std::string>();
+  if (j.is_object() && j.value("written_by", "") == "mubench compare") return "compare";
+  return "results";
+}
+
+std::string OutputFolder::Refusal(bool force) const {
+  std::error_code ec;
+  const auto st = fs::symlink_status(target_, ec);
+  if (!fs::exists(st)) return "";
+  if (fs::is_directory(st)) {
+    if (fs::is_empty(target_, ec)) return "";
+    if (fs::exists(target_ / kResultsMarker, ec)) {
+      const std::string other = MarkerKind(target_);
+      if (other == kind_ || force) return "";
+      return fmt::format("is a mubench {} folder, not a {} folder; refusing to replace it (--force to override)", other, kind_);
+    }
+    if (force) return "";
+    return fmt::format("folder is not empty and not a mubench results folder (no {}); refusing to replace it (--force to override)",
+                       kResultsMarker);
+  }
+  if (fs::is_regular_file(st)) return force ? "" : "is a file mubench did not write; refusing to replace it (--force to override)";
+  if (fs::is_symlink(st)) return "is a symbolic link to nothing; refusing to replace it";
+  return "is a special file (device, FIFO or socket); refusing to replace it";
+}
+
+OutputFolder::OutputFolder(const std::string& path, bool force, std::string kind) : kind_(std::move(kind)) {
   if (path.empty()) throw InputError("--out: expected a folder name");
   if (path == "-") throw InputError("--out -: a results folder cannot go to standard output");
   std::error_code ec;
@@ -230,21 +296,11 @@ OutputFolder::OutputFolder(const std::string& path, bool force) {
     if (!rel.empty() && *rel.begin() != "..") Throw(path, "is the working folder or one of its parents; refusing to replace it", 0);
   }
   target_ = p;
-  const auto st = fs::symlink_status(p, ec);
-  if (fs::exists(st)) {
-    if (fs::is_directory(st)) {
-      const bool empty = fs::is_empty(p, ec);
-      const bool marked = fs::exists(p / kResultsMarker, ec);
-      if (!empty && !marked && !force)
-        Throw(path, fmt::format("folder is not empty and not a mubench results folder (no {}); refusing to replace it (--force to override)",
-                                kResultsMarker),
-              0);
-    } else if (fs::is_regular_file(st)) {
-      if (!force) Throw(path, "is a file mubench did not write; refusing to replace it (--force to override)", 0);
-    } else {
-      Throw(path, "is a special file (device, FIFO or socket); refusing to replace it", 0);
-    }
-  }
+  if (const std::string why = Refusal(force); !why.empty()) Throw(path, why, 0);
+  // What --force was given for: the folder as it is now. One that appears or
+  // is replaced while the run goes on is checked again at Commit without it.
+  struct stat now {};
+  if (force && ::lstat(p.c_str(), &now) == 0) forced_ = {now.st_dev, now.st_ino};
   const fs::path parent = p.parent_path();
   fs::create_directories(parent, ec);
   if (ec) Throw(parent.string(), "cannot create folder", ec.value());
@@ -252,7 +308,7 @@ OutputFolder::OutputFolder(const std::string& path, bool force) {
   // Two runs into one folder would race: an exclusive lock on a file beside
   // it, removed when the output is done. After taking the lock, the file must
   // still be the one at that name (another run may have removed it meanwhile).
-  lock_path_ = parent / fmt::format(".{}.mubench-lock", name);
+  lock_path_ = parent / fmt::format(".{}.mubench-lock", Stem(name));
   for (int attempt = 0; attempt < 5 && lock_fd_ < 0; ++attempt) {
     const int fd = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd < 0) Throw(lock_path_.string(), "cannot create the lock file", errno);
@@ -275,13 +331,22 @@ OutputFolder::OutputFolder(const std::string& path, bool force) {
     }
   }
   if (lock_fd_ < 0) Throw(path, "cannot take the lock (it keeps changing)", 0);
-  RemoveStale(parent, name);
-  tmp_ = Temporary(parent, name, "tmp");
-  Register(tmp_);
-  if (!fs::create_directory(tmp_, ec) || ec) {
-    const int err = ec.value();
-    Unregister(tmp_);
-    Throw(tmp_.string(), "cannot create folder", err);
+  Register(lock_path_);  // a signal removes it too
+  try {
+    RemoveStale(parent, name);
+    tmp_ = Temporary(parent, name, "tmp");
+    Register(tmp_);
+    if (!fs::create_directory(tmp_, ec) || ec) {
+      const int err = ec.value();
+      Unregister(tmp_);
+      Throw(tmp_.string(), "cannot create folder", err);
+    }
+  } catch (...) {
+    // No destructor runs for a constructor that throws: the lock goes here.
+    ::unlink(lock_path_.c_str());
+    ::close(lock_fd_);
+    Unregister(lock_path_);
+    throw;
   }
 }
 
@@ -294,6 +359,7 @@ OutputFolder::~OutputFolder() {
   if (lock_fd_ >= 0) {
     ::unlink(lock_path_.c_str());  // while still holding it; a waiter re-checks the inode
     ::close(lock_fd_);
+    Unregister(lock_path_);
   }
 }
 
@@ -327,32 +393,57 @@ void OutputFolder::Put(const std::string& relative, std::string_view bytes, cons
 }
 
 void OutputFolder::Commit(const std::string& marker_text) {
-  Write(kResultsMarker, marker_text);
+  // The marker names the kind of folder, so that only a writer of this kind
+  // replaces it later.
+  auto marker = nlohmann::ordered_json::parse(marker_text, nullptr, false);
+  if (!marker.is_object()) marker = nlohmann::ordered_json::object();
+  marker["kind"] = kind_;
+  Write(kResultsMarker, marker.dump() + "\n");
   std::error_code ec;
+  // Checked again: a folder may have appeared at the name, or been replaced,
+  // while this output was written. --force covered only what was there.
+  struct stat now {};
+  const bool same = forced_ && ::lstat(target_.c_str(), &now) == 0 && now.st_dev == forced_->first && now.st_ino == forced_->second;
+  if (const std::string why = Refusal(same); !why.empty()) {
+    const fs::path kept = target_.parent_path() / fmt::format("{}.mubench-new-{}", Stem(target_.filename().string()), getpid());
+    if (std::rename(tmp_.c_str(), kept.c_str()) == 0) {
+      Unregister(tmp_);
+      committed_ = true;
+      Throw(target_.string(), fmt::format("changed while mubench was writing it and {}; the new output is in {}", why.substr(why.find(' ') + 1), kept.string()), 0);
+    }
+    Throw(target_.string(), fmt::format("changed while mubench was writing it and {}", why.substr(why.find(' ') + 1)), 0);
+  }
   const bool exists = fs::exists(fs::symlink_status(target_, ec));
   if (!exists) {
     if (std::rename(tmp_.c_str(), target_.c_str()) != 0) Throw(target_.string(), "cannot move the results into place", errno);
-  } else if (renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
+  } else if (!std::getenv("MUBENCH_TEST_NO_EXCHANGE") &&  // tests only: the fallback of NFS and CIFS
+             renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
     // Swapped atomically: the temporary's name now holds the old results.
     fs::remove_all(tmp_, ec);
   } else {
     // No RENAME_EXCHANGE on this file system: the old results aside, the new
     // ones in, and only then the old ones removed.
     const fs::path old = Temporary(target_.parent_path(), target_.filename().string(), "old");
-    Register(old);
+    {
+      std::lock_guard<std::mutex> lock(RegistryMutex());
+      Restores()[old.string()] = target_.string();  // a signal now puts them back
+    }
     if (std::rename(target_.c_str(), old.c_str()) != 0) {
       const int err = errno;
-      Unregister(old);
+      UnregisterRestore(old);
       Throw(target_.string(), "cannot move the old results aside", err);
     }
+    // Tests only: hold here, between the two renames, for a signal to land.
+    if (const char* pause = std::getenv("MUBENCH_TEST_PAUSE_BETWEEN_RENAMES_MS"))
+      std::this_thread::sleep_for(std::chrono::milliseconds(std::atoi(pause)));
     if (std::rename(tmp_.c_str(), target_.c_str()) != 0) {
       const int err = errno;
       std::rename(old.c_str(), target_.c_str());
-      Unregister(old);
+      UnregisterRestore(old);
       Throw(target_.string(), "cannot move the results into place", err);
     }
     fs::remove_all(old, ec);
-    Unregister(old);
+    UnregisterRestore(old);
   }
   Unregister(tmp_);
   committed_ = true;
@@ -365,16 +456,26 @@ void InstallSignalCleanup() {
     sigemptyset(&set);
     sigaddset(&set, SIGINT);
     sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
     pthread_sigmask(SIG_BLOCK, &set, nullptr);
+    // A closed pipe is a write error (EPIPE), reported and cleaned up like a
+    // full disk, not a signal that kills the process mid-write.
+    std::signal(SIGPIPE, SIG_IGN);
     std::thread([set] {
       int sig = 0;
       if (sigwait(&set, &sig) != 0) return;
       {
         std::lock_guard<std::mutex> lock(RegistryMutex());
-        for (const auto& p : Registry()) {
-          std::error_code ec;
-          fs::remove_all(p, ec);
+        std::error_code ec;
+        // Old results set aside go back where they were, unless the new ones
+        // are already in place; temporaries and locks are removed.
+        for (const auto& [old, target] : Restores()) {
+          if (!fs::exists(fs::symlink_status(target, ec)))
+            fs::rename(old, target, ec);
+          else
+            fs::remove_all(old, ec);
         }
+        for (const auto& p : Registry()) fs::remove_all(p, ec);
       }
       std::_Exit(128 + sig);
     }).detach();

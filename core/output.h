@@ -13,6 +13,9 @@
 //   absent, empty, or a folder carrying the marker `.mubench-results`: replaced
 //   a non-empty folder without the marker, a regular file: refused unless force
 //   a special file, the working folder or one of its parents: always refused
+//   a folder whose marker names another kind (a dashboard at a run's --out):
+//   refused unless force; the check runs again at Commit, so a folder that
+//   appeared meanwhile is not replaced (the new output is kept beside it)
 //   Replacement swaps the folders atomically (renameat2 RENAME_EXCHANGE where
 //   the file system has it, else the old one is renamed aside and removed only
 //   after the new one is in place). A lock file beside the output (removed
@@ -23,6 +26,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -52,7 +56,11 @@ void WriteOutputFile(const std::string& path, std::string_view bytes);
 
 class OutputFolder {
  public:
-  OutputFolder(const std::string& path, bool force);
+  /// `kind` names what the folder holds ("results": run and merge;
+  /// "dashboard": report; "compare", "split-gap": compare): its marker
+  /// records it, and a folder marked with another kind is not replaced
+  /// without force.
+  OutputFolder(const std::string& path, bool force, std::string kind = "results");
   ~OutputFolder();  ///< removes the temporary folder unless committed
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
@@ -68,6 +76,10 @@ class OutputFolder {
 
  private:
   void Put(const std::string& relative, std::string_view bytes, const char* mode);
+  /// Why the folder now at the target may not be replaced (empty: it may).
+  std::string Refusal(bool force) const;
+  std::string kind_;
+  std::optional<std::pair<unsigned long, unsigned long>> forced_;  ///< (device, inode) --force was given for
   std::filesystem::path target_, tmp_, lock_path_;
   int lock_fd_ = -1;
   bool committed_ = false;
@@ -83,9 +95,11 @@ inline constexpr const char* kResultsMarker = ".mubench-results";
 /// kept, everything else '_'; never empty, ".", or "..".
 std::string SafeFileName(std::string_view label);
 
-/// Blocks SIGINT and SIGTERM in the calling thread (so in every thread it
-/// starts later) and waits for them on a helper thread that removes the
-/// temporaries of live outputs and exits with 128 + the signal number.
+/// Blocks SIGINT, SIGTERM and SIGHUP in the calling thread (so in every
+/// thread it starts later) and waits for them on a helper thread that puts
+/// old results set aside back, removes the temporaries and locks of live
+/// outputs and exits with 128 + the signal number; ignores SIGPIPE, so that
+/// a closed pipe is a write error.
 void InstallSignalCleanup();
 
 }  // namespace mubench

@@ -1,5 +1,8 @@
 #include "core/text_escape.h"
 
+#include <charconv>
+#include <cstring>
+
 #include <fmt/format.h>
 
 namespace mubench {
@@ -47,8 +50,20 @@ std::string MdCell(const std::string& text) {
   });
 }
 
-std::string CsvField(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+std::string CsvField(const std::string& raw) {
+  // Control characters (terminal escapes, line breaks) as spaces: a field is
+  // one line of text wherever the file is shown.
+  std::string text = raw;
+  for (auto& c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  // A spreadsheet reads a cell that starts with = + - @ as a formula (OWASP's
+  // CSV injection): such text gets a leading apostrophe; a number stays one.
+  if (!text.empty() && std::strchr("=+-@", text[0]) != nullptr) {
+    double v = 0;
+    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc() || ptr != text.data() + text.size()) text = "'" + text;
+  }
+  if (text.find_first_of(",\"") == std::string::npos) return text;
   std::string out = "\"";
   out += Escape(text, [](char c) -> const char* { return c == '"' ? "\"\"" : nullptr; });
   out += '"';

@@ -15,7 +15,10 @@ std::string MdCell(const std::string& text);
 /// Text for a terminal: control characters (escape sequences, line breaks,
 /// DEL) as \xHH, so a label cannot move the cursor or recolour the screen.
 std::string TerminalText(const std::string& text);
-/// A CSV field (RFC 4180): quoted, with '"' doubled, when it holds , " CR or LF.
+/// A CSV field (RFC 4180): control characters as spaces; a leading
+/// apostrophe where the text starts with = + - @ and is not a number (a
+/// spreadsheet would run it as a formula); quoted, with '"' doubled, when it
+/// holds , or ".
 std::string CsvField(const std::string& text);
 
 }  // namespace mubench

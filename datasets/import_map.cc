@@ -1,4 +1,5 @@
 #include "datasets/import_map.h"
+#include "core/input_file.h"
 
 #include <algorithm>
 #include <cctype>
@@ -339,6 +340,8 @@ ImportMap ParseImportMap(const std::string& text, const std::string& path,
           if (ch == ',' || ch == '"' || static_cast<unsigned char>(ch) < 0x20)
             ctx.Fail(kv.first, fmt::format("key '{}': a dataset column's name cannot hold commas, quotes or control characters", full));
         map.columns.push_back(ParseRule(ctx, name, kv.first, kv.second, full, map.constants));
+        if (map.columns.back().alternatives.empty())
+          ctx.Fail(kv.second, fmt::format("key '{}': expected 'expr' (an expression over the log's columns, or a list of them)", full));
       }
     } else if (k == "vehicle") {
       const auto& valid = VehicleKeys();
@@ -425,7 +428,7 @@ std::string LoadImportMapText(const std::string& name_or_path, std::string* path
     std::ifstream in(name_or_path, std::ios::binary);
     if (!in || std::filesystem::is_directory(name_or_path, ec))
       throw InputError(fmt::format("--map {}: cannot open file (shipped maps: {})", name_or_path, Join(ShippedMapNames())));
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string text = ReadInputFile(name_or_path, kMaxYamlBytes, "an import map");
     *path = name_or_path;
     return text;
   }

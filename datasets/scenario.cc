@@ -39,6 +39,20 @@ double RunLength(const std::function<double(double)>& v, double run_s) {
 
 }  // namespace
 
+double ParamLimit(std::string_view key) {
+  auto ends = [&](std::string_view suffix) { return key.size() >= suffix.size() && key.substr(key.size() - suffix.size()) == suffix; };
+  // By unit: beyond these no car drives (docs/simulator.md, "Parameter limits").
+  if (ends("_kmh")) return 500.0;
+  if (ends("_mps2")) return 50.0;
+  if (ends("_g")) return 5.0;
+  if (ends("_rad")) return 1.5;
+  if (ends("_hz")) return 100.0;
+  if (ends("_s")) return 86400.0;
+  if (ends("_m")) return 1e5;
+  if (key == "abs_slip") return 1.0;
+  return 1e4;  // counts and scales: cones, cycles, curviness
+}
+
 const std::vector<ScenarioInfo>& BuiltinScenarios() {
   static const std::vector<ScenarioInfo> list = {
       {"chicane",
@@ -153,6 +167,9 @@ Scenario BuildScenario(const std::string& name, const std::map<std::string, doub
       throw InputError(fmt::format("scenario '{}': unknown parameter '{}'; valid: {}", name, k, valid));
     }
     if (!std::isfinite(v)) throw InputError(fmt::format("scenario '{}': parameter '{}' must be finite", name, k));
+    if (const double lim = ParamLimit(k); std::abs(v) > lim)
+      throw InputError(fmt::format("scenario '{}': parameter '{}' must be at most {} in magnitude, found {} (docs/simulator.md, \"Parameter limits\")",
+                                   name, k, lim, v));
     p[k] = v;
   }
   auto positive = [&](const char* key) {

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "datasets/path.h"
@@ -17,6 +18,11 @@ struct ScenarioParam {
   double value;
   std::string help;  ///< meaning and unit
 };
+
+/// The largest magnitude a scenario parameter may take, by its unit's suffix
+/// (_kmh 500, _mps2 50, _g 5, _rad 1.5, _hz 100, _s 86400, _m 1e5; abs_slip
+/// 1; counts and scales 1e4): BuildScenario refuses larger ones.
+double ParamLimit(std::string_view key);
 
 struct ScenarioInfo {
   std::string name;

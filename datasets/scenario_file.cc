@@ -1,4 +1,5 @@
 #include "datasets/scenario_file.h"
+#include "core/input_file.h"
 
 #include <cmath>
 #include <functional>
@@ -118,7 +119,7 @@ SimulationConfig LoadSimulationFile(const std::string& path, const std::string& 
   FileContext ctx(path);
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(ReadInputFile(path, kMaxYamlBytes, "a scenario file"));
   } catch (const YAML::BadFile&) {
     throw InputError(fmt::format("{}: cannot open file", path));
   } catch (const YAML::ParserException& e) {

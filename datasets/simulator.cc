@@ -245,7 +245,9 @@ RunInfo RunOnce(const SimulationConfig& cfg, const Scenario& sc, const Road& roa
       model.Step(s, u, dt);
     }
     if (!std::isfinite(s.vx) || !std::isfinite(s.vy) || !std::isfinite(s.r) || !std::isfinite(s.phi))
-      throw std::runtime_error(fmt::format("simulation of '{}' became non-finite at t = {} s", sc.name, t_local));
+      throw InputError(fmt::format("simulation of '{}' became non-finite at t = {} s: the drive asked for cannot be driven "
+                                   "(check its speed, acceleration and path parameters, docs/simulator.md \"Parameter limits\")",
+                                   sc.name, t_local));
   }
   while (info.crossing_samples.size() + 1 < stretches.size()) info.crossing_samples.push_back(recorded);
   return info;
@@ -292,8 +294,11 @@ void SelectVehicle(SimulationConfig& cfg, const std::string& name, const std::st
 namespace {
 
 void CheckSamples(double samples) {
+  if (!(samples >= kMinSamples))
+    throw InputError(fmt::format("simulation: {:.3g} samples asked for (duration x rate); a dataset needs at least {} (raise --rate or duration_s)",
+                                 samples, kMinSamples));
   if (samples > kMaxSamples)
-    throw InputError(fmt::format("simulation: {:.3g} samples asked for (duration x rate); the limit is {:.0e} (docs/simulator.md)", samples,
+    throw InputError(fmt::format("simulation: {:.3g} samples asked for (duration x rate); the limit is {:g} (docs/simulator.md)", samples,
                                  kMaxSamples));
 }
 

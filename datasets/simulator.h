@@ -81,7 +81,9 @@ struct SimulationConfig {
 /// Limits of what a simulation may ask for (docs/simulator.md): the output
 /// rate, the integration rate, and (with the scenarios' 24 h) the samples.
 inline constexpr double kMaxRateHz = 10000.0, kMaxInternalRateHz = 100000.0;
-inline constexpr double kMaxSamples = 4e7;
+/// Samples a simulation may write: about 0.9 GB in memory at 593 bytes a
+/// sample (docs/simulator.md, "Limits"); at least kMinSamples.
+inline constexpr double kMaxSamples = 1.5e6, kMinSamples = 2;
 
 /// Runs the simulation. Throws InputError for bad options.
 Dataset Simulate(const SimulationConfig& config);

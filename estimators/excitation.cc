@@ -196,8 +196,7 @@ void OnlineExcitation::Reset() {
 void OnlineExcitation::Assess(double mu_hat, double k_hat) {
   since_ = 0;
   has_verdict_ = true;
-  // The last size_ terms, oldest first, contiguous in the mirrored ring.
-  const DugoffTerm* terms = ring_.data() + next_ + memory_ - size_;
+  const DugoffTerm* terms = this->terms();
   double cost = 0.0;  // the window's cost at the estimate, summed in time order (DugoffWindow::Cost)
   for (std::size_t i = 0; i < size_; ++i) {
     const double r = DugoffWindow::Model(terms[i], mu_hat, k_hat) - terms[i].y;

@@ -161,6 +161,9 @@ class OnlineExcitation {
   void Assess(double mu_hat, double k_hat = 1.0);
   bool has_verdict() const { return has_verdict_; }
   const ExcitationVerdict& verdict() const { return verdict_; }
+  /// The terms in memory, oldest first, contiguous: [terms(), terms() + size()).
+  const DugoffTerm* terms() const { return ring_.data() + next_ + memory_ - size_; }
+  std::size_t size() const { return size_; }
 
  private:
   ExcitationOptions o_;

@@ -17,6 +17,7 @@ void OnlineOptions::Bind(OptionBinder& b) {
   b.Add("mu_max", &mu_max, "upper bound of the estimate");
   b.Add("min_updates", &min_updates, "mu-sensitive updates before an estimate is claimed");
   b.Add("regime_ratio", &regime_ratio, "a force below this share of the linear tire's marks the saturated regime");
+  b.Add("fit_check", &fit_check, "at each excitation assessment, the memory's least-squares Dugoff minimum must not lie above the interval (else no point until the next)");
   b.Add("weighted", &weighted, "weight each update by 1 / the sample's effective variance where the force source gives one, relative to its running mean (no effect on the truth)");
   claim.Bind(b);
 }
@@ -35,7 +36,14 @@ bool OnlineOptions::IsValid(std::string* error) const {
   return true;
 }
 
-OnlineMuEstimator::OnlineMuEstimator(const OnlineOptions& o) : oo_(o), excitation_(o.excitation) {}
+OnlineMuEstimator::OnlineMuEstimator(const OnlineOptions& o) : oo_(o), excitation_(o.excitation) {
+  if (o.fit_check) {
+    ExactOptions eo;
+    eo.mu_min = o.mu_min;
+    eo.mu_max = o.mu_max;
+    check_solver_ = std::make_unique<ExactSolver>(eo);
+  }
+}
 
 void OnlineMuEstimator::Reset() {
   memory_.Reset();
@@ -47,6 +55,7 @@ void OnlineMuEstimator::Reset() {
   mean_abs_error_ = 0;
   mean_inv_var_ = 0;
   weighted_ = 0;
+  check_mu_ = NAN;
   ResetState();
 }
 
@@ -86,6 +95,14 @@ MuEstimate OnlineMuEstimator::Claim(const TireSample& s) {
   if (excitation_.Due() || !excitation_.has_verdict()) {
     SolveTimer timer;
     excitation_.Assess(m, stiffness_scale());
+    if (check_solver_ && excitation_.verdict().determined) {
+      check_window_.Clear();
+      check_window_.Append(excitation_.terms(), excitation_.terms() + excitation_.size());
+      const WindowFit f = check_solver_->Fit(check_window_);
+      check_mu_ = f.ok ? f.mu : NAN;
+    } else {
+      check_mu_ = NAN;
+    }
     e.solved = true;
     timer.Stop(&e.solve_ns, &e.solve_cpu_ns);
   }
@@ -102,9 +119,11 @@ MuEstimate OnlineMuEstimator::Claim(const TireSample& s) {
     e.status = MuStatus::kDiverged;  // excited, yet held at an end of its range: the data pushed it out
   } else {
     e.status = MuStatus::kConverged;
-    if (oo_.excitation.enabled && v.Disagrees(m)) {
-      e.status = MuStatus::kLowerBound;  // the estimate above the data's interval: no point (ExcitationVerdict::Disagrees)
-      e.mu_upper = m;
+    if (oo_.excitation.enabled && (v.Disagrees(m) || v.Disagrees(check_mu_))) {
+      // The estimate, or the memory's least-squares fit, above the data's
+      // interval: no point (ExcitationVerdict::Disagrees).
+      e.status = MuStatus::kLowerBound;
+      e.mu_upper = std::max(m, std::isfinite(check_mu_) ? check_mu_ : m);
     } else if (oo_.excitation.enabled) {
       e.mu = v.Clamp(m);
       e.mu_upper = v.mu_upper;

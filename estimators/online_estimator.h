@@ -12,6 +12,7 @@
 #include "estimators/dugoff_window.h"
 #include "estimators/excitation.h"
 #include "estimators/claim_memory.h"
+#include "estimators/exact.h"
 
 namespace mubench {
 
@@ -29,6 +30,11 @@ struct OnlineOptions {
   /// where the source gives one, relative to their running harmonic mean over
   /// the memory (DugoffTerm::var_f; clamped to [0.1, 10]); 1 for the truth.
   bool weighted = true;
+  /// At each excitation assessment, also find the memory's least-squares
+  /// minimum of the Dugoff cost (exact's, estimators/exact.h); where it lies
+  /// above the test's interval (ExcitationVerdict::Disagrees) no point is
+  /// claimed until the next assessment, as for the window solvers.
+  bool fit_check = true;
 
   /// Claims do not outlive their evidence (estimators/claim_memory.h).
   ClaimMemoryOptions claim;
@@ -63,6 +69,9 @@ class OnlineMuEstimator : public MuEstimator {
   double mean_abs_error_ = 0;
   double mean_inv_var_ = 0;  ///< running mean of 1 / var_f (weighted updates)
   long long weighted_ = 0;   ///< samples in it
+  DugoffWindow check_window_;  ///< the memory's terms for the fit check
+  std::unique_ptr<ExactSolver> check_solver_;
+  double check_mu_ = NAN;      ///< the memory's least-squares mu at the last assessment
   ClaimMemory memory_{oo_.claim};
 };
 

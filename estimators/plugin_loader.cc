@@ -1,6 +1,7 @@
 #include "estimators/plugin_loader.h"
 
 #include <dlfcn.h>
+#include <link.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -12,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "estimators/elf_check.h"
 #include "estimators/plugin.h"
 
 namespace mubench {
@@ -53,6 +55,8 @@ const LoadedPlugin& LoadPlugin(const std::string& path) {
     for (const auto& p : Loaded())
       if (fs::canonical(p.path, ec).string() == real) return p;
   }
+  // A truncated or foreign file would crash dlopen (SIGBUS on a page past its end).
+  CheckElfSharedObject(path);
   // A path without '/' would make dlopen search the library path instead.
   const std::string open_path = path.find('/') == std::string::npos ? "./" + path : path;
   dlerror();
@@ -64,6 +68,16 @@ const LoadedPlugin& LoadPlugin(const std::string& path) {
   if (!entry) {
     dlclose(handle);
     throw InputError(fmt::format("plugin '{}' is not a mubench plugin: it has no {} function", path, MUBENCH_PLUGIN_ENTRY));
+  }
+  // The entry must be a function: calling a data symbol jumps into data.
+  Dl_info info{};
+  void* extra = nullptr;
+  const bool found = dladdr1(reinterpret_cast<void*>(entry), &info, &extra, RTLD_DL_SYMENT) != 0;
+  const auto* sym = static_cast<const ElfW(Sym)*>(extra);
+  if (!found || !sym ||
+      (ELF64_ST_TYPE(sym->st_info) != STT_FUNC && ELF64_ST_TYPE(sym->st_info) != STT_GNU_IFUNC)) {
+    dlclose(handle);
+    throw InputError(fmt::format("plugin '{}' is not a mubench plugin: its {} is not a function", path, MUBENCH_PLUGIN_ENTRY));
   }
   const mubench_plugin_v1* plugin = entry();
   if (!plugin || !plugin->abi_tag) {

@@ -26,6 +26,9 @@ gtest_discover_tests(mubench_evidence_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIME
 add_test(NAME cli.contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mubench> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(cli.contract PROPERTIES TIMEOUT 300)
+add_test(NAME cli.hostile_input
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_input_test.sh $<TARGET_FILE:mubench> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set_tests_properties(cli.hostile_input PROPERTIES TIMEOUT 600 LABELS fast)
 
 # Provenance from the build: the header's generator on a throwaway repository,
 # --version and results.json against HEAD, history add's refusal of an unknown commit.

@@ -267,7 +267,7 @@ expect 0 "" -- "$MUBENCH" simulate --scenario circle --road 0.4 --continuous --s
 # What a simulation may ask for is limited (it would otherwise run for days or exhaust memory).
 expect 2 "sample rate in (0, 10000] Hz" -- "$MUBENCH" simulate --scenario chicane --rate 1e9 --out "$TMP/big"
 printf 'scenario: circle\nrate_hz: 10000\nparams: {duration_s: 86400}\n' >"$TMP/big.yaml"
-expect 2 "the limit is 4e+07" -- "$MUBENCH" simulate --scenario "$TMP/big.yaml" --out "$TMP/big"
+expect 2 "the limit is 1.5e+06" -- "$MUBENCH" simulate --scenario "$TMP/big.yaml" --out "$TMP/big"
 printf 'scenario: chicane\nroads: [wet, snow]\nparams: {duration_s: 1}\n' >"$TMP/s.yaml"
 expect 0 "" -- "$MUBENCH" simulate --scenario "$TMP/s.yaml" --out "$TMP/f"
 expect 0 "snow" -- "$MUBENCH" inspect --dataset "$TMP/f"

@@ -94,7 +94,24 @@ refused() {  # refused WHAT PATTERN ARGS...
 }
 refused "missing file" "plugin '$tmp/none.so': no such file" "$M" --plugin "$tmp/none.so" list
 echo "not a library" >"$tmp/text.so"
-refused "not a shared library" "plugin '$tmp/text.so': cannot load it" "$M" --plugin "$tmp/text.so" list
+refused "not a shared library" "plugin '$tmp/text.so' is not a shared library for this machine: not an ELF file" "$M" --plugin "$tmp/text.so" list
+# A truncated copy of a real plugin: refused before dlopen, which would map
+# pages past the file's end (SIGBUS).
+size=$(stat -c %s "$P")
+for bytes in 1000 20000 100000 $((size - 1)); do
+  [ "$bytes" -lt "$size" ] || continue
+  head -c "$bytes" "$P" >"$tmp/cut.so"
+  refused "the first $bytes bytes of a plugin" "plugin '$tmp/cut.so' is not a shared library for this machine: truncated" "$M" --plugin "$tmp/cut.so" list
+done
+# An object for another machine (e_machine patched) and a static object (ET_REL).
+cp "$P" "$tmp/arm.so" && printf '\xb7\x00' | dd of="$tmp/arm.so" bs=1 seek=18 conv=notrunc status=none
+refused "a plugin for another machine" "built for another machine" "$M" --plugin "$tmp/arm.so" list
+printf 'int x;\n' >"$tmp/rel.cc" && "$cxx" -c -fPIC "$tmp/rel.cc" -o "$tmp/rel.so"
+refused "an object file, not a shared library" "not a shared object" "$M" --plugin "$tmp/rel.so" list
+# An entry symbol that is data, not a function: refused, not called.
+printf 'extern "C" { extern const int mubench_plugin_v1_entry; const int mubench_plugin_v1_entry = 7; }\n' >"$tmp/data.cc"
+"$cxx" -shared -fPIC "$tmp/data.cc" -o "$tmp/data.so"
+refused "an entry symbol that is data" "its mubench_plugin_v1_entry is not a function" "$M" --plugin "$tmp/data.so" list
 libm=$(ldd "$M" | awk '/libm\.so/ { print $3; exit }')
 [ -n "$libm" ] && refused "a library that is no plugin" "is not a mubench plugin" "$M" --plugin "$libm" list
 cp "$P" "$tmp/copy.so"

@@ -31,7 +31,19 @@ TEST(TextEscape, CsvFieldIsQuotedOnlyWhenItMustBe) {
   EXPECT_EQ(CsvField("plain"), "plain");
   EXPECT_EQ(CsvField("a,b"), "\"a,b\"");
   EXPECT_EQ(CsvField("say \"hi\""), "\"say \"\"hi\"\"\"");
-  EXPECT_EQ(CsvField("two\nlines"), "\"two\nlines\"");
+  EXPECT_EQ(CsvField("two\nlines"), "two lines");  // one line of text: control characters as spaces
+}
+
+TEST(TextEscape, CsvFieldIsNoFormulaAndNoTerminalEscape) {
+  // OWASP's CSV injection: a cell starting with = + - @ is a formula in a spreadsheet.
+  EXPECT_EQ(CsvField("=HYPERLINK(\"http://evil\")"), "\"'=HYPERLINK(\"\"http://evil\"\")\"");
+  EXPECT_EQ(CsvField("+1+1"), "'+1+1");
+  EXPECT_EQ(CsvField("-x"), "'-x");
+  EXPECT_EQ(CsvField("@SUM(A1)"), "'@SUM(A1)");
+  // Numbers stay numbers.
+  EXPECT_EQ(CsvField("-0.25"), "-0.25");
+  // A terminal escape is no escape.
+  EXPECT_EQ(CsvField("a\x1b[31mred"), "a [31mred");
 }
 
 }  // namespace

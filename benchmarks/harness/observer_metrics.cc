@@ -67,13 +67,27 @@ ObserverAccuracy ScoreObserver(const Dataset& ds, const std::vector<TireStates>&
     const double len = std::min(10.0, span);
     double worst = 0;
     std::size_t lo = first;
-    for (double start = t[first]; start + len <= t[n - 1] + 1e-9; start += 1.0) {
+    // The starts step 1 s, skipping a gap's empty stretches at once, so the
+    // loop is bounded by the samples whatever the time's scale (epoch seconds,
+    // nanoseconds, a gap of 1e12 s); where 1 s no longer changes the time
+    // (t >= 2^53 s) it stops after one stretch.
+    for (double start = t[first]; start + len <= t[n - 1] + 1e-9;) {
       while (lo < n && t[lo] < start) ++lo;
+      if (lo < n && t[lo] - start > len + 1.0) {
+        // A gap: on to the first whole-second start whose stretch reaches its
+        // next sample (the starts skipped held no sample, as before).
+        const double jumped = start + std::floor(t[lo] - start - len);
+        if (!(jumped > start)) break;
+        start = jumped;
+        continue;
+      }
       double sum = 0;
       std::size_t k = 0;
       for (std::size_t i = lo; i < n && t[i] <= start + len; ++i, ++k) sum += (st[i].beta - (*beta)[i]) * kDeg;
       if (k) worst = std::max(worst, std::abs(sum / static_cast<double>(k)));
-      if (len <= 0) break;
+      const double next = start + 1.0;
+      if (len <= 0 || !(next > start)) break;
+      start = next;
     }
     a.beta_max_drift_deg = worst;
 

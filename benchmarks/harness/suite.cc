@@ -1,4 +1,5 @@
 #include "benchmarks/harness/suite.h"
+#include "core/input_file.h"
 
 #include <algorithm>
 #include <charconv>
@@ -14,14 +15,14 @@
 
 #include "core/error.h"
 #include "core/rng.h"
-#include "datasets/road.h"
 #include "core/tire_presets.h"
+#include "datasets/road.h"
 #include "datasets/scenario.h"
 #include "datasets/scenario_file.h"
 #include "datasets/vehicle_presets.h"
 #include "estimators/filter_mu.h"
-#include "estimators/registry.h"
 #include "estimators/observers/observer_registry.h"
+#include "estimators/registry.h"
 
 namespace mubench {
 
@@ -616,11 +617,9 @@ Suite LoadSuite(const std::string& name_or_file) {
   if (name_or_file == "families") return Parse(kFamilies, "built-in suite 'families'");
   if (name_or_file == "ablation") return Parse(kAblation, "built-in suite 'ablation'");
   if (name_or_file == "biased") return Parse(kBiased, "built-in suite 'biased'");
-  std::ifstream in(name_or_file);
-  if (!in) throw InputError(fmt::format("{}: cannot open file (built-in suites: paper, quick, tires, tires-quick, roads, families, ablation, biased, full)", name_or_file));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return Parse(ss.str(), name_or_file);
+  if (!std::ifstream(name_or_file))
+    throw InputError(fmt::format("{}: cannot open file (built-in suites: paper, quick, tires, tires-quick, roads, families, ablation, biased, full)", name_or_file));
+  return Parse(ReadInputFile(name_or_file, kMaxYamlBytes, "a suite file"), name_or_file);
 }
 
 namespace {

@@ -1,0 +1,177 @@
+#!/usr/bin/env bash
+# Hostile input and faults (docs/cli.md "Errors"): crafted shards, maps,
+# datasets, parameters and output races that once crashed, hung or lost a
+# folder must now end with exit 2 and one line naming the file, key or flag,
+# or with the documented behaviour. Each case is one of the findings it
+# guards against.
+#   tests/hostile_input_test.sh MUBENCH DATA_DIR
+set -u
+MUBENCH=$(realpath "$1")
+DATA=$2
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+fails=0
+passes=0
+
+expect() {  # expect CODE PATTERN -- command... (each command under a 120 s limit: a hang fails)
+  local code=$1 pattern=$2; shift 3
+  timeout 120 "$@" >"$TMP/out" 2>"$TMP/err"
+  local got=$?
+  if [ "$got" -ne "$code" ]; then
+    echo "FAIL: exit $got, expected $code: $*"; head -c 2000 "$TMP/err"; fails=$((fails + 1)); return
+  fi
+  if [ -n "$pattern" ] && ! grep -q -- "$pattern" "$TMP/out" "$TMP/err"; then
+    echo "FAIL: output lacks '$pattern': $*"; head -c 2000 "$TMP/out" "$TMP/err"; fails=$((fails + 1)); return
+  fi
+  if [ "$code" -eq 2 ] && [ "$(wc -l <"$TMP/err")" -ne 1 ]; then
+    echo "FAIL: expected one error line: $*"; cat "$TMP/err"; fails=$((fails + 1)); return
+  fi
+  passes=$((passes + 1))
+}
+
+# merge: a shard field that is not I/N with 0 <= I < N (once an unchecked index).
+printf 'name: tiny\ndatasets:\n  - {label: c, scenario: chicane, roads: [dry], params: {duration_s: 3}}\nforces: [truth]\nestimators:\n  - {name: rls}\n' >"$TMP/tiny.yaml"
+expect 0 "" -- "$MUBENCH" run --suite "$TMP/tiny.yaml" --shard 0/2 --repetitions 1 --out "$TMP/sh0"
+for shard in 0/0 5/2 -1/2 99999999999/2 / 1/-1 1/ /2 "1/2/3" " 0/2"; do
+  mkdir -p "$TMP/bad"
+  sed "s#\"shard\": \"0/2\"#\"shard\": \"$shard\"#" "$TMP/sh0/results.json" >"$TMP/bad/results.json"
+  expect 2 "provenance.shard" -- "$MUBENCH" merge "$TMP/bad" --out "$TMP/merged"
+done
+
+# import: a map column entry without an expression (once a segfault).
+for entry in '{scale: 2}' '{}' '{flip: true}' '{sign: -1}' '{optional: false}' '{optional: true}'; do
+  printf 'time: Time\ncolumns:\n  ax: %s\n  ay: Car.ay\n  yaw_rate: Car.YawRate\n  steer: Vhcl.Steer.Ang\n  vx: Car.vx\n' "$entry" >"$TMP/noexpr.yaml"
+  expect 2 "noexpr.yaml:3:7: key 'columns.ax': expected 'expr'" -- "$MUBENCH" import --map "$TMP/noexpr.yaml" "$DATA/import/carmaker.csv" --vehicle midsize --out "$TMP/x"
+done
+
+# observe --score on time in epoch nanoseconds (t >= 2^53: 1 s no longer
+# changes it) and on a gap of 1e12 s: once a hang in the drift statistic.
+expect 0 "" -- "$MUBENCH" simulate --scenario chicane --set duration_s=3 --out "$TMP/d"
+awk -F, 'NR == 1 { print; next } { $1 = sprintf("%.0f", 1.7e18 + $1 * 1e9); print }' OFS=, "$TMP/d.csv" >"$TMP/ns.csv"
+cp "$TMP/d.json" "$TMP/ns.json"
+expect 0 "" -- "$MUBENCH" observe --dataset "$TMP/ns" --observer linear_kf --score
+awk -F, 'NR == 1 { print; next } { if ($1 + 0 > 1.5) $1 = sprintf("%.6f", $1 + 1e12); print }' OFS=, "$TMP/d.csv" >"$TMP/gap.csv"
+cp "$TMP/d.json" "$TMP/gap.json"
+expect 0 "" -- "$MUBENCH" observe --dataset "$TMP/gap" --observer linear_kf --score
+
+# simulate: parameters no car drives are refused by name (once exit 3 from a
+# non-finite simulation), in a suite too.
+expect 2 "parameter 'speed_kmh' must be at most 500" -- "$MUBENCH" simulate --scenario chicane --set speed_kmh=1e8 --out "$TMP/x"
+expect 2 "parameter 'speed_kmh' must be at most 500" -- "$MUBENCH" simulate --scenario brake_in_turn --set speed_kmh=1e308 --out "$TMP/x"
+expect 2 "parameter 'accel_mps2' must be at most 50" -- "$MUBENCH" simulate --scenario circle --set accel_mps2=1e308 --out "$TMP/x"
+expect 2 "parameter 'level_g' must be at most 5" -- "$MUBENCH" simulate --scenario traction_ramp --set level_g=1e308 --out "$TMP/x"
+printf 'name: fast\ndatasets:\n  - {label: c, scenario: chicane, roads: [dry], params: {speed_kmh: 1e8}}\nforces: [truth]\nestimators:\n  - {name: rls}\n' >"$TMP/fast.yaml"
+expect 2 "speed_kmh" -- "$MUBENCH" run --suite "$TMP/fast.yaml" --out "$TMP/fast-out"
+
+# simulate: a simulation asks for 2 to 1.5 million samples (once 0 rows with
+# exit 0, and 21 GB for 6 h).
+expect 2 "at least 2" -- "$MUBENCH" simulate --scenario chicane --rate 1e-9 --out "$TMP/x"
+expect 2 "the limit is 1.5e+06" -- "$MUBENCH" simulate --scenario chicane --set duration_s=21600 --out "$TMP/x"
+# Seeds are whole numbers in [0, 2^64 - 1], not wrapped.
+for s in -1 18446744073709551616 1e23 0x10 ""; do
+  expect 2 "--seed: expected a whole number" -- "$MUBENCH" simulate --scenario chicane --set duration_s=1 --seed "$s" --out "$TMP/x"
+done
+expect 0 "" -- "$MUBENCH" simulate --scenario chicane --set duration_s=1 --seed 18446744073709551615 --out "$TMP/x"
+
+# gate: a tolerance of nan would turn the timing check off.
+for flag in --per-sample-ratio --solve-ratio; do
+  for v in nan inf -1 0; do
+    expect 2 "$flag" -- "$MUBENCH" gate --baseline "$TMP/sh0/results.json" --current "$TMP/sh0/results.json" $flag $v
+  done
+done
+
+# Whole-file inputs stop at their cap (docs/cli.md, "Input limits"), and at a
+# NUL byte: /dev/zero as a suite, a scenario file, a map, a results file, a
+# dataset's metadata (once 2 GB read before an allocation failed).
+expect 2 "/dev/zero: byte 0 is NUL: not a text file" -- "$MUBENCH" run --suite /dev/zero --out "$TMP/x"
+ln -s /dev/zero "$TMP/zero.yaml"
+expect 2 "zero.yaml: byte 0 is NUL" -- "$MUBENCH" simulate --scenario "$TMP/zero.yaml" --out "$TMP/x"
+expect 2 "/dev/zero: byte 0 is NUL" -- "$MUBENCH" import --map /dev/zero "$DATA/import/carmaker.csv" --out "$TMP/x"
+expect 2 "/dev/zero: byte 0 is NUL" -- "$MUBENCH" gate --baseline "$TMP/sh0/results.json" --current /dev/zero
+ln -s /dev/zero "$TMP/zero.json" && cp "$TMP/d.csv" "$TMP/zero.csv"
+expect 2 "zero.json: byte 0 is NUL" -- "$MUBENCH" inspect --dataset "$TMP/zero"
+# Above the cap, by the file's size before any read (sparse files: no disk used).
+truncate -s 17M "$TMP/big.yaml" && truncate -s 3G "$TMP/big.json"
+expect 2 "big.yaml: larger than 16777216 bytes, the limit of a suite file" -- "$MUBENCH" run --suite "$TMP/big.yaml" --out "$TMP/x"
+expect 2 "big.json: larger than 2147483648 bytes, the limit of a results file" -- "$MUBENCH" gate --baseline "$TMP/sh0/results.json" --current "$TMP/big.json"
+
+# A leaderboard.csv cell is no formula and no terminal escape.
+printf 'name: inj
+datasets:
+  - {label: c, scenario: chicane, roads: [dry], params: {duration_s: 3}}
+forces: [truth]
+estimators:
+  - {name: rls, label: "=HYPERLINK(1)"}
+' >"$TMP/inj.yaml"
+expect 0 "" -- "$MUBENCH" run --suite "$TMP/inj.yaml" --repetitions 1 --out "$TMP/inj"
+expect 0 ",'=HYPERLINK(1)," -- cat "$TMP/inj/leaderboard.csv"
+
+# Standard output on a full disk: exit 2 with the reason, not 0.
+if [ -w /dev/full ]; then
+  for cmd in "list" "list --json" "tires --json"; do
+    expect 2 "standard output: write failed: No space left on device" -- sh -c "\"$MUBENCH\" $cmd >/dev/full"
+  done
+fi
+
+# Output folders (docs/outputs.md). A slow enough run: a 60 s drive, four estimators.
+printf 'name: slow\ndatasets:\n  - {label: c, scenario: chicane, roads: [dry, wet], mode: concat, params: {duration_s: 30}}\nforces: [truth, linear_kf]\nestimators:\n  - {name: lm}\n  - {name: exact}\n  - {name: rls}\n  - {name: imm}\n' >"$TMP/slow.yaml"
+wait_for() {  # wait_for GLOB: until a file matching it exists (at most 60 s)
+  for _ in $(seq 1 6000); do compgen -G "$1" >/dev/null && return 0; sleep 0.01; done
+  return 1
+}
+nothing_left() {  # nothing_left DIR NAME: no temporary and no lock of NAME in DIR
+  if compgen -G "$1/.$2.mubench-*" >/dev/null; then echo "FAIL: left behind: $(ls -a "$1" | grep mubench)"; fails=$((fails + 1)); else passes=$((passes + 1)); fi
+}
+# A folder that appears at --out while the run goes on is not replaced; the
+# run's output is kept beside it.
+mkdir -p "$TMP/race"
+"$MUBENCH" run --suite "$TMP/slow.yaml" --repetitions 1 --out "$TMP/race/out" >"$TMP/race.out" 2>"$TMP/race.err" &
+pid=$!
+wait_for "$TMP/race/.out.mubench-lock"
+mkdir "$TMP/race/out" && echo precious >"$TMP/race/out/thesis.txt"
+wait $pid; rc=$?
+if [ $rc -eq 2 ] && grep -q "changed while mubench was writing it" "$TMP/race.err" && [ "$(cat "$TMP/race/out/thesis.txt")" = precious ] &&
+   compgen -G "$TMP/race/out.mubench-new-*/results.json" >/dev/null; then passes=$((passes + 1))
+else echo "FAIL: a folder made during the run: rc $rc, $(cat "$TMP/race.err"), $(ls -a "$TMP/race" "$TMP/race/out")"; fails=$((fails + 1)); fi
+nothing_left "$TMP/race" out
+# A writer replaces only its own kind: a dashboard at a run's folder is refused.
+expect 0 "" -- "$MUBENCH" run --suite "$TMP/tiny.yaml" --repetitions 1 --out "$TMP/run1"
+expect 2 "is a mubench results folder, not a dashboard folder" -- "$MUBENCH" report --html "$TMP/run1" --results "$TMP/run1"
+expect 0 "" -- cat "$TMP/run1/results.json"
+expect 0 "" -- "$MUBENCH" report --html "$TMP/dash" --results "$TMP/run1"
+expect 2 "is a mubench dashboard folder, not a results folder" -- "$MUBENCH" run --suite "$TMP/tiny.yaml" --repetitions 1 --out "$TMP/dash"
+# Without RENAME_EXCHANGE (NFS, CIFS), a TERM between the two renames puts the
+# old results back (once both were lost).
+MUBENCH_TEST_NO_EXCHANGE=1 MUBENCH_TEST_PAUSE_BETWEEN_RENAMES_MS=5000 "$MUBENCH" run --suite "$TMP/tiny.yaml" --repetitions 1 --out "$TMP/run1" >/dev/null 2>&1 &
+pid=$!
+wait_for "$TMP/.run1.mubench-old~*"
+kill -TERM $pid; wait $pid; rc=$?
+if [ $rc -eq 143 ] && [ -f "$TMP/run1/results.json" ]; then passes=$((passes + 1)); else echo "FAIL: TERM between the renames: rc $rc, $(ls -a "$TMP")"; fails=$((fails + 1)); fi
+nothing_left "$TMP" run1
+MUBENCH_TEST_NO_EXCHANGE=1 expect 0 "" -- "$MUBENCH" run --suite "$TMP/tiny.yaml" --repetitions 1 --out "$TMP/run1"
+# HUP, TERM and INT during a run leave no temporary and no lock.
+for sig in HUP TERM INT; do
+  "$MUBENCH" run --suite "$TMP/slow.yaml" --repetitions 1 --out "$TMP/sig$sig" >/dev/null 2>&1 &
+  pid=$!
+  wait_for "$TMP/.sig$sig.mubench-tmp~*"
+  kill -$sig $pid; wait $pid
+  nothing_left "$TMP" "sig$sig"
+done
+# A closed pipe ends the run's output, not its cleanup.
+"$MUBENCH" run --suite "$TMP/tiny.yaml" --repetitions 1 --progress-every 1 --out "$TMP/piped" 2>&1 | head -1 >/dev/null
+nothing_left "$TMP" piped
+# Long names: a 240-character folder name works, and leaves no lock.
+long=$(printf 'n%.0s' $(seq 1 240))
+expect 0 "" -- "$MUBENCH" run --suite "$TMP/tiny.yaml" --repetitions 1 --out "$TMP/$long"
+nothing_left "$TMP" "$long"
+# A replaced file keeps its mode; a dangling link at --out stays a link and its target is written.
+expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/d" --estimator rls --out "$TMP/est.csv"
+chmod 600 "$TMP/est.csv"
+expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/d" --estimator rls --out "$TMP/est.csv"
+expect 0 "600" -- stat -c %a "$TMP/est.csv"
+ln -s "$TMP/made-by-link.csv" "$TMP/link.csv"
+expect 0 "" -- "$MUBENCH" estimate --dataset "$TMP/d" --estimator rls --out "$TMP/link.csv"
+if [ -L "$TMP/link.csv" ] && [ -s "$TMP/made-by-link.csv" ]; then passes=$((passes + 1)); else echo "FAIL: dangling link replaced"; fails=$((fails + 1)); fi
+
+echo "$passes passed, $fails failed"
+[ "$fails" -eq 0 ]
