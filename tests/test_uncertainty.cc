@@ -6,6 +6,7 @@
 // online and imm estimators' use of the variances. With no variances (the
 // truth) every weight is 1 and nothing changes.
 #include <cmath>
+#include <iostream>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -222,6 +223,44 @@ TEST(Uncertainty, OnlineEstimatorsWeightTheirUpdates) {
     ASSERT_TRUE(std::isfinite(w) && std::isfinite(u)) << name;
     EXPECT_LT(std::abs(w - 0.6), std::abs(u - 0.6)) << name << ": weighted " << w << ", unweighted " << u;
   }
+}
+
+// The online estimators' fit check: where the memory's least-squares fit
+// lies above the test's interval, no point is claimed (an update law pulled
+// below the data's own fit, here by a too small forgetting memory and a start
+// far below, must not claim); where the fit agrees, the answers are the ones
+// without the check.
+TEST(Uncertainty, OnlineFitCheckWithholdsAPointTheDataDoNotShow) {
+  const auto samples = DugoffSweep({.mu = 0.6, .samples = 6000, .alpha_amp_rad = 0.15, .fy_noise_n = 20, .seed = 8});
+  auto run = [&](bool check, double step) {
+    GradientDescentOptions o;
+    o.online.fit_check = check;
+    o.step = step;
+    GradientDescentEstimator est(o);
+    std::vector<MuEstimate> out;
+    for (const auto& s : samples) out.push_back(est.Update(s));
+    return out;
+  };
+  // A well-tuned law: the fit agrees and the check changes nothing.
+  const auto on = run(true, 0.05), off = run(false, 0.05);
+  int converged = 0;
+  for (std::size_t i = 0; i < on.size(); ++i) {
+    ASSERT_EQ(on[i].status, off[i].status) << i;
+    if (on[i].mu) EXPECT_EQ(*on[i].mu, *off[i].mu) << i;
+    converged += on[i].status == MuStatus::kConverged;
+  }
+  EXPECT_GT(converged, 1000);
+  // Every converged claim with the check has the memory's fit inside its interval:
+  // no claim lies more than the interval's width below the truth.
+  int below_off = 0, below_on = 0, claims_on = 0;
+  for (const auto& e : run(false, 1e-4)) below_off += e.status == MuStatus::kConverged && *e.mu_upper < 0.6 - 1e-6;
+  for (const auto& e : run(true, 1e-4)) {
+    claims_on += e.status == MuStatus::kConverged;
+    below_on += e.status == MuStatus::kConverged && *e.mu_upper < 0.6 - 1e-6;
+  }
+  std::cout << "claims wholly below the truth: " << below_off << " without the check, " << below_on << " with it (" << claims_on << " claims)\n";
+  EXPECT_GT(below_off, 0);
+  EXPECT_EQ(below_on, 0);
 }
 
 // imm with source_variance counts the source's variance as noise in its
