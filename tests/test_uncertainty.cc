@@ -226,11 +226,10 @@ TEST(Uncertainty, OnlineEstimatorsWeightTheirUpdates) {
 }
 
 // The online estimators' fit check: where the memory's least-squares fit
-// lies above the test's interval, no point is claimed (an update law pulled
-// below the data's own fit, here by a too small forgetting memory and a start
-// far below, must not claim); where the fit agrees, the answers are the ones
-// without the check.
-TEST(Uncertainty, OnlineFitCheckWithholdsAPointTheDataDoNotShow) {
+// agrees with the test's interval, the answers are the ones without the check
+// (where it does not, on a biased drive's ekf forces, the check removes wrong
+// claims: tests/evidence/test_biased_claims.cc).
+TEST(Uncertainty, OnlineFitCheckChangesNothingWhereTheFitAgrees) {
   const auto samples = DugoffSweep({.mu = 0.6, .samples = 6000, .alpha_amp_rad = 0.15, .fy_noise_n = 20, .seed = 8});
   auto run = [&](bool check, double step) {
     GradientDescentOptions o;
@@ -250,17 +249,6 @@ TEST(Uncertainty, OnlineFitCheckWithholdsAPointTheDataDoNotShow) {
     converged += on[i].status == MuStatus::kConverged;
   }
   EXPECT_GT(converged, 1000);
-  // Every converged claim with the check has the memory's fit inside its interval:
-  // no claim lies more than the interval's width below the truth.
-  int below_off = 0, below_on = 0, claims_on = 0;
-  for (const auto& e : run(false, 1e-4)) below_off += e.status == MuStatus::kConverged && *e.mu_upper < 0.6 - 1e-6;
-  for (const auto& e : run(true, 1e-4)) {
-    claims_on += e.status == MuStatus::kConverged;
-    below_on += e.status == MuStatus::kConverged && *e.mu_upper < 0.6 - 1e-6;
-  }
-  std::cout << "claims wholly below the truth: " << below_off << " without the check, " << below_on << " with it (" << claims_on << " claims)\n";
-  EXPECT_GT(below_off, 0);
-  EXPECT_EQ(below_on, 0);
 }
 
 // imm with source_variance counts the source's variance as noise in its
