@@ -92,6 +92,7 @@ Action AddEstimate(CLI::App& app) {
     }
     std::vector<std::string> warnings;
     const Dataset ds = ReadDataset(a->dataset, &warnings);
+    if (a->forces != "truth" && a->forces != "measured") CheckObservedRows(ds, a->dataset);  // an observer's states, or a joint filter's
     for (const auto& w : warnings) Warn(w);
     std::vector<int> wheels;
     if (a->wheel == "all")

@@ -45,6 +45,7 @@ Action AddObserve(CLI::App& app) {
     auto obs = CreateObserver(a->observer, options);
     std::vector<std::string> warnings;
     const Dataset ds = ReadDataset(a->dataset, &warnings);
+    CheckObservedRows(ds, a->dataset);
     for (const auto& w : warnings) Warn(w);
     for (const auto& key : ds.meta.vehicle.defaulted_keys)
       Warn(fmt::format("{}: vehicle.{} not given; using the default {}", a->dataset, key, "of core/vehicle_params.h"));

@@ -9,6 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/dataset.h"
+
 namespace mubench::cli {
 
 using Action = std::function<int()>;
@@ -35,6 +37,13 @@ std::vector<std::string> SplitComma(const std::string& text);
 std::pair<std::string, std::string> SplitKeyValue(const std::string& text, const std::string& option);
 /// Parses a number; throws InputError naming the option.
 double ParseNumber(const std::string& text, const std::string& option);
+/// Rows an observer is run over from the command line (observe, estimate on
+/// observer forces): its states take about 940 bytes a sample beside the
+/// dataset's 590, so 500,000 rows (19.5 minutes at 426 Hz) stay within 1 GB
+/// (docs/cli.md, "Errors and input limits").
+inline constexpr std::size_t kMaxObservedRows = 500000;
+/// InputError naming the dataset when it has more rows than kMaxObservedRows.
+void CheckObservedRows(const Dataset& ds, const std::string& stem);
 /// CLI11 check: a finite number above 0 (CLI::PositiveNumber lets "nan" through).
 CLI::Validator FinitePositive();
 /// Parses a whole number in [0, 2^64 - 1] written in digits (a seed: "-1",

@@ -41,6 +41,13 @@ std::pair<std::string, std::string> SplitKeyValue(const std::string& text, const
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
+void CheckObservedRows(const Dataset& ds, const std::string& stem) {
+  if (ds.rows() > kMaxObservedRows)
+    throw InputError(fmt::format("{}: {} rows; an observer runs over at most {} here (its states would pass 1 GB; split the dataset, "
+                                 "docs/cli.md \"Errors and input limits\")",
+                                 stem, ds.rows(), kMaxObservedRows));
+}
+
 CLI::Validator FinitePositive() {
   return CLI::Validator(
       [](std::string& text) -> std::string {

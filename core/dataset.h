@@ -19,6 +19,10 @@ namespace mubench {
 
 inline constexpr const char* kDatasetFormat = "mubench.dataset/1";
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// Rows a dataset may hold (read, simulated or imported): 1.5 million, 58
+/// minutes at 426 Hz, so that the commands that hold one stay within 1 GB
+/// (docs/dataset-format.md, "Limits").
+inline constexpr std::size_t kMaxDatasetRows = 1500000;
 
 /// A labelled stretch of time with a road state and its friction.
 struct Segment {

@@ -191,6 +191,9 @@ DatasetMeta MetaFromJson(const Json& j, const std::string& where) {
           throw InputError(fmt::format("{}: key '{}mu': expected a friction value in [{}, {}] (core/friction_range.h), found {}", where, path,
                                        kMuMin, kMuMax, seg.mu));
       }
+      if (!m.segments.empty() && seg.start_s < m.segments.back().end_s)
+        throw InputError(fmt::format("{}: key '{}start_s': segments must not overlap: {} is before the end of segments[{}] ({})", where, path,
+                                     seg.start_s, i - 1, m.segments.back().end_s));
       m.segments.push_back(std::move(seg));
     }
   }
@@ -395,19 +398,24 @@ Dataset ReadDataset(const std::string& stem_in, std::vector<std::string>* warnin
     }
     if (c != names.size()) throw InputError(fmt::format("{}:{}: row has {} cells, expected {}", csv_path, line_no, c, names.size()));
     ++rows;
+    if (rows > kMaxDatasetRows)
+      throw InputError(fmt::format("{}:{}: more than {} rows, the limit of a dataset (docs/dataset-format.md, \"Limits\")", csv_path, line_no,
+                                   kMaxDatasetRows));
     data_bytes += line.size() + 1;
     // Reserve once from the size of the rest of the file over the bytes per
     // data row so far (comment lines do not count: a million of them before
     // the header made the estimate absurd), so the columns do not over-allocate.
     if (!reserved && rows == 256 && !size_ec && file_size > bytes_read) {
       const double per_row = static_cast<double>(data_bytes) / static_cast<double>(rows);
-      const auto estimate = static_cast<std::size_t>(static_cast<double>(file_size - bytes_read) / per_row * 1.02) + rows + 16;
+      const auto estimate = std::min<std::size_t>(
+          static_cast<std::size_t>(static_cast<double>(file_size - bytes_read) / per_row * 1.02) + rows + 16, kMaxDatasetRows + 1);
       for (auto* col : cols) col->reserve(estimate);
       reserved = true;
     }
   }
   if (in.bad()) throw InputError(fmt::format("{}: read error", csv_path));
   if (!header_seen) throw InputError(fmt::format("{}:{}: expected a header row, found end of file", csv_path, line_no + 1));
+  if (rows == 0) throw InputError(fmt::format("{}:{}: no data rows after the header (a dataset has at least one sample)", csv_path, line_no + 1));
   if (ds.meta.samples && *ds.meta.samples != rows)
     throw InputError(fmt::format("{}:{}: file has {} rows, expected {} (key 'samples' of {}): truncated?", csv_path, line_no, rows,
                                  *ds.meta.samples, json_path));

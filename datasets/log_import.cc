@@ -220,6 +220,8 @@ std::string SignalFolderTable(const std::string& dir, char delimiter) {
         continue;
       }
       if (blank_at) throw InputError(fmt::format("{}:{}: empty line among the values", path, blank_at));
+      if (v.size() >= kMaxDatasetRows)
+        throw InputError(fmt::format("{}:{}: more than {} values, the limit of a log (docs/import.md, \"Limits\")", path, line_no, kMaxDatasetRows));
       if (cell.find_first_of(" \t,;|") != std::string_view::npos)
         throw InputError(fmt::format("{}:{}: expected one value per line, found '{}'", path, line_no, Shown(std::string(cell))));
       v.emplace_back(cell);
@@ -426,6 +428,8 @@ Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const Impor
       cols[s].push_back(v);
     }
     ++rows;
+    if (rows > kMaxDatasetRows)
+      throw InputError(fmt::format("{}:{}: more than {} data rows, the limit of a log (docs/import.md, \"Limits\")", csv_path, line_no, kMaxDatasetRows));
     if (rows == 1024 && !size_ec && file_size > bytes) {
       const auto estimate = static_cast<std::size_t>(static_cast<double>(file_size) / static_cast<double>(bytes) * 1024.0 * 1.02) + 16;
       for (auto& c : cols) c.reserve(estimate);
@@ -514,6 +518,18 @@ Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const Impor
     std::string err;
     if (!rs->IsValid(&err)) throw InputError(fmt::format("{}: key 'resample.{}", Where(map.resample_mark, map.path), err));
     if (rows < 2) throw InputError(fmt::format("{}: one row cannot be resampled (key 'resample' of {})", csv_path, map.path));
+    // Bounded before anything is allocated: the output's rows and the
+    // low-pass filter's taps (a rate of 1e7 Hz or a stopband just above the
+    // passband would need gigabytes).
+    const double span = t.back() - t.front(), out_rows = std::floor(span * rs->rate_hz) + 1;
+    if (!(out_rows <= static_cast<double>(kMaxDatasetRows)))
+      throw InputError(fmt::format("{}: resampling {:.6g} s at {} Hz gives {:.3g} rows, more than the {} of a dataset (key 'resample.rate_hz' "
+                                   "of {}, or --rate; docs/import.md \"Limits\")",
+                                   csv_path, span, rs->rate_hz, out_rows, kMaxDatasetRows, map.path));
+    if (const double taps = Resampler::TapsFor(input_rate, *rs); taps > Resampler::kMaxTaps)
+      throw InputError(fmt::format("{}: the low-pass for {} Hz from the log's {:.6g} Hz needs {:.3g} taps, more than {} (raise resample.rate_hz "
+                                   "or widen passband..stopband in {}; docs/import.md \"Limits\")",
+                                   csv_path, rs->rate_hz, input_rate, taps, Resampler::kMaxTaps, map.path));
     resampler.emplace(t, *rs);
     // A pause in the log is bridged by the interpolation: say where.
     std::size_t widest = 0;

@@ -54,6 +54,14 @@ bool Resampler::Options::IsValid(std::string* error) const {
   return true;
 }
 
+double Resampler::TapsFor(double input_rate_hz, const Options& options) {
+  const double rate = options.rate_hz;
+  if (!(rate < input_rate_hz * (1.0 - 1e-9))) return 0.0;  // no decimation, no filter
+  const double fine = rate * std::ceil(input_rate_hz / rate - 1e-9);
+  const double dw = 2.0 * std::numbers::pi * (options.stopband_fraction - options.passband_fraction) * (rate / 2.0) / fine;
+  return std::ceil((options.attenuation_db - 7.95) / (2.285 * dw)) + 2;
+}
+
 Resampler::Resampler(const std::vector<double>& t_in, const Options& options) : options_(options), t_in_(t_in) {
   std::string err;
   if (!options.IsValid(&err)) throw std::invalid_argument("Resampler: " + err);
@@ -83,6 +91,7 @@ Resampler::Resampler(const std::vector<double>& t_in, const Options& options) : 
   const double fc = 0.5 * (fp + fs);
   const double dw = 2.0 * std::numbers::pi * (fs - fp);
   const double a = options.attenuation_db;
+  if (TapsFor(input_rate_hz_, options) > kMaxTaps) throw std::invalid_argument("Resampler: the low-pass needs more than kMaxTaps taps");
   std::size_t n = static_cast<std::size_t>(std::ceil((a - 7.95) / (2.285 * dw))) + 1;
   if (n % 2 == 0) ++n;
   const double beta = KaiserBeta(a);

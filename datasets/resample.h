@@ -36,6 +36,10 @@ class Resampler {
   /// `t_in`: strictly increasing input times (s), at least 2.
   /// Throws std::invalid_argument on invalid options or times.
   Resampler(const std::vector<double>& t_in, const Options& options);
+  /// The low-pass filter's length for a log at `input_rate_hz` (0 where the
+  /// rate is not lowered), before building it; at most kMaxTaps are built.
+  static double TapsFor(double input_rate_hz, const Options& options);
+  static constexpr double kMaxTaps = 100001;
 
   /// The output times (s).
   const std::vector<double>& times() const { return t_out_; }

@@ -120,10 +120,13 @@ class Recorder {
         vehicle_(vehicle), steering_(steering) {}
 
   /// Makes room for `n` more rows (no reallocation while recording a run).
+  /// Capacity grows at least twofold: reserving exactly per run copied every
+  /// column once per run, quadratic in the runs of a long --concat.
   void Reserve(std::size_t n) {
     for (std::size_t c = 0; c < ds_.num_columns(); ++c) {
       auto& col = ds_.mutable_column(c);
-      col.reserve(col.size() + n);
+      const std::size_t need = col.size() + n;
+      if (col.capacity() < need) col.reserve(std::max(need, 2 * col.capacity()));
     }
   }
 
@@ -401,6 +404,7 @@ Dataset Simulate(const SimulationConfig& cfg) {
       total += BuildScenario(cfg.scenario, params, 1).duration_s * cfg.rate_hz;
     }
     CheckSamples(total);  // before any run: a run that cannot finish does not start
+    rec.Reserve(static_cast<std::size_t>(std::ceil(total)) + cfg.roads.size());  // every run's rows, once
     for (std::size_t i = 0; i < cfg.roads.size(); ++i) {
       std::map<std::string, double> params = cfg.scenario_params;
       if (!cfg.road_params.empty())

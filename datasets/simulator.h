@@ -83,7 +83,7 @@ struct SimulationConfig {
 inline constexpr double kMaxRateHz = 10000.0, kMaxInternalRateHz = 100000.0;
 /// Samples a simulation may write: about 0.9 GB in memory at 593 bytes a
 /// sample (docs/simulator.md, "Limits"); at least kMinSamples.
-inline constexpr double kMaxSamples = 1.5e6, kMinSamples = 2;
+inline constexpr double kMaxSamples = static_cast<double>(kMaxDatasetRows), kMinSamples = 2;
 
 /// Runs the simulation. Throws InputError for bad options.
 Dataset Simulate(const SimulationConfig& config);

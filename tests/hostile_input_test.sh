@@ -113,6 +113,35 @@ if [ -w /dev/full ]; then
   done
 fi
 
+# Datasets: no data rows, overlapping segments, more rows than the cap.
+head -1 "$TMP/d.csv" >"$TMP/empty.csv" && cp "$TMP/d.json" "$TMP/empty.json"
+sed -i 's/"samples": [0-9]*/"samples": 0/' "$TMP/empty.json"
+expect 2 "empty.csv:2: no data rows" -- "$MUBENCH" inspect --dataset "$TMP/empty"
+python3 - "$TMP/d.json" "$TMP/overlap.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["segments"] = [{"start_s": 0, "end_s": 2, "road": "dry", "mu": 0.9}, {"start_s": 1, "end_s": 3, "road": "wet", "mu": 0.5}]
+json.dump(j, open(sys.argv[2], "w"))
+PY
+cp "$TMP/d.csv" "$TMP/overlap.csv"
+expect 2 "segments must not overlap" -- "$MUBENCH" inspect --dataset "$TMP/overlap"
+awk 'BEGIN { print "t,ax,ay,yaw_rate,steer,vx"; for (i = 0; i < 1500001; i++) printf "%d,0,0,0,0,10\n", i }' >"$TMP/long.csv"
+sed 's/"samples": [0-9]*,//' "$TMP/d.json" >"$TMP/long.json"
+expect 2 "long.csv:1500002: more than 1500000 rows" -- "$MUBENCH" inspect --dataset "$TMP/long"
+# observe and estimate on observer forces: at most 500,000 rows.
+head -500002 "$TMP/long.csv" >"$TMP/half.csv" && cp "$TMP/long.json" "$TMP/half.json"
+expect 2 "an observer runs over at most 500000" -- "$MUBENCH" observe --dataset "$TMP/half" --observer linear_kf --score
+expect 2 "an observer runs over at most 500000" -- "$MUBENCH" estimate --dataset "$TMP/half" --forces ekf --out "$TMP/x.csv"
+# import: resampling bounded before it allocates.
+printf 'time: Time\ncolumns: {ax: Car.ax, ay: Car.ay, yaw_rate: Car.YawRate, steer: Vhcl.Steer.Ang, vx: Car.vx}\nvehicle_preset: midsize\n' >"$TMP/im.yaml"
+expect 2 "more than the 1500000 of a dataset" -- "$MUBENCH" import --map "$TMP/im.yaml" "$DATA/import/carmaker.csv" --rate 1e9 --out "$TMP/x"
+expect 2 "taps, more than 100001" -- "$MUBENCH" import --map "$TMP/im.yaml" "$DATA/import/carmaker.csv" --rate 1e-3 --out "$TMP/x"
+# --concat is linear in its roads (once quadratic: 200 roads took 35 s).
+roads=$(printf 'dry,%.0s' $(seq 1 199))dry
+start=$(date +%s)
+expect 0 "" -- "$MUBENCH" simulate --scenario chicane --road "$roads" --concat --set duration_s=2 --out "$TMP/many"
+[ $(( $(date +%s) - start )) -lt 30 ] && passes=$((passes + 1)) || { echo "FAIL: 200 concatenated roads took $(( $(date +%s) - start )) s"; fails=$((fails + 1)); }
+
 # Output folders (docs/outputs.md). A slow enough run: a 60 s drive, four estimators.
 printf 'name: slow\ndatasets:\n  - {label: c, scenario: chicane, roads: [dry, wet], mode: concat, params: {duration_s: 30}}\nforces: [truth, linear_kf]\nestimators:\n  - {name: lm}\n  - {name: exact}\n  - {name: rls}\n  - {name: imm}\n' >"$TMP/slow.yaml"
 wait_for() {  # wait_for GLOB: until a file matching it exists (at most 60 s)
