@@ -19,9 +19,9 @@ while [ $# -gt 0 ]; do
 done
 cmake --preset "$preset" >/dev/null
 # Only the fuzz targets (and the library they link): not the command line or the tests.
-cmake --build --preset "$preset" --target fuzz_dataset fuzz_suite fuzz_scenario fuzz_results
+cmake --build --preset "$preset" --target fuzz_dataset fuzz_suite fuzz_scenario fuzz_results fuzz_merge fuzz_import_map fuzz_elf
 status=0
-for target in dataset suite scenario results; do
+for target in dataset suite scenario results merge import_map elf; do
   bin=build/$preset/tests/fuzz/fuzz_$target
   work=build/$preset/corpus/$target
   mkdir -p "$work"

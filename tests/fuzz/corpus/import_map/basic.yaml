@@ -1,0 +1,7 @@
+time: Time
+columns:
+  ax: Car.ax
+  ay: Car.ay
+  yaw_rate: Car.YawRate
+  steer: Vhcl.Steer.Ang
+  vx: Car.vx
