@@ -137,7 +137,7 @@ Action AddEstimate(CLI::App& app) {
     } else {
     // Every force source is an observer: one code path for truth, hubs and filters.
     if (a->forces == "truth" || a->forces == "measured")
-      (void)TireSamplesFromColumns(ds, a->forces == "truth" ? "true_" : "", wheels.front());  // names a missing column
+      for (int w : wheels) (void)TireSamplesFromColumns(ds, a->forces == "truth" ? "true_" : "", w);  // names a missing column of any wheel asked for
     const std::vector<TireStates> states = RunObserver(*observer, ds);
     std::vector<std::vector<TireSample>> samples;
     std::vector<std::vector<double>> truth, fx;

@@ -49,7 +49,7 @@ Action AddRun(CLI::App& app) {
   app.add_option("--repetitions", a->repetitions,
                  "Times each job's estimator is timed (the first run gives the results; the gate needs 5 to test a slowdown)")
       ->capture_default_str();
-  app.add_option("--out", a->out, "Results folder (default results/SUITE); replaced only if mubench wrote it");
+  auto* out_opt = app.add_option("--out", a->out, "Results folder (default results/SUITE); replaced only if mubench wrote it");
   app.add_flag("--force", a->force, "Replace --out even if it is a file or a non-empty folder mubench did not write");
   app.add_option("--progress-every", a->progress_every,
                  "Where stderr is not a terminal: a progress line every N jobs (0: none; on a terminal a bar is drawn)")
@@ -65,7 +65,7 @@ Action AddRun(CLI::App& app) {
   // A test of the timing gate (scripts/gate-under-load.sh), not for results:
   // hidden from --help, recorded in results.json (docs/metrics.md, "Timing").
   app.add_option("--test-repeat-updates", a->repeat_updates)->group("");
-  return [a] {
+  return [a, out_opt] {
     Suite suite = LoadSuite(a->suite);
     if (a->split == "test") {
       if (a->split_seed.empty()) throw InputError("--split test: needs --split-seed N (a whole number given at run time, never committed)");
@@ -100,6 +100,7 @@ Action AddRun(CLI::App& app) {
       ro.shard_index = integer(a->shard.substr(0, slash));
       ro.shard_count = integer(a->shard.substr(slash + 1));
     }
+    if (out_opt->count() > 0 && a->out.empty()) throw InputError("--out: expected a folder name, found ''");
     if (a->out.empty() && SafeFileName(suite.name) != suite.name)
       throw InputError(fmt::format("suite name '{}' is not a plain folder name; give --out", suite.name));
     const std::string out = a->out.empty() ? "results/" + suite.name : a->out;

@@ -13,14 +13,17 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
-#include "core/output.h"
 #include "core/error.h"
+#include "core/output.h"
 #include "core/provenance.h"
+#include "core/text_escape.h"
 #include "estimators/plugin_loader.h"
 
 namespace mubench::cli {
 
-void Warn(const std::string& message) { std::cerr << "mubench: warning: " << message << "\n"; }
+// Messages may quote file contents (a log's header, a suite's key, a label):
+// control characters reach the terminal as \xHH, never as escape sequences.
+void Warn(const std::string& message) { std::cerr << "mubench: warning: " << TerminalText(message) << "\n"; }
 
 std::vector<std::string> SplitComma(const std::string& text) {
   std::vector<std::string> out;
@@ -173,7 +176,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "mubench: error: " << e.what() << " (see mubench --help)\n";
+    std::cerr << "mubench: error: " << TerminalText(e.what()) << " (see mubench --help)\n";
     return 2;
   }
   // Ctrl-C or a TERM during a write removes the output's temporaries.
@@ -196,10 +199,10 @@ int main(int argc, char** argv) {
         return code;
       }
   } catch (const InputError& e) {
-    std::cerr << "mubench: error: " << e.what() << "\n";
+    std::cerr << "mubench: error: " << TerminalText(e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "mubench: internal error: " << e.what() << "\n";
+    std::cerr << "mubench: internal error: " << TerminalText(e.what()) << "\n";
     return 3;
   }
   return 2;

@@ -7,6 +7,7 @@
 
 #include "core/dataset_io.h"
 #include "core/quantile.h"
+#include "core/text_escape.h"
 
 namespace mubench {
 
@@ -122,12 +123,14 @@ DatasetSummary Summarize(const Dataset& ds) {
 
 std::string SummaryToText(const DatasetSummary& s) {
   std::string out;
+  // Text from the file (its name, column names, roads) goes to a terminal:
+  // control characters as \xHH (core/text_escape.h).
   auto join = [](const std::vector<std::string>& v) {
     std::string r;
-    for (const auto& x : v) r += (r.empty() ? "" : ", ") + x;
+    for (const auto& x : v) r += (r.empty() ? "" : ", ") + TerminalText(x);
     return r.empty() ? std::string("-") : r;
   };
-  out += fmt::format("dataset   {}\n", s.name);
+  out += fmt::format("dataset   {}\n", TerminalText(s.name));
   out += fmt::format("samples   {}  duration {:.3f} s  rate {:.1f} Hz\n", s.rows, s.duration_s, s.sample_rate_hz);
   out += fmt::format("peak |ay| {:.2f} m/s^2\n", s.peak_abs_ay_mps2);
   out += fmt::format("optional  present: {}\n          absent:  {}\n", join(s.optional_present), join(s.optional_absent));
@@ -137,7 +140,7 @@ std::string SummaryToText(const DatasetSummary& s) {
   for (auto w : kWheelNames) out += fmt::format("  {:>5} {:>6}", fmt::format("u_{}", w), ">0.5");
   out += "\n";
   for (const auto& seg : s.segments) {
-    out += fmt::format("{:<10} {:>8.3f} {:>8.3f} {:>6} {:>8} {:>9.2f}", seg.segment.road, seg.segment.start_s, seg.segment.end_s,
+    out += fmt::format("{:<10} {:>8.3f} {:>8.3f} {:>6} {:>8} {:>9.2f}", TerminalText(seg.segment.road), seg.segment.start_s, seg.segment.end_s,
                        std::isnan(seg.segment.mu) ? std::string("-") : fmt::format("{:.3g}", seg.segment.mu), seg.samples,
                        seg.peak_abs_ay_mps2);
     for (const auto& tu : seg.tires) {

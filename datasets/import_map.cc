@@ -1,5 +1,4 @@
 #include "datasets/import_map.h"
-#include "core/input_file.h"
 
 #include <algorithm>
 #include <cctype>
@@ -15,10 +14,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/vehicle_params.h"
 #include "datasets/expression.h"
 #include "datasets/shipped_maps.h"
 #include "datasets/vehicle_presets.h"
+#include "datasets/yaml_document.h"
 
 namespace mubench {
 
@@ -202,12 +203,7 @@ const std::vector<std::string>& VehicleKeys() {
 ImportMap ParseImportMap(const std::string& text, const std::string& path,
                          const std::vector<std::pair<std::string, double>>& constant_overrides, const std::string& where) {
   MapContext ctx(text, path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(fmt::format("{}:{}:{}: invalid YAML: {}", path, e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
+  const YAML::Node root = LoadYamlDocument(text, path);
   if (!root.IsMap()) throw InputError(fmt::format("{}: expected a map of keys at the top level (docs/import.md)", path));
   ImportMap map;
   map.path = path;

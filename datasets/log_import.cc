@@ -392,7 +392,11 @@ Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const Impor
       throw InputError(fmt::format("{}:{}: empty line among the rows: expected {} cells", csv_path, empty_run_start, header.size()));
     const auto& cells = splitter.Split(line);
     if (cells.size() != header.size())
-      throw InputError(fmt::format("{}:{}: row has {} cells, expected {} (the header's)", csv_path, line_no, cells.size(), header.size()));
+      throw InputError(fmt::format("{}:{}: row has {} cells, expected {} (the header's){}", csv_path, line_no, cells.size(), header.size(),
+                                   // A decimal comma in a comma-separated log splits every number in two.
+                                   cells.size() > header.size() && delimiter == ',' && map.decimal == '.'
+                                       ? "; numbers with a decimal comma? set csv.decimal: \",\" and csv.delimiter: \";\" in the map"
+                                       : ""));
     if (!units_checked) {
       // A units row: most of the cells the expressions read are not numbers (a data row
       // like that would be rejected anyway, so no sample is ever taken for units).

@@ -206,8 +206,13 @@ Scenario BuildScenario(const std::string& name, const std::map<std::string, doub
     const double hold = name == "abs_stop" ? run_s : p.at("hold_s");
     if (!(hold >= 0.0)) throw InputError(fmt::format("scenario '{}': hold_s must not be negative", name));
     const double floor_mps = name == "abs_stop" ? p.at("end_speed_kmh") * kKmh : 1.0;
-    if (!(floor_mps > 0.0 && floor_mps < v0))
-      throw InputError(fmt::format("scenario '{}': end_speed_kmh must be positive and below start_speed_kmh", name));
+    if (!(floor_mps > 0.0 && floor_mps < v0)) {
+      // Only abs_stop has end_speed_kmh; the others stop at 1 m/s.
+      if (name == "abs_stop")
+        throw InputError(fmt::format("scenario '{}': end_speed_kmh must be positive and below start_speed_kmh", name));
+      throw InputError(fmt::format("scenario '{}': parameter '{}' must be above 3.6 km/h (the speed floor of 1 m/s), found {}", name,
+                                   circle ? "speed_kmh" : "start_speed_kmh", v0 / kKmh));
+    }
     const AccelProfile profile{t0, ramp, hold, sign * level};
     sc.initial_speed_mps = v0;
     // The driver follows the integral of the demand: its feed-forward is the

@@ -1,5 +1,4 @@
 #include "datasets/scenario_file.h"
-#include "core/input_file.h"
 
 #include <cmath>
 #include <functional>
@@ -10,9 +9,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/tire_presets.h"
 #include "datasets/scenario.h"
 #include "datasets/vehicle_presets.h"
+#include "datasets/yaml_document.h"
 
 namespace mubench {
 
@@ -117,14 +118,7 @@ RoadLayout ParseStretches(const YAML::Node& node, const std::string& path) {
 
 SimulationConfig LoadSimulationFile(const std::string& path, const std::string& vehicle_preset) {
   FileContext ctx(path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(ReadInputFile(path, kMaxYamlBytes, "a scenario file"));
-  } catch (const YAML::BadFile&) {
-    throw InputError(fmt::format("{}: cannot open file", path));
-  } catch (const YAML::ParserException& e) {
-    throw InputError(fmt::format("{}:{}:{}: invalid YAML: {}", path, e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
+  const YAML::Node root = LoadYamlDocument(ReadInputFile(path, kMaxYamlBytes, "a scenario file"), path);
   if (!root.IsMap()) throw InputError(fmt::format("{}: expected a map of keys at the top level", path));
   SimulationConfig cfg;
   cfg.generator = "scenario file " + path;

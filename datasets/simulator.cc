@@ -305,9 +305,26 @@ void CheckSamples(double samples) {
                                  kMaxSamples));
 }
 
-}  // namespace
+// The vehicle description the dataset carries: the simulated car's, off by
+// the configured mismatch, with the EPS gain that made steer_torque.
+VehicleParams WrittenVehicle(const SimulationConfig& cfg) {
+  VehicleParams wv = cfg.vehicle;
+  wv.defaulted_keys.clear();
+  wv.steering_assist_gain = cfg.steering.assist_gain;
+  const VehicleMismatch& mm = cfg.vehicle_mismatch;
+  const double L = wv.wheelbase_m();
+  wv.mass_kg *= 1.0 + mm.mass;
+  wv.cornering_stiffness_front_n_per_rad *= 1.0 + mm.cornering_stiffness;
+  wv.cornering_stiffness_rear_n_per_rad *= 1.0 + mm.cornering_stiffness;
+  wv.cg_to_front_axle_m *= 1.0 + mm.cg_position;
+  wv.cg_to_rear_axle_m = L - wv.cg_to_front_axle_m;
+  std::string err;
+  if (!wv.IsValid(&err)) throw InputError("vehicle_mismatch: the written vehicle is not valid: " + err);
+  return wv;
+}
 
-Dataset Simulate(const SimulationConfig& cfg) {
+// The checks that need no simulation (CheckSimulation and Simulate share them).
+void CheckConfig(const SimulationConfig& cfg) {
   if (!(cfg.rate_hz > 0.0) || !(cfg.rate_hz <= kMaxRateHz))
     throw InputError(fmt::format("rate: expected a sample rate in (0, {}] Hz, found {}", kMaxRateHz, cfg.rate_hz));
   if (!(cfg.min_internal_rate_hz > 0.0) || !(cfg.min_internal_rate_hz <= kMaxInternalRateHz))
@@ -324,13 +341,41 @@ Dataset Simulate(const SimulationConfig& cfg) {
   if (!cfg.vehicle.IsValid(&err)) throw InputError(err);
   if (!(cfg.chassis.drive_share_front >= 0.0 && cfg.chassis.drive_share_front <= 1.0))
     throw InputError(fmt::format("chassis.drive_share_front: expected a number in [0, 1], found {}", cfg.chassis.drive_share_front));
+  if (!cfg.steering.IsValid(&err)) throw InputError(err);
+  (void)WrittenVehicle(cfg);
+}
+
+}  // namespace
+
+void CheckSimulation(const SimulationConfig& cfg) {
+  CheckConfig(cfg);
+  // The scenario (its parameters, per road where they differ), and the
+  // samples the drive asks for (a distance-driven drive checks its own).
+  if (cfg.mode == RoadMode::kConcat) {
+    double total = 0;
+    for (std::size_t i = 0; i < cfg.roads.size(); ++i) {
+      std::map<std::string, double> params = cfg.scenario_params;
+      if (!cfg.road_params.empty())
+        for (const auto& [k, v] : cfg.road_params[i]) params[k] = v;
+      total += BuildScenario(cfg.scenario, params, 1).duration_s * cfg.rate_hz;
+    }
+    CheckSamples(total);
+  } else {
+    const int runs = cfg.mode == RoadMode::kContinuous ? static_cast<int>(cfg.roads.size()) : 1;
+    const Scenario sc = BuildScenario(cfg.scenario, cfg.scenario_params, runs);
+    if (!(cfg.distance_m > 0.0)) CheckSamples(sc.duration_s * cfg.rate_hz);
+  }
+}
+
+Dataset Simulate(const SimulationConfig& cfg) {
+  CheckConfig(cfg);
+  std::string err;
 
   const auto tf = CreateTireModel(cfg.tire_model, AxleTireParams(cfg, true));
   const auto tr = CreateTireModel(cfg.tire_model, AxleTireParams(cfg, false));
   const int substeps = std::max(1, static_cast<int>(std::ceil(cfg.min_internal_rate_hz / cfg.rate_hz - 1e-9)));
   const SensorOptions sensors = cfg.noise ? cfg.sensors : SensorOptions::None();
 
-  if (!cfg.steering.IsValid(&err)) throw InputError(err);
   Dataset ds;
   Rng rng(cfg.seed);
   // The second stream: the seed through a fixed odd multiplier (any fixed map
@@ -427,21 +472,7 @@ Dataset Simulate(const SimulationConfig& cfg) {
   if (!cfg.vehicle_preset.empty()) ds.meta.description += ", vehicle " + cfg.vehicle_preset;
   if (cfg.vehicle_mismatch.any()) ds.meta.description += ", vehicle description mismatched";
   ds.meta.sample_rate_hz = cfg.rate_hz;
-  ds.meta.vehicle = cfg.vehicle;
-  ds.meta.vehicle.defaulted_keys.clear();
-  ds.meta.vehicle.steering_assist_gain = cfg.steering.assist_gain;  // the EPS that made steer_torque
-  {
-    const VehicleMismatch& mm = cfg.vehicle_mismatch;
-    VehicleParams& wv = ds.meta.vehicle;
-    const double L = wv.wheelbase_m();
-    wv.mass_kg *= 1.0 + mm.mass;
-    wv.cornering_stiffness_front_n_per_rad *= 1.0 + mm.cornering_stiffness;
-    wv.cornering_stiffness_rear_n_per_rad *= 1.0 + mm.cornering_stiffness;
-    wv.cg_to_front_axle_m *= 1.0 + mm.cg_position;
-    wv.cg_to_rear_axle_m = L - wv.cg_to_front_axle_m;
-    std::string err;
-    if (!wv.IsValid(&err)) throw InputError("vehicle_mismatch: the written vehicle is not valid: " + err);
-  }
+  ds.meta.vehicle = WrittenVehicle(cfg);
   nlohmann::ordered_json src;
   src["generator"] = cfg.generator.empty() ? "mubench simulate" : cfg.generator;
   src["seed"] = cfg.seed;

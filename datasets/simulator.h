@@ -86,6 +86,12 @@ inline constexpr double kMaxRateHz = 10000.0, kMaxInternalRateHz = 100000.0;
 inline constexpr double kMaxSamples = static_cast<double>(kMaxDatasetRows), kMinSamples = 2;
 
 /// Runs the simulation. Throws InputError for bad options.
+/// Every check Simulate makes before it runs (rates, roads, vehicle,
+/// steering, the scenario's parameters, the written vehicle of a
+/// vehicle_mismatch, the samples asked for), without simulating: a suite runs
+/// it on every dataset before its first job.
+void CheckSimulation(const SimulationConfig& cfg);
+
 Dataset Simulate(const SimulationConfig& config);
 
 /// The tire truth parameters of one axle for a configuration.

@@ -142,6 +142,67 @@ start=$(date +%s)
 expect 0 "" -- "$MUBENCH" simulate --scenario chicane --road "$roads" --concat --set duration_s=2 --out "$TMP/many"
 [ $(( $(date +%s) - start )) -lt 30 ] && passes=$((passes + 1)) || { echo "FAIL: 200 concatenated roads took $(( $(date +%s) - start )) s"; fails=$((fails + 1)); }
 
+# YAML: a key twice, a second document, deep nesting, an empty per-road list.
+printf 'name: t\ndatasets:\n  - {label: c, scenario: chicane, roads: [dry]}\nforces: [truth]\nforces: [ekf]\nestimators:\n  - {name: rls}\n' >"$TMP/dup.yaml"
+expect 2 "dup.yaml:5:1: key 'forces' appears twice" -- "$MUBENCH" run --suite "$TMP/dup.yaml" --out "$TMP/x"
+printf 'scenario: chicane\n---\nscenario: circle\n' >"$TMP/two.yaml"
+expect 2 "a second YAML document" -- "$MUBENCH" simulate --scenario "$TMP/two.yaml" --out "$TMP/x"
+python3 -c "print('time: Time\ncolumns: ' + '[' * 200 + ']' * 200)" >"$TMP/deep.yaml"
+expect 2 "deep.yaml:2:.*nested deeper than 64 levels" -- "$MUBENCH" import --map "$TMP/deep.yaml" "$DATA/import/carmaker.csv" --out "$TMP/x"
+printf 'name: t\ndatasets:\n  - {label: c, scenario: chicane, roads: [dry, wet], mode: concat, params: {duration_s: []}}\nforces: [truth]\nestimators:\n  - {name: rls}\n' >"$TMP/emptylist.yaml"
+expect 2 "key 'params.duration_s': expected a number, or a list of one per road; found \[\]" -- "$MUBENCH" run --suite "$TMP/emptylist.yaml" --out "$TMP/x"
+# Every dataset key is checked before any job runs: a missing file, a vehicle
+# the mismatch makes invalid.
+printf 'name: t\ndatasets:\n  - {label: c, scenario: chicane, roads: [dry], params: {duration_s: 2}}\n  - {label: f, file: %s/none}\nforces: [truth]\nestimators:\n  - {name: rls}\n' "$TMP" >"$TMP/nofile.yaml"
+expect 2 "suite dataset f: key 'file': .*none.csv: no such file" -- "$MUBENCH" run --suite "$TMP/nofile.yaml" --out "$TMP/x"
+printf 'name: t\ndatasets:\n  - {label: c, scenario: chicane, roads: [dry], params: {duration_s: 2}}\n  - {label: m, scenario: chicane, roads: [dry], vehicle_mismatch: {cg_position: 5}}\nforces: [truth]\nestimators:\n  - {name: rls}\n' >"$TMP/mismatch.yaml"
+expect 2 "vehicle_mismatch: the written vehicle is not valid" -- "$MUBENCH" run --suite "$TMP/mismatch.yaml" --out "$TMP/x"
+if [ ! -e "$TMP/x" ]; then passes=$((passes + 1)); else echo "FAIL: a refused suite wrote output"; fails=$((fails + 1)); fi
+# Results the gate and the history take: each job once, values in range.
+python3 - "$TMP/sh0/results.json" "$TMP" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+def out(name, f):
+    j = json.loads(json.dumps(r)); f(j); json.dump(j, open(f"{sys.argv[2]}/{name}.json", "w"))
+out("twice", lambda j: j["jobs"].extend(j["jobs"]))
+out("negmae", lambda j: j["jobs"][0].__setitem__("mae", -5))
+out("bigscore", lambda j: j["jobs"][0].__setitem__("score", 1e308))
+PY
+expect 2 "appears twice" -- "$MUBENCH" gate --baseline "$TMP/sh0/results.json" --current "$TMP/twice.json"
+expect 2 "jobs\[0\].mae: expected a number in \[0," -- "$MUBENCH" gate --baseline "$TMP/sh0/results.json" --current "$TMP/negmae.json"
+expect 2 "jobs\[0\].score: expected a number in \[-10000, 100\]" -- "$MUBENCH" history add "$TMP/bigscore.json" --db "$TMP/h.db"
+# Terminal escapes from files are shown as \xHH.
+printf 'name: t\ndatasets:\n  - {label: c, scenario: chicane, roads: [dry]}\nforces: [truth]\nestimators:\n  - {name: rls}\n"bad\x1b[31mkey": 1\n' >"$TMP/esc.yaml"
+expect 2 'bad\\x1b\[31mkey' -- "$MUBENCH" run --suite "$TMP/esc.yaml" --out "$TMP/x"
+if ! grep -q $'\x1b' "$TMP/err"; then passes=$((passes + 1)); else echo "FAIL: a raw escape reached stderr"; fails=$((fails + 1)); fi
+# Clear messages: run --out "", a ramp's speed, a decimal comma.
+expect 2 "--out: expected a folder name" -- "$MUBENCH" run --suite "$TMP/tiny.yaml" --out ""
+expect 2 "parameter 'start_speed_kmh' must be above 3.6 km/h" -- "$MUBENCH" simulate --scenario braking_ramp --set start_speed_kmh=2 --out "$TMP/x"
+printf 'Time,Car.ax,Car.ay,Car.YawRate,Vhcl.Steer.Ang,Car.vx\n0.0,0,0,0,0,10\n0.01,0,0,5,0,0,0,0,10\n' >"$TMP/comma.csv"
+expect 2 "numbers with a decimal comma" -- "$MUBENCH" import --map "$TMP/im.yaml" "$TMP/comma.csv" --out "$TMP/x"
+# Labels that make the same file name, or a 300-character one, still plot.
+long=$(printf 'L%.0s' $(seq 1 300))
+printf 'name: t\ndatasets:\n  - {label: "a/b", scenario: chicane, roads: [dry], params: {duration_s: 2}}\n  - {label: "a_b", scenario: chicane, roads: [dry], params: {duration_s: 2}}\n  - {label: "%s", scenario: chicane, roads: [dry], params: {duration_s: 2}}\nforces: [truth]\nestimators:\n  - {name: rls}\n' "$long" >"$TMP/names.yaml"
+expect 0 "" -- "$MUBENCH" run --suite "$TMP/names.yaml" --repetitions 1 --out "$TMP/names"
+expect 0 "mu-a_b-truth-fl-2.svg" -- ls "$TMP/names/plots"
+# estimate --wheel all on a dataset with one wheel's hub forces: refused by name.
+python3 - "$TMP/d.csv" "$TMP/fl.csv" <<'PY'
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))
+keep = [i for i, n in enumerate(rows[0]) if not any(n == f"{q}_{w}" for q in ("fy", "fz", "alpha", "fx", "mz") for w in ("fr", "rl", "rr"))]
+with open(sys.argv[2], "w", newline="") as f:
+    w = csv.writer(f, lineterminator="\n")
+    for r in rows: w.writerow([r[i] for i in keep])
+PY
+cp "$TMP/d.json" "$TMP/fl.json"
+expect 2 "fy_fr" -- "$MUBENCH" estimate --dataset "$TMP/fl" --forces measured --wheel all --out "$TMP/x.csv"
+# Six history adds into one new database at once: the schema is made once
+# (never "table meta already exists"), and the database is a history after.
+for k in 1 2 3 4 5 6; do "$MUBENCH" history add "$TMP/inj/results.json" --db "$TMP/race.db" >/dev/null 2>"$TMP/hist$k.err" & done
+wait
+if ! grep -q "already exists\|not a history" "$TMP"/hist*.err; then passes=$((passes + 1)); else echo "FAIL: concurrent history add: $(cat "$TMP"/hist*.err)"; fails=$((fails + 1)); fi
+expect 0 "" -- "$MUBENCH" history show --db "$TMP/race.db"
+
 # Output folders (docs/outputs.md). A slow enough run: a 60 s drive, four estimators.
 printf 'name: slow\ndatasets:\n  - {label: c, scenario: chicane, roads: [dry, wet], mode: concat, params: {duration_s: 30}}\nforces: [truth, linear_kf]\nestimators:\n  - {name: lm}\n  - {name: exact}\n  - {name: rls}\n  - {name: imm}\n' >"$TMP/slow.yaml"
 wait_for() {  # wait_for GLOB: until a file matching it exists (at most 60 s)

@@ -328,8 +328,10 @@ Dashboard BuildDashboard(const J& results, const HistoryDb* db, const std::vecto
       h += InlineSvg(svg, label);
       ++d.inline_plots;
     } else {
-      const std::string file =
-          fmt::format("plots/{}", SafeFileName(fmt::format("job-{:05}-{}-{}-{}-{}.svg", i, Str(j, "estimator"), Str(j, "force"), Str(j, "dataset"), Str(j, "wheel"))));
+      // The job's number keeps the name unique; a long label is cut (a file name has 255 bytes).
+      std::string leaf = SafeFileName(fmt::format("job-{:05}-{}-{}-{}-{}.svg", i, Str(j, "estimator"), Str(j, "force"), Str(j, "dataset"), Str(j, "wheel")));
+      if (leaf.size() > 200) leaf = leaf.substr(0, 196) + ".svg";
+      const std::string file = fmt::format("plots/{}", leaf);
       d.files.emplace_back(file, svg);
       h += fmt::format("<p><a href='{}'>plot (SVG file)</a></p>", Xml(file));
       ++d.linked_plots;

@@ -194,6 +194,8 @@ HistoryDb::HistoryDb(const std::string& path, Mode mode) : impl_(std::make_uniqu
     Stmt s(db, "PRAGMA user_version", path);
     if (s.Step()) version = static_cast<int>(s.Int(0));
   } catch (const InputError&) {
+    if ((sqlite3_errcode(db) & 0xff) == SQLITE_BUSY || (sqlite3_errcode(db) & 0xff) == SQLITE_LOCKED)
+      throw InputError(fmt::format("{}: the history database is locked by another process (waited 10 s): {}", path, sqlite3_errmsg(db)));
     throw InputError(fmt::format("{}: not a history database ({})", path, sqlite3_errmsg(db)));
   }
   {
@@ -208,6 +210,18 @@ HistoryDb::HistoryDb(const std::string& path, Mode mode) : impl_(std::make_uniqu
     if (mode == Mode::kReadOnly) throw InputError(fmt::format("{}: an empty database, not a mubench history", path));
     Exec(db, "BEGIN IMMEDIATE", path);
     try {
+      // Another mubench may have created the schema while this one waited for
+      // the write lock: read the version again inside the transaction.
+      std::int64_t now = 0;
+      {
+        Stmt again(db, "PRAGMA user_version", path);
+        if (again.Step()) now = again.Int(0);
+      }
+      if (now > 0) {
+        Exec(db, "COMMIT", path);
+        Exec(db, "PRAGMA foreign_keys = ON", path);
+        return;
+      }
       Exec(db, kSchemaSql, path);
       Stmt m(db, "INSERT INTO meta(key, value) VALUES (?1, ?2)", path);
       m.Bind(1, std::string("application")).Bind(2, std::string("mubench.history")).Run();

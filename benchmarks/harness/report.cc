@@ -13,6 +13,7 @@
 #include <map>
 #include <tuple>
 #include <mutex>
+#include <limits>
 #include <set>
 
 #include <fmt/format.h>
@@ -133,7 +134,8 @@ namespace {
 
 // One plot per dataset x force x wheel of the jobs `idx` (in job order), with
 // the vehicle-level jobs of that dataset and wheel, found in one pass.
-void WritePlots(const J& jobs, const std::vector<std::size_t>& idx, const std::function<JobSeries(std::size_t)>& series_of, OutputFolder& out) {
+void WritePlots(const J& jobs, const std::vector<std::size_t>& idx, const std::function<JobSeries(std::size_t)>& series_of, OutputFolder& out,
+                std::set<std::string>& names) {
   std::map<std::tuple<std::string, std::string, std::string>, std::vector<std::size_t>> plots;
   std::map<std::pair<std::string, std::string>, std::vector<std::size_t>> vehicle_level;
   for (std::size_t i : idx) {
@@ -143,7 +145,17 @@ void WritePlots(const J& jobs, const std::vector<std::size_t>& idx, const std::f
     else
       vehicle_level[{j["dataset"].get<std::string>(), j["wheel"].get<std::string>()}].push_back(i);
   }
-  // Labels are untrusted text: each becomes one safe file-name component.
+  // Labels are untrusted text: each becomes one safe file-name component, at
+  // most 200 bytes (a long label is cut and a number keeps it apart), and two
+  // labels that become the same name ("a/b", "a_b") get -2, -3, ... .
+  auto unique_name = [&](const std::string& raw) {
+    std::string base = SafeFileName(raw);
+    if (base.size() > 200) base = base.substr(0, 196);
+    if (base.size() > 4 && base.compare(base.size() - 4, 4, ".svg") == 0) base.resize(base.size() - 4);
+    std::string name = base + ".svg";
+    for (int n = 2; !names.insert(name).second; ++n) name = fmt::format("{}-{}.svg", base, n);
+    return name;
+  };
   for (auto& [k, members] : plots) {
     const auto& [d, f, w] = k;
     const auto it = vehicle_level.find({d, w});
@@ -161,7 +173,7 @@ void WritePlots(const J& jobs, const std::vector<std::size_t>& idx, const std::f
     }
     // An instance k > 0 keeps no series (docs/metrics.md, "Instances"): no plot.
     if (!any) continue;
-    out.Write("plots/" + SafeFileName(fmt::format("mu-{}-{}-{}.svg", d, f, w)), MuPlotSvg(group, data));
+    out.Write("plots/" + unique_name(fmt::format("mu-{}-{}-{}.svg", d, f, w)), MuPlotSvg(group, data));
   }
 }
 
@@ -441,11 +453,31 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
     fail("provenance.git_commit_date: expected a string or null");
   if (!r.contains("suite_description") || !r["suite_description"].is_string()) fail("key 'suite_description': expected a string");
   auto number_or_null = [](const J& v) { return v.is_number() || v.is_null(); };
+  std::set<std::string> job_keys;
   for (std::size_t i = 0; i < r["jobs"].size(); ++i) {
     const J& j = r["jobs"][i];
     if (!j.is_object()) fail(fmt::format("jobs[{}]: expected an object", i));
     for (const char* k : {"dataset", "force", "estimator", "wheel"})
       if (!j.contains(k) || !j[k].is_string()) fail(fmt::format("jobs[{}].{}: expected a string", i, k));
+    // Each job once: a file with every job twice would count each twice.
+    const std::string job_key = nlohmann::json::array({j["dataset"], j["force"], j["estimator"], j["wheel"]}).dump();
+    if (!job_keys.insert(job_key).second)
+      fail(fmt::format("jobs[{}]: the job ({}, {}, {}, {}) appears twice", i, j["dataset"].get<std::string>(), j["force"].get<std::string>(),
+                       j["estimator"].get<std::string>(), j["wheel"].get<std::string>()));
+    // Values in their ranges (docs/metrics.md): shares in [0, 1], errors,
+    // widths and times not negative, the score at most 100 and above -1e4
+    // (an interval score is at most 2 + 40 on the friction range).
+    auto in_range = [&](const char* k, double lo, double hi) {
+      if (j.contains(k) && j[k].is_number() && !(j[k].get<double>() >= lo && j[k].get<double>() <= hi))
+        fail(fmt::format("jobs[{}].{}: expected a number in [{}, {}], found {}", i, k, lo, hi, j[k].dump()));
+    };
+    constexpr double kInf = std::numeric_limits<double>::max();
+    in_range("score", -1e4, 100.0);
+    for (const char* k : {key::kAvailability, key::kFailed, key::kCoverage}) in_range(k, 0.0, 1.0);
+    for (const char* k : {key::kMae, key::kRmse, key::kIntervalScore, key::kIsWidth, key::kIsBelow, key::kIsAbove, key::kBoundAboveTruth,
+                          key::kPinballLower, key::kRoadClassRps, key::kIntervalWidth, key::kConvergenceTime, key::kForceError, key::kWindows,
+                          "per_sample_ns", "end_to_end_ns_per_sample", "solve_p99_ns", "solve_max_ns"})
+      in_range(k, 0.0, kInf);
     for (const char* k : {key::kAvailability, key::kFailed, "per_sample_ns", "end_to_end_ns_per_sample", key::kWindows})
       if (!j.contains(k) || !j[k].is_number()) fail(fmt::format("jobs[{}].{}: expected a number", i, k));
     if (!j.contains("score") || !number_or_null(j["score"])) fail(fmt::format("jobs[{}].score: expected a number or null (nothing scored)", i));
@@ -475,7 +507,9 @@ void ValidateResults(const J& r, const std::string& where, bool shard_ok) {
           const bool histogram = part.is_object() && part.contains("histogram") && part["histogram"].is_array() && part.contains("max_ns") &&
                                  part["max_ns"].is_number() &&
                                  std::all_of(part["histogram"].begin(), part["histogram"].end(), [](const J& bc) {
-                                   return bc.is_array() && bc.size() == 2 && bc[0].is_number_integer() && bc[1].is_number_unsigned();
+                                   // bucket 32 log2(max(ns, 1)): 0 up to about 3,200 for any time a run can take
+                                   return bc.is_array() && bc.size() == 2 && bc[0].is_number_unsigned() && bc[0].get<std::uint64_t>() < 100000 &&
+                                          bc[1].is_number_unsigned();
                                  });
           if (!values && !histogram)
             fail(fmt::format("jobs[{}].timing.{}: expected per repetition a list of non-negative times or a histogram", i, k));
@@ -1079,7 +1113,8 @@ void WriteRunFolder(const J& results, OutputFolder& out) {
   out.Write("leaderboard.csv", LeaderboardCsv(results));
   std::vector<std::size_t> all(results["jobs"].size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  WritePlots(results["jobs"], all, [&](std::size_t i) { return series.Get(i); }, out);
+  std::set<std::string> plot_names;
+  WritePlots(results["jobs"], all, [&](std::size_t i) { return series.Get(i); }, out, plot_names);
   out.Write("plots/error-per-road.svg", ErrorBars(results));
   nlohmann::ordered_json marker;
   marker["written_by"] = "mubench";
@@ -1101,12 +1136,13 @@ struct RunWriter::State {
   std::string group_dataset;
   std::vector<std::size_t> group;  // this dataset's jobs, for its plots
   std::map<std::size_t, JobSeries> group_series;
+  std::set<std::string> plot_names;  // the plots written so far (names kept apart across groups)
   std::string leaderboard;
   explicit State(OutputFolder& o) : out(o) {}
 
   void FlushGroup() {
     if (group.empty()) return;
-    WritePlots(jobs, group, [&](std::size_t i) { return group_series.at(i); }, out);
+    WritePlots(jobs, group, [&](std::size_t i) { return group_series.at(i); }, out, plot_names);
     group.clear();
     group_series.clear();
   }

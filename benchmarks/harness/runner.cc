@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -29,17 +30,9 @@
 
 namespace mubench {
 
-Dataset BuildSuiteDataset(const SuiteDataset& d) {
-  if (!d.file.empty() && !d.import_map.empty()) {
-    // A log through its import map (docs/import.md), named by its label.
-    std::string map_path;
-    const std::string text = LoadImportMapText(d.import_map, &map_path);
-    ImportOptions o;
-    o.name = d.label;
-    o.generator = "suite dataset " + d.label;
-    return ImportLog(ParseImportMap(text, map_path), d.file, o);
-  }
-  if (!d.file.empty()) return ReadDataset(d.file);
+namespace {
+
+SimulationConfig SuiteSimulationConfig(const SuiteDataset& d) {
   SimulationConfig cfg;
   if (!d.vehicle.empty()) SelectVehicle(cfg, d.vehicle, "suite dataset " + d.label);
   if (!d.tire.empty()) SelectTire(cfg, d.tire, "suite dataset " + d.label);
@@ -71,7 +64,44 @@ Dataset BuildSuiteDataset(const SuiteDataset& d) {
   }
   for (const auto& [k, v] : d.vehicle_mismatch) cfg.vehicle_mismatch.Set(k, v, "suite dataset " + d.label);
   cfg.name = d.label;
-  return Simulate(cfg);
+  return cfg;
+}
+
+}  // namespace
+
+void CheckSuiteDataset(const SuiteDataset& d) {
+  const std::string where = "suite dataset " + d.label;
+  if (!d.file.empty()) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!d.import_map.empty()) {
+      if (!fs::exists(d.file, ec)) throw InputError(fmt::format("{}: key 'file': {}: no such file or folder", where, d.file));
+      std::string map_path;
+      (void)ParseImportMap(LoadImportMapText(d.import_map, &map_path), map_path);
+      return;
+    }
+    for (const char* ext : {".csv", ".json"})
+      if (!fs::is_regular_file(d.file + ext, ec))
+        throw InputError(fmt::format("{}: key 'file': {}{}: no such file (a dataset is DIR/NAME.csv and DIR/NAME.json)", where, d.file, ext));
+    return;
+  }
+  // Everything a simulation checks before it runs: names, parameters, the
+  // written vehicle (vehicle_mismatch) and the number of samples.
+  CheckSimulation(SuiteSimulationConfig(d));
+}
+
+Dataset BuildSuiteDataset(const SuiteDataset& d) {
+  if (!d.file.empty() && !d.import_map.empty()) {
+    // A log through its import map (docs/import.md), named by its label.
+    std::string map_path;
+    const std::string text = LoadImportMapText(d.import_map, &map_path);
+    ImportOptions o;
+    o.name = d.label;
+    o.generator = "suite dataset " + d.label;
+    return ImportLog(ParseImportMap(text, map_path), d.file, o);
+  }
+  if (!d.file.empty()) return ReadDataset(d.file);
+  return Simulate(SuiteSimulationConfig(d));
 }
 
 namespace {
@@ -255,6 +285,9 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
   if (ro.repeat_updates < 1 || ro.repeat_updates > 4) throw InputError("--test-repeat-updates: expected 1 to 4");
   if (ro.shard_count < 1 || ro.shard_index < 0 || ro.shard_index >= ro.shard_count)
     throw InputError(fmt::format("--shard: expected I/N with 0 <= I < N, found {}/{}", ro.shard_index, ro.shard_count));
+  // Every dataset's keys are checked before any job runs (a missing file or a
+  // vehicle_mismatch the simulator refuses once stopped a run halfway).
+  for (const auto& d : suite.datasets) CheckSuiteDataset(d);
   struct Job {
     std::size_t d;
     std::string force;
@@ -341,6 +374,13 @@ std::size_t RunSuite(const Suite& suite, const RunOptions& ro, const std::functi
         bool has_fx = false;
         for (const auto& st : states) has_fx = has_fx || std::isfinite(st.tires[static_cast<std::size_t>(job.wheel)].fx_n);
         if (const EstimatorInfo* info = FindEstimator(job.est->name)) r.not_run = MissingInputs(*info, samples, has_fx, job.est->options);
+        // A wheel the source has nothing for (a log with front-left hub
+        // forces only, for its other wheels) is not run, and listed as such.
+        if (r.not_run.empty() && std::none_of(samples.begin(), samples.end(), [](const TireSample& s) {
+              return std::isfinite(s.fy_n) && std::isfinite(s.fz_n) && std::isfinite(s.alpha_rad);
+            }))
+          r.not_run = fmt::format("no {} forces for wheel {} in this dataset (its columns are missing or empty)", job.force,
+                                  kWheelNames[static_cast<std::size_t>(job.wheel)]);
         if (!r.not_run.empty()) r.samples.clear();  // nothing to score
         if (r.not_run.empty()) {
           // The samples carry the longitudinal force already (GripFx with the

@@ -52,6 +52,10 @@ inline constexpr double kCarBoundMargin = 0.05;
 /// The car's bound per row: sqrt(ax^2 + ay^2) / g - kCarBoundMargin (NaN
 /// where the dataset has no ax or ay).
 std::vector<double> CarBound(const Dataset& ds);
+/// Checks a suite dataset without building it (its file and map, or its
+/// simulation's names, parameters, written vehicle and sample count):
+/// RunSuite calls it for every dataset before the first job.
+void CheckSuiteDataset(const SuiteDataset& d);
 
 struct JobResult {
   std::string dataset, force, estimator, wheel;

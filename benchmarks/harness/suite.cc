@@ -1,5 +1,4 @@
 #include "benchmarks/harness/suite.h"
-#include "core/input_file.h"
 
 #include <algorithm>
 #include <charconv>
@@ -14,12 +13,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/rng.h"
 #include "core/tire_presets.h"
 #include "datasets/road.h"
 #include "datasets/scenario.h"
 #include "datasets/scenario_file.h"
 #include "datasets/vehicle_presets.h"
+#include "datasets/yaml_document.h"
 #include "estimators/filter_mu.h"
 #include "estimators/observers/observer_registry.h"
 #include "estimators/registry.h"
@@ -333,12 +334,7 @@ void GenerateFull(Suite& s) {
 }
 
 Suite Parse(const std::string& text, const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(fmt::format("{}:{}:{}: invalid YAML: {}", path, e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
+  const YAML::Node root = LoadYamlDocument(text, path);
   if (!root.IsMap()) throw InputError(fmt::format("{}: expected a map at the top level", path));
   Suite s;
   s.source_text = text;
@@ -482,6 +478,7 @@ Suite Parse(const std::string& text, const std::string& path) {
             for (const auto& p : x) {
               const std::string pk = p.first.Scalar();
               if (p.second.IsSequence()) {
+                if (p.second.size() == 0) Fail(p.second, path, fmt::format("key 'params.{}': expected a number, or a list of one per road; found []", pk));
                 std::size_t i = 0;
                 for (const auto& y : p.second) {
                   if (ds.road_params.size() <= i) ds.road_params.resize(i + 1);
