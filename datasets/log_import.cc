@@ -473,6 +473,8 @@ Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const Impor
     for (std::size_t r = 0; r < rows; ++r) {
       if (std::isnan(t[r]))
         throw InputError(fmt::format("{}:{}: time ('{}'): expected a time, found an empty cell", csv_path, line_of(r), time_source));
+      if (!std::isfinite(t[r]))
+        throw InputError(fmt::format("{}:{}: time ('{}'): expected a finite time, found {}", csv_path, line_of(r), time_source, t[r]));
       if (r > 0 && !(t[r] > t[r - 1]))
         throw InputError(fmt::format("{}:{}: time ('{}'): expected time strictly increasing (after {} on line {}), found {}{}", csv_path,
                                      line_of(r), time_source, t[r - 1], line_of(r - 1), t[r],
@@ -562,6 +564,18 @@ Dataset ImportLog(const ImportMap& map, const std::string& csv_path, const Impor
   } else {
     ds.AddColumn("t", std::move(t));
     for (std::size_t i = 0; i < active.size(); ++i) ds.AddColumn(active[i].rule->name, std::move(values[i]));
+  }
+  // What is written must read back: finite times, strictly increasing once
+  // they are numbers of the dataset (a fixed rate or a resampling grid far
+  // from 0 can lose the step to rounding: start_s 1e17 at 100 Hz).
+  {
+    const std::vector<double>& out_t = ds.Get("t");
+    for (std::size_t k = 0; k < out_t.size(); ++k) {
+      if (!std::isfinite(out_t[k]) || (k > 0 && !(out_t[k] > out_t[k - 1])))
+        throw InputError(fmt::format("{}: time ('{}'): the dataset's time at sample {} is {}{}: not a finite, strictly increasing time "
+                                     "(time.zero: true, or a time column nearer 0, keeps the steps)",
+                                     csv_path, time_source, k, out_t[k], k > 0 ? fmt::format(" after {}", out_t[k - 1]) : ""));
+    }
   }
   std::vector<std::string> unknown;
   for (const auto& a : active)

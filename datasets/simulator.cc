@@ -329,6 +329,10 @@ void CheckConfig(const SimulationConfig& cfg) {
     throw InputError(fmt::format("rate: expected a sample rate in (0, {}] Hz, found {}", kMaxRateHz, cfg.rate_hz));
   if (!(cfg.min_internal_rate_hz > 0.0) || !(cfg.min_internal_rate_hz <= kMaxInternalRateHz))
     throw InputError(fmt::format("internal rate: expected (0, {}] Hz, found {}", kMaxInternalRateHz, cfg.min_internal_rate_hz));
+  // The integrator's steps per output sample (an int in Simulate).
+  if (!(cfg.min_internal_rate_hz / cfg.rate_hz <= kMaxSubsteps))
+    throw InputError(fmt::format("rate: {} Hz is more than {} integrator steps ({} Hz) per sample; expected at least {} Hz", cfg.rate_hz,
+                                 kMaxSubsteps, cfg.min_internal_rate_hz, cfg.min_internal_rate_hz / kMaxSubsteps));
   if (cfg.roads.empty()) throw InputError("road: expected at least one road");
   if (cfg.mode == RoadMode::kSingle && cfg.roads.size() > 1)
     throw InputError(fmt::format("road: {} roads given; several roads need --concat or --continuous", cfg.roads.size()));

@@ -81,6 +81,8 @@ struct SimulationConfig {
 /// Limits of what a simulation may ask for (docs/simulator.md): the output
 /// rate, the integration rate, and (with the scenarios' 24 h) the samples.
 inline constexpr double kMaxRateHz = 10000.0, kMaxInternalRateHz = 100000.0;
+/// Integrator steps per output sample at most (an output rate of 0.01 Hz at 1 kHz).
+inline constexpr double kMaxSubsteps = 100000.0;
 /// Samples a simulation may write: about 0.9 GB in memory at 593 bytes a
 /// sample (docs/simulator.md, "Limits"); at least kMinSamples.
 inline constexpr double kMaxSamples = static_cast<double>(kMaxDatasetRows), kMinSamples = 2;

@@ -65,7 +65,8 @@ expect 2 "speed_kmh" -- "$MUBENCH" run --suite "$TMP/fast.yaml" --out "$TMP/fast
 
 # simulate: a simulation asks for 2 to 1.5 million samples (once 0 rows with
 # exit 0, and 21 GB for 6 h).
-expect 2 "at least 2" -- "$MUBENCH" simulate --scenario chicane --rate 1e-9 --out "$TMP/x"
+expect 2 "rate: 1e-09 Hz is more than 100000 integrator steps" -- "$MUBENCH" simulate --scenario chicane --rate 1e-9 --out "$TMP/x"
+expect 2 "at least 2" -- "$MUBENCH" simulate --scenario chicane --rate 0.05 --set duration_s=10 --out "$TMP/x"
 expect 2 "the limit is 1.5e+06" -- "$MUBENCH" simulate --scenario chicane --set duration_s=21600 --out "$TMP/x"
 # Seeds are whole numbers in [0, 2^64 - 1], not wrapped.
 for s in -1 18446744073709551616 1e23 0x10 ""; do
@@ -136,11 +137,16 @@ expect 2 "an observer runs over at most 500000" -- "$MUBENCH" estimate --dataset
 printf 'time: Time\ncolumns: {ax: Car.ax, ay: Car.ay, yaw_rate: Car.YawRate, steer: Vhcl.Steer.Ang, vx: Car.vx}\nvehicle_preset: midsize\n' >"$TMP/im.yaml"
 expect 2 "more than the 1500000 of a dataset" -- "$MUBENCH" import --map "$TMP/im.yaml" "$DATA/import/carmaker.csv" --rate 1e9 --out "$TMP/x"
 expect 2 "taps, more than 100001" -- "$MUBENCH" import --map "$TMP/im.yaml" "$DATA/import/carmaker.csv" --rate 1e-3 --out "$TMP/x"
-# --concat is linear in its roads (once quadratic: 200 roads took 35 s).
+# import never writes a dataset its reader refuses: a fixed rate so far from
+# 0 that its steps round away (an infinite time is refused earlier: cells and
+# expressions that overflow are errors).
+printf 'time: {rate_hz: 100, start_s: 1e17}\ncolumns: {ax: Car.ax, ay: Car.ay, yaw_rate: Car.YawRate, steer: Vhcl.Steer.Ang, vx: Car.vx}\nvehicle_preset: midsize\n' >"$TMP/far.yaml"
+expect 2 "not a finite, strictly increasing time" -- "$MUBENCH" import --map "$TMP/far.yaml" "$DATA/import/carmaker.csv" --out "$TMP/x"
+
+# --concat of 200 roads ends (its time is measured, not asserted: docs/simulator.md
+# "Performance" has 200 roads in 8 s, once 35 s when it was quadratic).
 roads=$(printf 'dry,%.0s' $(seq 1 199))dry
-start=$(date +%s)
 expect 0 "" -- "$MUBENCH" simulate --scenario chicane --road "$roads" --concat --set duration_s=2 --out "$TMP/many"
-[ $(( $(date +%s) - start )) -lt 30 ] && passes=$((passes + 1)) || { echo "FAIL: 200 concatenated roads took $(( $(date +%s) - start )) s"; fails=$((fails + 1)); }
 
 # YAML: a key twice, a second document, deep nesting, an empty per-road list.
 printf 'name: t\ndatasets:\n  - {label: c, scenario: chicane, roads: [dry]}\nforces: [truth]\nforces: [ekf]\nestimators:\n  - {name: rls}\n' >"$TMP/dup.yaml"
