@@ -1,6 +1,8 @@
 #include "datasets/yaml_document.h"
 
+#include <algorithm>
 #include <set>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -80,18 +82,38 @@ void CheckKeys(const YAML::Node& n, const std::string& path, int depth, const st
 
 }  // namespace
 
+// A document marker `---` at the start of a line after content: a second
+// document (read on the text: yaml-cpp 0.7's LoadAll loops forever on some
+// invalid inputs, such as a lone ",", where Load stops with an error).
+void CheckOneDocument(const std::string& text, const std::string& path) {
+  bool content = false;
+  int line = 1;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string_view l(text.data() + start, end - start);
+    const bool marker = l.substr(0, 3) == "---" && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+    if (marker && content)
+      throw InputError(fmt::format("{}:{}:1: a second YAML document: a file holds one (the rest would not be read)", path, line));
+    const auto first = l.find_first_not_of(" \t\r");
+    if (!marker && first != std::string_view::npos && l[first] != '#' && l[first] != '%') content = true;
+    if (end == text.size()) break;
+    start = end + 1;
+    ++line;
+  }
+}
+
 YAML::Node LoadYamlDocument(const std::string& text, const std::string& path) {
   CheckDepth(text, path);
-  std::vector<YAML::Node> docs;
+  CheckOneDocument(text, path);
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     Fail(path, e.mark, "invalid YAML: " + e.msg);
   } catch (const YAML::Exception& e) {
     Fail(path, e.mark, "invalid YAML: " + e.msg);
   }
-  if (docs.size() > 1) Fail(path, docs[1].Mark(), "a second YAML document: a file holds one (the rest would not be read)");
-  YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
   CheckKeys(root, path, 0, "");
   return root;
 }
