@@ -323,6 +323,18 @@ VehicleParams WrittenVehicle(const SimulationConfig& cfg) {
   return wv;
 }
 
+// Samples of a concatenation: each road's run with its own parameters.
+double ConcatSamples(const SimulationConfig& cfg) {
+  double total = 0;
+  for (std::size_t i = 0; i < cfg.roads.size(); ++i) {
+    std::map<std::string, double> params = cfg.scenario_params;
+    if (!cfg.road_params.empty())
+      for (const auto& [k, v] : cfg.road_params[i]) params[k] = v;
+    total += BuildScenario(cfg.scenario, params, 1).duration_s * cfg.rate_hz;
+  }
+  return total;
+}
+
 // The checks that need no simulation (CheckSimulation and Simulate share them).
 void CheckConfig(const SimulationConfig& cfg) {
   if (!(cfg.rate_hz > 0.0) || !(cfg.rate_hz <= kMaxRateHz))
@@ -356,13 +368,7 @@ void CheckSimulation(const SimulationConfig& cfg) {
   // The scenario (its parameters, per road where they differ), and the
   // samples the drive asks for (a distance-driven drive checks its own).
   if (cfg.mode == RoadMode::kConcat) {
-    double total = 0;
-    for (std::size_t i = 0; i < cfg.roads.size(); ++i) {
-      std::map<std::string, double> params = cfg.scenario_params;
-      if (!cfg.road_params.empty())
-        for (const auto& [k, v] : cfg.road_params[i]) params[k] = v;
-      total += BuildScenario(cfg.scenario, params, 1).duration_s * cfg.rate_hz;
-    }
+    const double total = ConcatSamples(cfg);
     CheckSamples(total);
   } else {
     const int runs = cfg.mode == RoadMode::kContinuous ? static_cast<int>(cfg.roads.size()) : 1;
@@ -445,13 +451,7 @@ Dataset Simulate(const SimulationConfig& cfg) {
                                   cfg.roads[i].name, segment_mu(i)});
     }
   } else {
-    double total = 0;
-    for (std::size_t i = 0; i < cfg.roads.size(); ++i) {
-      std::map<std::string, double> params = cfg.scenario_params;
-      if (!cfg.road_params.empty())
-        for (const auto& [k, v] : cfg.road_params[i]) params[k] = v;
-      total += BuildScenario(cfg.scenario, params, 1).duration_s * cfg.rate_hz;
-    }
+    const double total = ConcatSamples(cfg);
     CheckSamples(total);  // before any run: a run that cannot finish does not start
     rec.Reserve(static_cast<std::size_t>(std::ceil(total)) + cfg.roads.size());  // every run's rows, once
     for (std::size_t i = 0; i < cfg.roads.size(); ++i) {
